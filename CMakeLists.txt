@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.24)
+project(autorig VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AUTORIG_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(AUTORIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AUTORIG_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+add_library(autorig_warnings INTERFACE)
+target_compile_options(autorig_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
+  # GCC 12 reports false -Wrestrict errors inside libstdc++ string concatenation at -O2+ (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(AUTORIG_WERROR)
+  target_compile_options(autorig_warnings INTERFACE -Werror)
+endif()
+if(AUTORIG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+
+add_subdirectory(framework)
+add_subdirectory(modules)
+add_subdirectory(tools)
+
+if(AUTORIG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,400 @@
+#include "framework/builder.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "framework/error.h"
+#include "framework/registry.h"
+
+namespace autorig {
+
+using nlohmann::json;
+
+namespace {
+
+struct Instance {
+  std::unique_ptr<ModuleBase> module;
+  std::vector<ChainDef> chains;
+  int source = -1;  // for a mirror twin: the instance it mirrors
+  int twin = -1;    // for a mirrored module: its twin
+  std::string parent;          // the joint it attaches to; a twin's maps onto mirrored modules
+  std::string parent_pointer;  // where the parent was written (the source's, for a twin)
+};
+
+struct JointRef {
+  int instance, chain, position;
+};
+
+std::string describe(const ModuleSpec& s) {
+  return fmt::format("module '{}' ({}, {})", s.name, side_name(s.side), s.pointer);
+}
+
+class Builder {
+ public:
+  Builder(const RigTemplate& t, const GuideFile* guides, bool require_positions)
+      : t_(t), guides_(guides), require_positions_(require_positions) {}
+
+  Rig run() {
+    instantiate();
+    order_joints();
+    place();
+    orient();
+    return assemble();
+  }
+
+ private:
+  const RigTemplate& t_;
+  const GuideFile* guides_;
+  bool require_positions_;
+  std::vector<Instance> instances_;
+  std::map<std::string, JointRef> joints_;  // by ID
+  std::vector<std::string> order_;          // joint IDs, parents first
+  std::map<std::string, std::string> parent_of_;  // joint ID -> parent joint ID ("" for roots)
+  std::map<std::string, Vec3> positions_;
+  std::map<std::string, Quat> orientations_;
+
+  const ChainDef& chain(const JointRef& r) const {
+    return instances_[static_cast<std::size_t>(r.instance)].chains[static_cast<std::size_t>(r.chain)];
+  }
+
+  void add_instance(ModuleSpec spec, int source) {
+    const ModuleType& type = ModuleRegistry::instance().get(spec.type, spec.file, spec.pointer + "/type");
+    Instance inst;
+    inst.parent_pointer = spec.pointer + "/parent";
+    inst.parent = spec.parent;
+    inst.module = type.create(std::move(spec), t_.naming);
+    inst.chains = inst.module->chains();
+    inst.source = source;
+    const ModuleSpec& s = inst.module->spec();
+    int index = static_cast<int>(instances_.size());
+    for (std::size_t c = 0; c < inst.chains.size(); ++c) {
+      const ChainDef& ch = inst.chains[c];
+      if (ch.ids.empty()) throw Error(s.file, s.pointer, fmt::format("module type '{}' made an empty chain", s.type));
+      for (std::size_t k = 0; k < ch.ids.size(); ++k) {
+        const std::string& id = ch.ids[k];
+        auto [it, fresh] = joints_.emplace(id, JointRef{index, static_cast<int>(c), static_cast<int>(k)});
+        if (!fresh) {
+          const ModuleSpec& other = instances_[static_cast<std::size_t>(it->second.instance)].module->spec();
+          throw Error(s.file, s.pointer,
+                      fmt::format("duplicate joint ID '{}': made by {} and again by {}; give the modules "
+                                  "different names or sides, or a naming pattern with {{name}}, {{side}} and {{index}}",
+                                  id, describe(other), describe(s)));
+        }
+      }
+    }
+    instances_.push_back(std::move(inst));
+  }
+
+  // The twin's joint for a joint of a mirrored module; the ID itself otherwise.
+  std::string mirrored_id(const std::string& id) const {
+    auto it = joints_.find(id);
+    if (it == joints_.end()) return id;
+    const Instance& owner = instances_[static_cast<std::size_t>(it->second.instance)];
+    if (owner.twin < 0) return id;
+    const Instance& twin = instances_[static_cast<std::size_t>(owner.twin)];
+    return twin.chains[static_cast<std::size_t>(it->second.chain)].ids[static_cast<std::size_t>(it->second.position)];
+  }
+
+  void instantiate() {
+    for (const ModuleSpec& spec : t_.modules) {
+      if (spec.mirror && spec.side == Side::center)
+        throw Error(spec.file, spec.pointer + "/mirror",
+                    fmt::format("module '{}' is on the center side and cannot be mirrored; give it \"side\": \"left\" "
+                                "or \"right\", or remove \"mirror\"",
+                                spec.name));
+      add_instance(spec, -1);
+    }
+    // Twins come after every written module, so a twin's parent can map to any mirrored module.
+    std::size_t written = instances_.size();
+    for (std::size_t i = 0; i < written; ++i) {
+      if (!instances_[i].module->spec().mirror) continue;
+      instances_[i].twin = static_cast<int>(instances_.size());
+      ModuleSpec spec = instances_[i].module->spec();
+      spec.side = opposite(spec.side);
+      spec.mirror = false;
+      add_instance(spec, static_cast<int>(i));
+    }
+    for (auto& inst : instances_)
+      if (inst.source >= 0) inst.parent = mirrored_id(inst.parent);
+    // Every joint's parent: the chain's attach (or the module's parent) for a first joint.
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+      const Instance& inst = instances_[i];
+      const ModuleSpec& s = inst.module->spec();
+      if (!inst.parent.empty() && !joints_.count(inst.parent)) {
+        std::vector<std::string> ids;
+        for (const auto& [id, ref] : joints_) ids.push_back(id);
+        std::string hint = closest(inst.parent, ids);
+        throw Error(s.file, inst.parent_pointer,
+                    fmt::format("parent '{}' of module '{}' is not a joint of this rig{}", inst.parent, s.name,
+                                hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+      }
+      for (const ChainDef& ch : inst.chains) {
+        std::string attach = ch.attach.empty() ? inst.parent : ch.attach;
+        if (!ch.attach.empty()) {
+          auto it = joints_.find(ch.attach);
+          if (it == joints_.end() || it->second.instance != static_cast<int>(i))
+            throw Error(s.file, s.pointer,
+                        fmt::format("module type '{}' attaches a chain to '{}', which is not one of its joints", s.type, ch.attach));
+        }
+        for (std::size_t k = 0; k < ch.ids.size(); ++k) parent_of_[ch.ids[k]] = k == 0 ? attach : ch.ids[k - 1];
+      }
+    }
+  }
+
+  void order_joints() {
+    // Depth-first from each joint in the order the modules made them: a parent is emitted first.
+    enum State { unseen, visiting, done };
+    std::map<std::string, State> state;
+    std::vector<std::string> declared;
+    for (const Instance& inst : instances_)
+      for (const ChainDef& ch : inst.chains)
+        for (const std::string& id : ch.ids) declared.push_back(id);
+    // Keep each twin next to its source in the listing.
+    std::vector<std::string> listing;
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+      const Instance& inst = instances_[i];
+      if (inst.source >= 0) continue;
+      for (const ChainDef& ch : inst.chains) listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
+      if (inst.twin >= 0)
+        for (const ChainDef& ch : instances_[static_cast<std::size_t>(inst.twin)].chains)
+          listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
+    }
+    std::vector<std::string> path;
+    std::function<void(const std::string&)> visit = [&](const std::string& id) {
+      State& st = state[id];
+      if (st == done) return;
+      if (st == visiting) {
+        auto from = std::find(path.begin(), path.end(), id);
+        std::vector<std::string> modules;
+        for (auto it = from; it != path.end(); ++it) {
+          const ModuleSpec& s = instances_[static_cast<std::size_t>(joints_.at(*it).instance)].module->spec();
+          std::string m = fmt::format("'{}' ({})", s.name, s.pointer);
+          if (modules.empty() || modules.back() != m) modules.push_back(m);
+        }
+        const JointRef& r = joints_.at(id);
+        const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+        throw Error(inst.module->spec().file, inst.parent_pointer,
+                    fmt::format("parent cycle: joint '{}' ends up as its own ancestor through modules {}", id,
+                                fmt::join(modules, " -> ")));
+      }
+      st = visiting;
+      path.push_back(id);
+      const std::string& parent = parent_of_.at(id);
+      if (!parent.empty()) visit(parent);
+      path.pop_back();
+      st = done;
+      order_.push_back(id);
+    };
+    for (const std::string& id : listing) visit(id);
+  }
+
+  ModuleGuides guides_for(const Instance& inst) const {
+    const ModuleSpec& s = inst.module->spec();
+    std::map<std::string, std::string> label_to_id, label_count;
+    std::map<std::string, int> seen;
+    for (const ChainDef& ch : inst.chains)
+      for (std::size_t k = 0; k < ch.ids.size(); ++k) ++seen[ch.labels[k]];
+    for (const ChainDef& ch : inst.chains)
+      for (std::size_t k = 0; k < ch.ids.size(); ++k) {
+        // A label shared by several chains (every finger has a "1") is only usable as a full ID.
+        if (seen[ch.labels[k]] == 1) label_to_id[ch.labels[k]] = ch.ids[k];
+        label_to_id[ch.ids[k]] = ch.ids[k];
+      }
+    ModuleGuides g;
+    g.file = s.file;
+    g.pointer = s.pointer + "/guides";
+    parse_guides(s.guides, s.file, s.pointer + "/guides", label_to_id, g);
+    if (guides_) {
+      for (const std::string& key : {inst.module->instance_name(), s.name}) {
+        if (!guides_->modules.contains(key)) continue;
+        parse_guides(guides_->modules[key], guides_->file, "/modules/" + key, label_to_id, g);
+        break;
+      }
+    }
+    check_guide_keys(inst, g);
+    return g;
+  }
+
+  void check_guide_keys(const Instance& inst, const ModuleGuides& g) const {
+    std::vector<std::string> keys = inst.module->extra_guide_keys();
+    for (const ChainDef& ch : inst.chains)
+      if (!ch.key.empty()) keys.push_back(ch.key);
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    auto check = [&](const std::string& key, const std::string& pointer) {
+      if (key.empty() || std::binary_search(keys.begin(), keys.end(), key)) return;
+      std::string hint = closest(key, keys);
+      throw Error(g.file, pointer,
+                  fmt::format("unknown guide '{}' for module type '{}'{}; it reads start/end, points, joints{}{}", key,
+                              inst.module->type(), hint.empty() ? "" : " (did you mean '" + hint + "'?)",
+                              keys.empty() ? "" : ", ", fmt::join(keys, ", ")));
+    };
+    for (const auto& [key, line] : g.lines) check(key, line.pointer);
+    for (const auto& [key, point] : g.points) check(key, g.pointer + "/" + key);
+  }
+
+  // The twin's guides: the source's, mirrored across X = 0, with joint keys renamed.
+  ModuleGuides mirrored_guides(const ModuleGuides& src, const Instance& source, const Instance& twin) const {
+    ModuleGuides g = src;
+    for (auto& [key, line] : g.lines)
+      for (Vec3& p : line.points) p = mirror_position(p);
+    for (auto& [key, p] : g.points) p = mirror_position(p);
+    g.joints.clear();
+    g.joint_pointers.clear();
+    for (std::size_t c = 0; c < source.chains.size(); ++c)
+      for (std::size_t k = 0; k < source.chains[c].ids.size(); ++k) {
+        auto it = src.joints.find(source.chains[c].ids[k]);
+        if (it == src.joints.end()) continue;
+        g.joints[twin.chains[c].ids[k]] = mirror_position(it->second);
+      }
+    return g;
+  }
+
+  void place() {
+    // Per-joint positions of the guides file, by the module that owns each joint.
+    std::map<int, std::map<std::string, Vec3>> file_joints;
+    if (guides_) {
+      for (const auto& [id, value] : guides_->joints.items()) {
+        std::string at = guides_->joints_pointer + "/" + id;
+        Vec3 p = read_point(value, guides_->file, at);
+        auto it = joints_.find(id);
+        if (it == joints_.end()) {
+          std::vector<std::string> ids;
+          for (const auto& [known, ref] : joints_) ids.push_back(known);
+          std::string hint = closest(id, ids);
+          throw Error(guides_->file, at,
+                      fmt::format("guide for an unknown joint '{}'{}", id, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+        }
+        file_joints[it->second.instance][id] = p;
+      }
+      for (const auto& [key, value] : guides_->modules.items()) {
+        bool used = std::any_of(instances_.begin(), instances_.end(), [&](const Instance& inst) {
+          return inst.source < 0 && (inst.module->instance_name() == key || inst.module->name() == key);
+        });
+        if (!used) throw Error(guides_->file, "/modules/" + key, "guides for an unknown module '" + key + "'");
+      }
+    }
+    std::map<int, ModuleGuides> resolved;
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+      const Instance& inst = instances_[i];
+      ModuleGuides g = inst.source >= 0
+                           ? mirrored_guides(resolved.at(inst.source), instances_[static_cast<std::size_t>(inst.source)], inst)
+                           : guides_for(inst);
+      for (const auto& [id, p] : file_joints[static_cast<int>(i)]) g.joints[id] = p;
+      resolved[static_cast<int>(i)] = g;
+      std::map<std::string, Vec3> placed;
+      try {
+        placed = inst.module->place(g);
+      } catch (const Error&) {
+        if (require_positions_) throw;
+        continue;  // validation without guides: positions are the guides file's business
+      }
+      for (const ChainDef& ch : inst.chains)
+        for (const std::string& id : ch.ids) {
+          auto it = placed.find(id);
+          if (it == placed.end())
+            throw Error(inst.module->spec().file, inst.module->spec().pointer,
+                        fmt::format("module type '{}' placed no position for its joint '{}'", inst.module->type(), id));
+          if (!it->second.allFinite())
+            throw Error(g.file, g.pointer, fmt::format("the guides give joint '{}' a position that is not finite", id));
+          positions_[id] = it->second;
+        }
+    }
+    for (const std::string& id : order_)
+      if (!positions_.count(id)) positions_[id] = Vec3::Zero();
+  }
+
+  void orient() {
+    AxisConvention mirrored_axes = t_.axes;
+    mirrored_axes.up_vector = mirror_position(t_.axes.up_vector);
+    std::map<std::string, bool> oriented;
+    for (const std::string& id : order_) {
+      if (oriented[id]) continue;
+      const JointRef& r = joints_.at(id);
+      const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+      const ChainDef& ch = chain(r);
+      const std::string& attach = parent_of_.at(ch.ids.front());
+      Quat parent = attach.empty() ? Quat::Identity() : orientations_.at(attach);
+      std::vector<Vec3> pts;
+      for (const std::string& j : ch.ids) pts.push_back(positions_.at(j));
+      std::vector<int> plane;
+      for (const std::string& j : ch.plane) {
+        auto at = std::find(ch.ids.begin(), ch.ids.end(), j);
+        if (at == ch.ids.end() || ch.plane.size() != 3)
+          throw Error(inst.module->spec().file, inst.module->spec().pointer,
+                      fmt::format("module type '{}' gives a bend plane that is not three of its chain's joints", inst.module->type()));
+        plane.push_back(static_cast<int>(at - ch.ids.begin()));
+      }
+      std::vector<Quat> q;
+      if (inst.module->side() == Side::right) {
+        // The right side is oriented as the mirror image of a left one (behaviour mirroring), so a
+        // right module orients the same whether it is a twin or written out by hand.
+        for (Vec3& p : pts) p = mirror_position(p);
+        q = orient_chain(pts, mirrored_axes, mirror_behavior(parent), plane);
+        for (Quat& o : q) o = mirror_behavior(o);
+      } else {
+        q = orient_chain(pts, t_.axes, parent, plane);
+      }
+      for (std::size_t k = 0; k < ch.ids.size(); ++k) {
+        orientations_[ch.ids[k]] = q[k];
+        oriented[ch.ids[k]] = true;
+      }
+    }
+  }
+
+  Rig assemble() {
+    Rig rig;
+    rig.name = t_.name;
+    rig.axes = t_.axes;
+    for (const std::string& id : order_) {
+      const JointRef& r = joints_.at(id);
+      const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+      Joint j;
+      j.id = id;
+      const std::string& parent = parent_of_.at(id);
+      j.parent = parent.empty() ? -1 : rig.skeleton.index(parent);
+      j.module = inst.module->instance_name();
+      j.side = side_name(inst.module->side());
+      j.position = positions_.at(id);
+      j.orientation = orientations_.at(id);
+      rig.skeleton.add(std::move(j));
+    }
+    rig.skeleton.validate();
+    std::vector<Chain> chains;
+    // Chains listed in the order of their first joint in the skeleton.
+    std::map<std::string, bool> listed;
+    for (const std::string& id : order_) {
+      const JointRef& r = joints_.at(id);
+      if (r.position != 0) continue;
+      const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+      const ChainDef& ch = chain(r);
+      Chain c;
+      c.module = inst.module->instance_name();
+      c.name = ch.key.empty() ? c.module : c.module + "_" + ch.key;
+      for (const std::string& j : ch.ids) c.joints.push_back(rig.skeleton.index(j));
+      const std::string& attach = parent_of_.at(ch.ids.front());
+      c.attach = attach.empty() ? -1 : rig.skeleton.index(attach);
+      chains.push_back(std::move(c));
+    }
+    rig.chains = ChainSet(rig.skeleton, std::move(chains));
+    return rig;
+  }
+};
+
+}  // namespace
+
+Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides) {
+  if (rig_template.modules.empty()) throw Error(rig_template.file, "/modules", "the template has no modules");
+  return Builder(rig_template, guides, true).run();
+}
+
+void validate_rig(const RigTemplate& rig_template, const GuideFile* guides) {
+  if (rig_template.modules.empty()) throw Error(rig_template.file, "/modules", "the template has no modules");
+  Builder(rig_template, guides, guides != nullptr).run();
+}
+
+}  // namespace autorig

@@ -1,0 +1,29 @@
+// The builder: the one step from the editable side (template, modules, guides) to the computed
+// side (a Rig: flat Skeleton + chains). It instantiates modules through the registry, makes mirror
+// twins, resolves parents, orders joints parents-first, places them from guides and orients them.
+// It validates everything once; on any problem it throws Error and returns nothing half-built.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "framework/chain.h"
+#include "framework/rig_template.h"
+#include "framework/skeleton.h"
+
+namespace autorig {
+
+struct Rig {
+  std::string name;
+  Skeleton skeleton;
+  ChainSet chains;
+  AxisConvention axes;
+};
+
+Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides = nullptr);
+
+// Checks a template without placing joints: modules, options, IDs, parents and guide keys.
+// Throws like build_rig; guide positions are checked only when `guides` is given or inline.
+void validate_rig(const RigTemplate& rig_template, const GuideFile* guides = nullptr);
+
+}  // namespace autorig

@@ -1,0 +1,71 @@
+#include "framework/chain.h"
+
+#include "framework/error.h"
+
+namespace autorig {
+
+ChainSet::ChainSet(const Skeleton& skeleton, std::vector<Chain> chains)
+    : chains_(std::move(chains)),
+      chain_of_(skeleton.size(), -1),
+      position_in_chain_(skeleton.size(), -1) {
+  for (std::size_t c = 0; c < chains_.size(); ++c) {
+    const Chain& chain = chains_[c];
+    if (chain.joints.empty()) throw Error("", "chain " + chain.name, "a chain needs at least one joint");
+    for (std::size_t k = 0; k < chain.joints.size(); ++k) {
+      int j = chain.joints[k];
+      if (j < 0 || j >= static_cast<int>(skeleton.size()))
+        throw Error("", "chain " + chain.name, "refers to a joint outside the skeleton");
+      auto uj = static_cast<std::size_t>(j);
+      if (chain_of_[uj] >= 0)
+        throw Error("", "chain " + chain.name,
+                    "joint '" + skeleton[uj].id + "' is already in chain '" +
+                        chains_[static_cast<std::size_t>(chain_of_[uj])].name + "'");
+      chain_of_[uj] = static_cast<int>(c);
+      position_in_chain_[uj] = static_cast<int>(k);
+    }
+  }
+  for (std::size_t j = 0; j < skeleton.size(); ++j)
+    if (chain_of_[j] < 0)
+      throw Error("", "joint " + skeleton[j].id, "the joint belongs to no chain");
+}
+
+int ChainSet::previous(int joint) const {
+  const Chain& chain = chains_[static_cast<std::size_t>(chain_of(joint))];
+  int k = position_in_chain_[static_cast<std::size_t>(joint)];
+  if (k > 0) return chain.joints[static_cast<std::size_t>(k - 1)];
+  return chain.attach >= 0 ? chain.attach : joint;
+}
+
+int ChainSet::next(int joint) const {
+  const Chain& chain = chains_[static_cast<std::size_t>(chain_of(joint))];
+  auto k = static_cast<std::size_t>(position_in_chain_[static_cast<std::size_t>(joint)]);
+  if (k + 1 < chain.joints.size()) return chain.joints[k + 1];
+  return joint;
+}
+
+std::vector<Chain> chains_from_hierarchy(const Skeleton& skeleton) {
+  std::vector<std::vector<int>> children(skeleton.size());
+  for (std::size_t j = 0; j < skeleton.size(); ++j)
+    if (skeleton[j].parent >= 0) children[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+  std::vector<Chain> chains;
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    int parent = skeleton[j].parent;
+    bool starts_chain = parent < 0 || children[static_cast<std::size_t>(parent)].size() != 1;
+    if (!starts_chain) continue;
+    Chain chain;
+    chain.name = skeleton[j].id;
+    chain.module = skeleton[j].module;
+    chain.attach = parent;
+    int cur = static_cast<int>(j);
+    while (true) {
+      chain.joints.push_back(cur);
+      const auto& kids = children[static_cast<std::size_t>(cur)];
+      if (kids.size() != 1) break;
+      cur = kids[0];
+    }
+    chains.push_back(std::move(chain));
+  }
+  return chains;
+}
+
+}  // namespace autorig

@@ -1,0 +1,103 @@
+// Modules: the editable parts of a rig (after Rigify's rig types and mGear's components).
+//   ModuleBase  - identity (type, name, side, parent), options, naming, placement from guides;
+//   ModuleBasic - adds one idea: a chain of `length` joints and an end (finger, spine, tail ...);
+//   specific modules extend a basic one (a human arm adds corrective shoulder joints).
+// A module only describes joints: their IDs in chain order, how they hang together, and where the
+// guides put them. The framework's builder turns all modules into one Skeleton and its chains.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/guides.h"
+#include "framework/math.h"
+#include "framework/naming.h"
+#include "framework/options.h"
+
+namespace autorig {
+
+// One module instance as the template states it, already checked for form.
+struct ModuleSpec {
+  std::string type;
+  std::string name;
+  Side side = Side::center;
+  std::string parent;  // ID of the joint it attaches to; empty for a root
+  bool mirror = false;
+  Options options;
+  nlohmann::json guides;  // the template's "guides" object (or null)
+  std::string file;       // where it was written, for errors
+  std::string pointer;    // JSON pointer of the module in that file
+};
+
+// One chain a module makes. Its first joint hangs from `attach` (a joint of this module, or empty
+// for the module's parent); each further joint hangs from the one before it.
+struct ChainDef {
+  std::string key;                  // guide key of the chain: "" for the module's main chain
+  std::vector<std::string> labels;  // index labels in chain order ("1", "2", "end" / "shoulder" ...)
+  std::vector<std::string> ids;     // the joint IDs, from the template's naming
+  std::string attach;               // joint ID it hangs from; empty: the module's parent
+  // Three of the chain's joint IDs whose triangle is the plane the chain bends in (shoulder,
+  // elbow, wrist for an arm). Empty: the plane of all the chain's bends together.
+  std::vector<std::string> plane;
+};
+
+class ModuleBase {
+ public:
+  ModuleBase(ModuleSpec spec, const Naming& naming);
+  virtual ~ModuleBase() = default;
+  ModuleBase(const ModuleBase&) = delete;
+  ModuleBase& operator=(const ModuleBase&) = delete;
+
+  const ModuleSpec& spec() const { return spec_; }
+  const std::string& type() const { return spec_.type; }
+  const std::string& name() const { return spec_.name; }
+  Side side() const { return spec_.side; }
+  const Options& options() const { return spec_.options; }
+  const Naming& naming() const { return naming_; }
+  // "arm_L": the module's name with its side label, as it is shown in the skeleton file.
+  std::string instance_name() const;
+
+  // The chains of the module, parents before children.
+  virtual std::vector<ChainDef> chains() const = 0;
+  // Guide keys besides the chains' own: single points or lines the module reads ("eye", "cog").
+  virtual std::vector<std::string> extra_guide_keys() const { return {}; }
+  // World positions of every joint of chains(), by ID. The default spreads each chain along the
+  // guide line of its key; modules with derived joints (twists, correctives) override it.
+  virtual std::map<std::string, Vec3> place(const ModuleGuides& guides) const;
+
+ protected:
+  // A joint ID of this module: the naming pattern filled with (name, side, label).
+  std::string id(const std::string& label) const;
+  std::string id(const std::string& name, Side side, const std::string& label) const;
+  // A chain of labelled joints named after this module (or after `name`, for sub-chains).
+  ChainDef make_chain(const std::string& key, const std::vector<std::string>& labels,
+                      const std::string& attach = "", const std::string& name = "") const;
+  // The default placement of one chain, used by place().
+  static void place_chain(const ModuleGuides& guides, const ChainDef& chain, std::map<std::string, Vec3>& out);
+
+ private:
+  ModuleSpec spec_;
+  Naming naming_;
+};
+
+// A chain of variable length: `length` joints numbered from 1, and an end joint.
+class ModuleBasic : public ModuleBase {
+ public:
+  using ModuleBase::ModuleBase;
+
+  // The declaration every basic chain shares, with the module type's own default length.
+  static std::vector<OptionSpec> basic_options(int default_length, const std::string& what);
+
+  int length() const { return options().integer("length"); }
+  std::vector<ChainDef> chains() const override;
+
+ protected:
+  // Labels "1" ... "n" and the end label.
+  std::vector<std::string> numbered_labels(int n) const;
+};
+
+}  // namespace autorig

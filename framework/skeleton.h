@@ -1,0 +1,55 @@
+// Skeleton: the computed, flat form of a rig's joints (after ozz's runtime skeleton). Joints are
+// stored parents before children, one index per joint, -1 for no parent. Each joint carries its
+// bind transform in world space; local transforms are derived from it. The skinning stage and the
+// writers compute on this table; the editable side (templates, modules) never reaches them.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "framework/math.h"
+
+namespace autorig {
+
+struct Joint {
+  std::string id;      // unique name
+  int parent = -1;     // index into the skeleton, always lower than this joint's own index
+  std::string module;  // module name (with side) that made it; empty for imported skeletons
+  std::string side;    // "left", "right", "center" or empty
+  Vec3 position = Vec3::Zero();          // world-space bind position
+  Quat orientation = Quat::Identity();   // world-space bind orientation
+};
+
+class Skeleton {
+ public:
+  // Appends a joint; its parent must already be in the table. Returns its index.
+  // Throws Error on a duplicate ID or a parent that does not precede it.
+  int add(Joint joint);
+
+  std::size_t size() const { return joints_.size(); }
+  bool empty() const { return joints_.empty(); }
+  const Joint& operator[](std::size_t i) const { return joints_[i]; }
+  Joint& operator[](std::size_t i) { return joints_[i]; }
+  const std::vector<Joint>& joints() const { return joints_; }
+
+  std::optional<int> find(const std::string& id) const;
+  // Like find, but throws Error naming the missing ID.
+  int index(const std::string& id) const;
+
+  std::vector<int> children(int joint) const;
+  // The bind transform relative to the parent (the world transform for a root joint).
+  Transform local(int joint) const;
+  Transform world(int joint) const;
+
+  // Checks the invariants: unique non-empty IDs, parents before children (so no cycles), finite
+  // transforms. Throws Error describing the first problem found.
+  void validate() const;
+
+ private:
+  std::vector<Joint> joints_;
+  std::unordered_map<std::string, int> by_id_;
+};
+
+}  // namespace autorig

@@ -1,0 +1,190 @@
+#include "framework/skeleton_json.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "framework/error.h"
+
+namespace autorig {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Rounded to 1e-9 so that tiny floating-point noise never changes the text; -0 prints as 0.
+double clean(double v) {
+  double r = std::round(v * 1e9) / 1e9;
+  return r == 0.0 ? 0.0 : r;
+}
+
+ordered_json vec(const Vec3& v) { return ordered_json::array({clean(v.x()), clean(v.y()), clean(v.z())}); }
+
+ordered_json quat(Quat q) {
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;  // one of the two equal quaternions, always the same one
+  return ordered_json::array({clean(q.x()), clean(q.y()), clean(q.z()), clean(q.w())});
+}
+
+ordered_json id_or_null(const Skeleton& s, int index) {
+  if (index < 0) return nullptr;
+  return s[static_cast<std::size_t>(index)].id;
+}
+
+}  // namespace
+
+ordered_json skeleton_to_json(const Rig& rig) {
+  const Skeleton& s = rig.skeleton;
+  ordered_json out;
+  out["format"] = "autorig-skeleton";
+  out["version"] = 1;
+  out["name"] = rig.name;
+  out["axes"] = {{"aim", AxisConvention::axis_text(rig.axes.aim, rig.axes.aim_negative)},
+                 {"up", AxisConvention::axis_text(rig.axes.up, rig.axes.up_negative)}};
+  ordered_json joints = ordered_json::array();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Joint& j = s[i];
+    int index = static_cast<int>(i);
+    Transform local = s.local(index);
+    ordered_json o;
+    o["id"] = j.id;
+    o["parent"] = id_or_null(s, j.parent);
+    o["module"] = j.module;
+    o["side"] = j.side;
+    o["chain"] = rig.chains.chains()[static_cast<std::size_t>(rig.chains.chain_of(index))].name;
+    o["previous"] = s[static_cast<std::size_t>(rig.chains.previous(index))].id;
+    o["next"] = s[static_cast<std::size_t>(rig.chains.next(index))].id;
+    o["position"] = vec(j.position);
+    o["orientation"] = quat(j.orientation);
+    o["local"] = {{"translation", vec(local.translation)}, {"rotation", quat(local.rotation)}};
+    joints.push_back(std::move(o));
+  }
+  out["joints"] = std::move(joints);
+  ordered_json chains = ordered_json::array();
+  for (const Chain& c : rig.chains.chains()) {
+    ordered_json o;
+    o["name"] = c.name;
+    o["module"] = c.module;
+    o["attach"] = id_or_null(s, c.attach);
+    ordered_json ids = ordered_json::array();
+    for (int j : c.joints) ids.push_back(s[static_cast<std::size_t>(j)].id);
+    o["joints"] = std::move(ids);
+    chains.push_back(std::move(o));
+  }
+  out["chains"] = std::move(chains);
+  return out;
+}
+
+std::string skeleton_to_text(const Rig& rig) { return skeleton_to_json(rig).dump(2) + "\n"; }
+
+Rig rig_from_skeleton_json(const json& j, const std::string& file) {
+  auto fail = [&](const std::string& at, const std::string& what) { throw Error(file, at, what); };
+  if (!j.is_object() || j.value("format", "") != "autorig-skeleton")
+    fail("/format", "expected an autorig skeleton file (\"format\": \"autorig-skeleton\")");
+  if (!j.contains("joints") || !j["joints"].is_array()) fail("/joints", "expected a list of joints");
+  Rig rig;
+  rig.name = j.value("name", "");
+  auto point = [&](const json& v, const std::string& at, std::size_t n) {
+    if (!v.is_array() || v.size() != n) fail(at, fmt::format("expected {} numbers", n));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) fail(at, fmt::format("expected {} finite numbers", n));
+      out.push_back(v[i].get<double>());
+    }
+    return out;
+  };
+  if (j.contains("axes") && j["axes"].is_object()) {
+    AxisConvention::parse_axis(j["axes"].value("aim", "x"), rig.axes.aim, rig.axes.aim_negative);
+    AxisConvention::parse_axis(j["axes"].value("up", "y"), rig.axes.up, rig.axes.up_negative);
+  }
+  const json& joints = j["joints"];
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    std::string at = "/joints/" + std::to_string(i);
+    const json& o = joints[i];
+    if (!o.is_object() || !o.contains("id") || !o["id"].is_string()) fail(at, "expected a joint with a string \"id\"");
+    Joint joint;
+    joint.id = o["id"].get<std::string>();
+    if (o.contains("parent") && !o["parent"].is_null()) {
+      if (!o["parent"].is_string()) fail(at + "/parent", "expected a joint ID or null");
+      auto parent = rig.skeleton.find(o["parent"].get<std::string>());
+      if (!parent) fail(at + "/parent", "the parent '" + o["parent"].get<std::string>() + "' is not listed before this joint");
+      joint.parent = *parent;
+    }
+    joint.module = o.value("module", "");
+    joint.side = o.value("side", "");
+    auto p = point(o.value("position", json()), at + "/position", 3);
+    joint.position = Vec3(p[0], p[1], p[2]);
+    auto q = point(o.value("orientation", json::array({0, 0, 0, 1})), at + "/orientation", 4);
+    joint.orientation = Quat(q[3], q[0], q[1], q[2]);
+    if (joint.orientation.norm() < 1e-9) fail(at + "/orientation", "expected a non-zero quaternion");
+    joint.orientation.normalize();
+    try {
+      rig.skeleton.add(std::move(joint));
+    } catch (const Error& e) {
+      fail(at, e.message());
+    }
+  }
+  std::vector<Chain> chains;
+  if (j.contains("chains") && j["chains"].is_array()) {
+    for (std::size_t c = 0; c < j["chains"].size(); ++c) {
+      const json& o = j["chains"][c];
+      std::string at = "/chains/" + std::to_string(c);
+      Chain chain;
+      chain.name = o.value("name", "");
+      chain.module = o.value("module", "");
+      if (o.contains("attach") && o["attach"].is_string()) {
+        auto a = rig.skeleton.find(o["attach"].get<std::string>());
+        if (!a) fail(at + "/attach", "unknown joint '" + o["attach"].get<std::string>() + "'");
+        chain.attach = *a;
+      }
+      if (!o.contains("joints") || !o["joints"].is_array()) fail(at + "/joints", "expected a list of joint IDs");
+      for (const json& id : o["joints"]) {
+        if (!id.is_string()) fail(at + "/joints", "expected joint IDs");
+        auto k = rig.skeleton.find(id.get<std::string>());
+        if (!k) fail(at + "/joints", "unknown joint '" + id.get<std::string>() + "'");
+        chain.joints.push_back(*k);
+      }
+      chains.push_back(std::move(chain));
+    }
+  } else {
+    chains = chains_from_hierarchy(rig.skeleton);
+  }
+  try {
+    rig.chains = ChainSet(rig.skeleton, std::move(chains));
+  } catch (const Error& e) {
+    fail("/chains", e.message());
+  }
+  return rig;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  if (ec) throw OutputError(path, "", "cannot create the folder " + target.parent_path().string() + ": " + ec.message());
+  fs::path temp = target;
+  temp += fmt::format(".tmp{}", static_cast<long>(::getpid()));
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw OutputError(path, "", "cannot open the file for writing");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      fs::remove(temp, ec);
+      throw OutputError(path, "", "could not write the whole file (disk full?)");
+    }
+  }
+  fs::rename(temp, target, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    throw OutputError(path, "", "cannot move the finished file into place");
+  }
+}
+
+}  // namespace autorig

@@ -1,0 +1,23 @@
+// The skeleton file: every joint parents-first with its ID, parent, module, side, previous and next
+// joint in its chain, world position, orientation and local transform, then the chains. The same
+// rig always gives byte-identical text.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/builder.h"
+
+namespace autorig {
+
+nlohmann::ordered_json skeleton_to_json(const Rig& rig);
+std::string skeleton_to_text(const Rig& rig);  // the JSON above, indented, with a final newline
+// Reads a skeleton file back (for `autorig skin --rig SKELETON.json`).
+Rig rig_from_skeleton_json(const nlohmann::json& json, const std::string& file);
+
+// Writes `text` to `path` through a temporary file and a rename, so a failure leaves no partial
+// file. Creates missing parent folders. Throws Error when it cannot.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace autorig
