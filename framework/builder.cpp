@@ -192,18 +192,23 @@ class Builder {
     for (const std::string& id : listing) visit(id);
   }
 
-  ModuleGuides guides_for(const Instance& inst) const {
-    const ModuleSpec& s = inst.module->spec();
-    std::map<std::string, std::string> label_to_id, label_count;
+  static std::map<std::string, std::string> label_map(const Instance& inst) {
+    std::map<std::string, std::string> label_to_id;
     std::map<std::string, int> seen;
     for (const ChainDef& ch : inst.chains)
       for (std::size_t k = 0; k < ch.ids.size(); ++k) ++seen[ch.labels[k]];
     for (const ChainDef& ch : inst.chains)
       for (std::size_t k = 0; k < ch.ids.size(); ++k) {
-        // A label shared by several chains (every finger has a "1") is only usable as a full ID.
+        // A label shared by several chains is only usable as a full ID.
         if (seen[ch.labels[k]] == 1) label_to_id[ch.labels[k]] = ch.ids[k];
         label_to_id[ch.ids[k]] = ch.ids[k];
       }
+    return label_to_id;
+  }
+
+  ModuleGuides guides_for(const Instance& inst) const {
+    const ModuleSpec& s = inst.module->spec();
+    std::map<std::string, std::string> label_to_id = label_map(inst);
     ModuleGuides g;
     g.file = s.file;
     g.pointer = s.pointer + "/guides";
@@ -273,7 +278,7 @@ class Builder {
       }
       for (const auto& [key, value] : guides_->modules.items()) {
         bool used = std::any_of(instances_.begin(), instances_.end(), [&](const Instance& inst) {
-          return inst.source < 0 && (inst.module->instance_name() == key || inst.module->name() == key);
+          return inst.module->instance_name() == key || inst.module->name() == key;
         });
         if (!used) throw Error(guides_->file, "/modules/" + key, "guides for an unknown module '" + key + "'");
       }
@@ -284,6 +289,11 @@ class Builder {
       ModuleGuides g = inst.source >= 0
                            ? mirrored_guides(resolved.at(inst.source), instances_[static_cast<std::size_t>(inst.source)], inst)
                            : guides_for(inst);
+      // A twin can be guided on its own by its instance name ("arm_R") in the guides file.
+      if (inst.source >= 0 && guides_ && guides_->modules.contains(inst.module->instance_name())) {
+        const std::string key = inst.module->instance_name();
+        parse_guides(guides_->modules[key], guides_->file, "/modules/" + key, label_map(inst), g);
+      }
       for (const auto& [id, p] : file_joints[static_cast<int>(i)]) g.joints[id] = p;
       resolved[static_cast<int>(i)] = g;
       std::map<std::string, Vec3> placed;
@@ -330,7 +340,7 @@ class Builder {
         plane.push_back(static_cast<int>(at - ch.ids.begin()));
       }
       std::vector<Quat> q;
-      if (inst.module->side() == Side::right) {
+      if (ch.side.value_or(inst.module->side()) == Side::right) {
         // The right side is oriented as the mirror image of a left one (behaviour mirroring), so a
         // right module orients the same whether it is a twin or written out by hand.
         for (Vec3& p : pts) p = mirror_position(p);
@@ -358,7 +368,7 @@ class Builder {
       const std::string& parent = parent_of_.at(id);
       j.parent = parent.empty() ? -1 : rig.skeleton.index(parent);
       j.module = inst.module->instance_name();
-      j.side = side_name(inst.module->side());
+      j.side = side_name(chain(r).side.value_or(inst.module->side()));
       j.position = positions_.at(id);
       j.orientation = orientations_.at(id);
       rig.skeleton.add(std::move(j));

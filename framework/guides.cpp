@@ -1,5 +1,6 @@
 #include "framework/guides.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -41,6 +42,8 @@ std::vector<Vec3> spread_along(const std::vector<Vec3>& polyline, std::size_t co
   return out;
 }
 
+// JSON has no NaN: a script's NaN arrives as null (or a too-large literal fails to parse), and
+// read_point rejects anything but three finite numbers.
 Vec3 read_point(const json& value, const std::string& file, const std::string& pointer) {
   auto fail = [&](const std::string& got) {
     throw Error(file, pointer, "expected a position [x, y, z] of three finite numbers, got " + got);
@@ -60,8 +63,6 @@ namespace {
 
 bool is_point(const json& v) { return v.is_array() && v.size() == 3 && !v[0].is_array(); }
 
-// The NaN case: nlohmann parses "NaN" nowhere, but a huge literal overflows to infinity and a
-// guides file written by a script may hold null; read_point rejects both.
 GuideLine read_line(const json& v, const std::string& file, const std::string& pointer) {
   GuideLine line;
   line.pointer = pointer;

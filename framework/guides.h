@@ -48,7 +48,7 @@ struct ModuleGuides {
 };
 
 // Parses one guides object: {"start", "end"} | {"points"} for the main chain, "joints" (by label
-// or ID; `resolve` turns a label into an ID, returning "" for an unknown one), and any other key
+// or ID; `label_to_id` maps each usable label, and each ID, to the joint's ID), and any other key
 // holding a line object or a point. Adds into `out`; later calls override earlier ones.
 void parse_guides(const nlohmann::json& guides, const std::string& file, const std::string& pointer,
                   const std::map<std::string, std::string>& label_to_id, ModuleGuides& out);

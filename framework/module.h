@@ -8,6 +8,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct ChainDef {
   // Three of the chain's joint IDs whose triangle is the plane the chain bends in (shoulder,
   // elbow, wrist for an arm). Empty: the plane of all the chain's bends together.
   std::vector<std::string> plane;
+  // The chain's side where it differs from the module's (a head's eyes); it decides the joints'
+  // side and whether they are oriented as a right-side mirror image.
+  std::optional<Side> side;
 };
 
 class ModuleBase {

@@ -61,9 +61,10 @@ std::string check_scalar(const OptionSpec& o, OptionType type, const json& v) {
     case OptionType::integer_list: {
       bool is_int = v.is_number_integer() ||
                     (v.is_number_float() && std::isfinite(v.get<double>()) &&
-                     v.get<double>() == std::floor(v.get<double>()) && std::abs(v.get<double>()) < 1e15);
+                     v.get<double>() == std::floor(v.get<double>()));
       std::string expected = range_text(o, "an integer");
       if (!is_int) return expected;
+      if (std::abs(v.get<double>()) > 2147483647.0) return expected;
       double d = v.get<double>();
       if (d < o.minimum || d > o.maximum) return expected;
       return "";

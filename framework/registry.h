@@ -55,7 +55,8 @@ struct ModuleRegistrar {
 
 #define AUTORIG_CONCAT_INNER(a, b) a##b
 #define AUTORIG_CONCAT(a, b) AUTORIG_CONCAT_INNER(a, b)
-#define AUTORIG_REGISTER_MODULE(Class, type_name, help, options) \
-  static const ::autorig::ModuleRegistrar<Class> AUTORIG_CONCAT(autorig_registrar_, __LINE__)(type_name, help, options)
+// The options may be a braced list: `AUTORIG_REGISTER_MODULE(T, "t", "help", {opt_a, opt_b})`.
+#define AUTORIG_REGISTER_MODULE(Class, type_name, help, ...) \
+  static const ::autorig::ModuleRegistrar<Class> AUTORIG_CONCAT(autorig_registrar_, __LINE__)(type_name, help, __VA_ARGS__)
 
 }  // namespace autorig

@@ -238,6 +238,14 @@ TEST(Guides, AnExplicitRightSideGuideOverridesTheMirror) {
   EXPECT_NEAR(rig.skeleton[rig.skeleton.index("arm_L_elbow")].position.x(), 45, 1e-12);
 }
 
+TEST(Guides, ATwinCanBeGuidedOnItsOwnByItsInstanceName) {
+  RigTemplate t = load_template_json(parse_json_text(kArms, "arms.json"), "arms.json");
+  GuideFile g = load_guides_json(json::parse(R"({"modules": {"finger_R": {"start": [-70, 130, 0], "end": [-70, 120, 0]}}})"), "g.json");
+  Rig rig = build_rig(t, &g);
+  EXPECT_EQ(rig.skeleton[rig.skeleton.index("finger_R_end")].position, Vec3(-70, 120, 0));
+  EXPECT_NEAR(rig.skeleton[rig.skeleton.index("finger_L_end")].position.x(), 84, 1e-12);
+}
+
 TEST(Extends, AChildAddsAndReplacesModulesByName) {
   std::string dir = temp_dir();
   write(dir + "/base.json", R"({"name": "base", "modules": [

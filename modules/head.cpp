@@ -1,0 +1,86 @@
+// head: the head joint and an end at the top of the skull, with an optional jaw (jaw, jaw_end) and
+// eyes (head_L_eye, head_R_eye) hanging from the head joint. The left eye comes from the guide
+// point "eye"; the right one is its mirror image across X = 0 unless it has a position of its own.
+#include <fmt/format.h>
+
+#include "framework/error.h"
+#include "framework/orientation.h"
+#include "framework/registry.h"
+
+namespace autorig {
+namespace {
+
+class Head : public ModuleBasic {
+ public:
+  using ModuleBasic::ModuleBasic;
+
+  std::vector<ChainDef> chains() const override {
+    std::vector<ChainDef> out = {make_chain("", {"", naming().end_label})};
+    if (options().boolean("jaw"))
+      out.push_back(make_chain("jaw", {"jaw", "jaw_" + naming().end_label}, id("")));
+    if (options().boolean("eyes")) {
+      out.push_back(eye_chain(Side::left));
+      out.push_back(eye_chain(Side::right));
+    }
+    return out;
+  }
+
+  std::vector<std::string> extra_guide_keys() const override {
+    if (options().boolean("eyes")) return {"eye"};
+    return {};
+  }
+
+  std::map<std::string, Vec3> place(const ModuleGuides& guides) const override {
+    std::map<std::string, Vec3> out;
+    for (const ChainDef& chain : chains())
+      if (chain.key == "" || chain.key == "jaw") place_chain(guides, chain, out);
+    if (!options().boolean("eyes")) return out;
+    const std::string left = id(name(), Side::left, "eye"), right = id(name(), Side::right, "eye");
+    std::optional<Vec3> left_eye = eye_guide(guides, Side::left);
+    if (!left_eye) left_eye = guides.point("eye");
+    if (!left_eye)
+      throw Error(
+          guides.file, guides.pointer,
+          fmt::format("nothing places joint '{}': expected a guide point \"eye\": [x, y, z] "
+                      "(the left eye) or a position for the joint under \"joints\"",
+                      left));
+    out[left] = *left_eye;
+    std::optional<Vec3> right_eye = eye_guide(guides, Side::right);
+    out[right] = right_eye ? *right_eye : mirror_position(*left_eye);
+    return out;
+  }
+
+ private:
+  // An eye's own guide: its per-joint position, or a point under its chain's key ("eye_left").
+  std::optional<Vec3> eye_guide(const ModuleGuides& guides, Side eye_side) const {
+    if (auto p = guides.joint(id(name(), eye_side, "eye"))) return p;
+    return guides.point(std::string("eye_") + side_name(eye_side));
+  }
+
+  // One eye: a one-joint chain on the head joint, named with the eye's own side.
+  ChainDef eye_chain(Side eye_side) const {
+    ChainDef chain;
+    chain.key = std::string("eye_") + side_name(eye_side);
+    chain.labels = {chain.key};  // "eye_left": unique in the module, so "joints" guides can use it
+    chain.ids = {id(name(), eye_side, "eye")};
+    chain.attach = id("");
+    chain.side = eye_side;
+    return chain;
+  }
+};
+
+std::vector<OptionSpec> head_options() {
+  return {
+      boolean_option("jaw", true, "add a jaw (jaw, jaw_end) on the head joint, guided by \"jaw\""),
+      boolean_option("eyes", true,
+                     "add a left and a right eye on the head joint, guided by the point \"eye\"")};
+}
+
+}  // namespace
+
+AUTORIG_REGISTER_MODULE(
+    Head, "head",
+    "a head: the head joint and an end at the top of the skull, with optional jaw and eyes",
+    head_options());
+
+}  // namespace autorig

@@ -1,0 +1,52 @@
+// ModuleLimb: a chain of named joints (clavicle, shoulder, elbow ...) that can add twist joints.
+// Each twist joint is a one-joint chain hanging from the first joint of its segment, placed at
+// k/(n+1) of the way along the segment (upper arm, forearm, thigh, shin), so a limb twists along
+// its length without breaking the main chain. Shared by human_arm, human_leg and quadruped_leg.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "framework/module.h"
+
+namespace autorig {
+
+class ModuleLimb : public ModuleBasic {
+ public:
+  using ModuleBasic::ModuleBasic;
+
+  // The declaration of the twist option, for a limb type that has one.
+  static OptionSpec twist_option(const std::string& segments);
+
+  // The main chain (bending in the plane of bend_plane()), then the twist chains.
+  std::vector<ChainDef> chains() const override;
+  // The main chain from its guides; twist joints derived from it unless placed per joint.
+  std::map<std::string, Vec3> place(const ModuleGuides& guides) const override;
+
+ protected:
+  // A stretch of the main chain that twist joints spread along.
+  struct TwistSegment {
+    std::string name;  // "upperarm": twist labels are "upperarm_twist_1" ...
+    std::string from;  // label of the joint the twists hang from
+    std::string to;    // label of the joint the segment ends at
+  };
+
+  // Labels of the main chain, first to last; the last one acts as the end joint.
+  virtual std::vector<std::string> main_labels() const = 0;
+  virtual std::vector<TwistSegment> twist_segments() const { return {}; }
+  // Three main-chain labels whose triangle is the plane the limb bends in (so the elbow or knee
+  // bends in it); empty: the plane of all the chain's bends.
+  virtual std::vector<std::string> bend_plane() const { return {}; }
+  // Twist joints per segment: the "twist_joints" option, 0 for a type without it.
+  int twist_count() const;
+
+  // The labels of one segment's twist joints.
+  std::vector<std::string> twist_labels(const TwistSegment& segment) const;
+  // Where a derived one-joint chain goes: its per-joint guide, else a point (or the start of a
+  // line) under its guide key, else `derived`.
+  static Vec3 guided_or(const ModuleGuides& guides, const std::string& key, const std::string& id,
+                        const Vec3& derived);
+};
+
+}  // namespace autorig

@@ -1,0 +1,144 @@
+// The rig templates shipped in configs/, built with their guides: the joints must land where the
+// anatomy says (arms out to the sides, claws on the lower wrists, the tail back and down ...).
+#include <cmath>
+
+#include "framework/builder.h"
+#include "framework/rig_template.h"
+#include "module_test_helpers.h"
+
+namespace autorig::testing {
+namespace {
+
+Rig build_config(const std::string& name) {
+  const std::string dir = std::string(AUTORIG_SOURCE_DIR) + "/configs/";
+  RigTemplate rig_template = load_template(dir + name + ".json");
+  GuideFile guides = load_guides(dir + name + ".guides.json");
+  return build_rig(rig_template, &guides);
+}
+
+Vec3 at(const Rig& rig, const std::string& id) {
+  return rig.skeleton[static_cast<std::size_t>(rig.skeleton.index(id))].position;
+}
+
+std::string parent_of(const Rig& rig, const std::string& id) {
+  int parent = rig.skeleton[static_cast<std::size_t>(rig.skeleton.index(id))].parent;
+  return parent < 0 ? "" : rig.skeleton[static_cast<std::size_t>(parent)].id;
+}
+
+// Every left joint has a right twin at the mirrored position.
+void expect_mirrored(const Rig& rig) {
+  int pairs = 0;
+  for (const Joint& joint : rig.skeleton.joints()) {
+    std::size_t l = joint.id.find("_L_");
+    if (l == std::string::npos) l = joint.id.find("_L");
+    if (l == std::string::npos || joint.side != "left") continue;
+    std::string twin = joint.id;
+    twin[l + 1] = 'R';
+    ASSERT_TRUE(rig.skeleton.find(twin)) << twin;
+    expect_near(at(rig, twin), Vec3(-joint.position.x(), joint.position.y(), joint.position.z()),
+                1e-9);
+    ++pairs;
+  }
+  EXPECT_GT(pairs, 0);
+}
+
+void expect_human_body(const Rig& rig) {
+  // Arms reach out to the sides, at shoulder height.
+  EXPECT_GT(at(rig, "arm_L_shoulder").x(), at(rig, "arm_L_clavicle").x());
+  EXPECT_GT(at(rig, "arm_L_elbow").x(), at(rig, "arm_L_shoulder").x() + 20);
+  EXPECT_GT(at(rig, "arm_L_wrist").x(), at(rig, "arm_L_elbow").x() + 15);
+  EXPECT_GT(at(rig, "arm_L_shoulder").y(), at(rig, "spine_C_1").y() + 30);
+  // Fingers start at the hand and point away from the body.
+  for (const char* finger : {"thumb", "index", "middle", "ring", "pinky"}) {
+    std::string base = std::string("hand_") + finger + "_L_1",
+                tip = std::string("hand_") + finger + "_L_end";
+    EXPECT_EQ(parent_of(rig, base), "arm_L_wrist");
+    EXPECT_LT((at(rig, base) - at(rig, "arm_L_wrist")).norm(), 15.0) << finger;
+    EXPECT_GT(at(rig, tip).x(), at(rig, base).x()) << finger;
+  }
+  // Legs stand under the hips, knees above ankles, toes forward on the ground.
+  EXPECT_GT(at(rig, "leg_L_hip").x(), 0);
+  EXPECT_GT(at(rig, "leg_L_hip").y(), at(rig, "leg_L_knee").y());
+  EXPECT_GT(at(rig, "leg_L_knee").y(), at(rig, "leg_L_ankle").y());
+  EXPECT_LT(at(rig, "leg_L_toe").y(), 5);
+  EXPECT_GT(at(rig, "leg_L_toe").z(), at(rig, "leg_L_ankle").z());
+  // The head sits on the neck, the eyes in front, the jaw below.
+  EXPECT_GT(at(rig, "head_C_end").y(), at(rig, "head_C").y());
+  EXPECT_GT(at(rig, "head_L_eye").z(), at(rig, "head_C").z());
+  EXPECT_GT(at(rig, "head_L_eye").x(), 0);
+  EXPECT_LT(at(rig, "head_C_jaw_end").y(), at(rig, "head_C_jaw").y());
+  expect_mirrored(rig);
+}
+
+TEST(Configs, BipedIsAHumanStandingInTPose) {
+  Rig rig = build_config("biped");
+  EXPECT_EQ(rig.name, "biped");
+  expect_human_body(rig);
+  // root 2, spine 6, neck 3, head 6, arms 10, hands 38, legs 10.
+  EXPECT_EQ(rig.skeleton.size(), 75u);
+  EXPECT_GT(at(rig, "leg_L_hip").y(), 85);
+  EXPECT_LT(at(rig, "head_C_end").y(), 200);
+}
+
+TEST(Configs, BrachurHasFourArmsClawsOnTheLowerPairAndATail) {
+  Rig rig = build_config("brachur");
+  expect_human_body(rig);
+  EXPECT_GE(rig.skeleton.size(), 60u);
+  // The extended biped's upper arms gained corrective shoulders.
+  EXPECT_TRUE(rig.skeleton.find("arm_L_shoulder_up"));
+  EXPECT_TRUE(rig.skeleton.find("arm_R_shoulder_fwd"));
+  // The lower pair hangs below the upper one and reaches out and forward.
+  EXPECT_LT(at(rig, "lower_arm_L_shoulder").y(), at(rig, "arm_L_shoulder").y() - 20);
+  EXPECT_GT(at(rig, "lower_arm_L_wrist").x(), at(rig, "lower_arm_L_shoulder").x() + 20);
+  EXPECT_GT(at(rig, "lower_arm_L_wrist").z(), at(rig, "lower_arm_L_shoulder").z());
+  // Claws hang from the lower wrists, their fingers pointing further out.
+  for (const char* side : {"L", "R"}) {
+    std::string wrist = std::string("lower_arm_") + side + "_wrist",
+                base = std::string("claw_") + side + "_base";
+    EXPECT_EQ(parent_of(rig, base), wrist);
+    EXPECT_LT((at(rig, base) - at(rig, wrist)).norm(), 10.0);
+    for (const char* finger : {"upper", "lower"}) {
+      std::string tip = std::string("claw_") + side + "_" + finger + "_end";
+      EXPECT_GT((at(rig, tip) - at(rig, wrist)).norm(), (at(rig, base) - at(rig, wrist)).norm())
+          << tip;
+    }
+  }
+  EXPECT_GT(at(rig, "claw_L_upper_end").y(), at(rig, "claw_L_lower_end").y());
+  // A tail of at least eight joints from the pelvis, going back (-Z) and down.
+  EXPECT_EQ(parent_of(rig, "tail_C_1"), "spine_C_1");
+  std::vector<std::string> tail;
+  for (int i = 1; i <= 9; ++i) tail.push_back("tail_C_" + std::to_string(i));
+  tail.push_back("tail_C_end");
+  for (std::size_t i = 1; i < tail.size(); ++i) {
+    EXPECT_LT(at(rig, tail[i]).z(), at(rig, tail[i - 1]).z()) << tail[i];
+    EXPECT_LE(at(rig, tail[i]).y(), at(rig, tail[i - 1]).y()) << tail[i];
+  }
+  EXPECT_LT(at(rig, "tail_C_end").z(), -100);
+}
+
+TEST(Configs, QuadrupedStandsOnFourLegsUnderALevelSpine) {
+  Rig rig = build_config("quadruped");
+  // The spine runs from the hips (back) to the chest (front), nearly level.
+  Vec3 hips = at(rig, "spine_C_1"), chest = at(rig, "spine_C_end");
+  EXPECT_GT(chest.z() - hips.z(), 40);
+  EXPECT_LT(std::abs(chest.y() - hips.y()), 0.2 * (chest.z() - hips.z()));
+  // Front legs under the chest, hind legs under the hips, all four toes on the ground.
+  for (const char* side : {"L", "R"}) {
+    std::string front = std::string("front_leg_") + side + "_",
+                hind = std::string("hind_leg_") + side + "_";
+    EXPECT_EQ(parent_of(rig, front + "scapula"), "spine_C_5");
+    EXPECT_EQ(parent_of(rig, hind + "hip"), "spine_C_1");
+    EXPECT_NEAR(at(rig, front + "toe").y(), 0.0, 2.0);
+    EXPECT_NEAR(at(rig, hind + "toe").y(), 0.0, 2.0);
+    EXPECT_GT(at(rig, front + "toe").z(), 10);
+    EXPECT_LT(at(rig, hind + "toe").z(), -10);
+  }
+  // The head is ahead of the chest and the tail goes back and down from the hips.
+  EXPECT_GT(at(rig, "head_C_end").z(), chest.z());
+  EXPECT_LT(at(rig, "tail_C_end").z(), hips.z() - 20);
+  EXPECT_LT(at(rig, "tail_C_end").y(), hips.y());
+  expect_mirrored(rig);
+}
+
+}  // namespace
+}  // namespace autorig::testing
