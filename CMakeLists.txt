@@ -24,6 +24,8 @@ endif()
 if(AUTORIG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # With the sanitizers on, GCC 12 reports false -Wmaybe-uninitialized inside <regex> and <functional>.
+  target_compile_options(autorig_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -280,7 +280,16 @@ class Builder {
         bool used = std::any_of(instances_.begin(), instances_.end(), [&](const Instance& inst) {
           return inst.module->instance_name() == key || inst.module->name() == key;
         });
-        if (!used) throw Error(guides_->file, "/modules/" + key, "guides for an unknown module '" + key + "'");
+        if (!used) {
+          std::vector<std::string> names;
+          for (const Instance& inst : instances_) {
+            names.push_back(inst.module->name());
+            names.push_back(inst.module->instance_name());
+          }
+          std::string hint = closest(key, names);
+          throw Error(guides_->file, "/modules/" + key,
+                      fmt::format("guides for an unknown module '{}'{}", key, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+        }
       }
     }
     std::map<int, ModuleGuides> resolved;
@@ -299,9 +308,13 @@ class Builder {
       std::map<std::string, Vec3> placed;
       try {
         placed = inst.module->place(g);
-      } catch (const Error&) {
-        if (require_positions_) throw;
-        continue;  // validation without guides: positions are the guides file's business
+      } catch (const Error& e) {
+        if (!require_positions_) continue;  // validation without guides: positions are the guides file's business
+        const ModuleSpec& s = inst.module->spec();
+        if (!guides_ && s.guides.is_null())
+          throw Error(s.file, s.pointer,
+                      e.message() + "; the module has no \"guides\": give it some, or pass a guides file (--guides)");
+        throw;
       }
       for (const ChainDef& ch : inst.chains)
         for (const std::string& id : ch.ids) {

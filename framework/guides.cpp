@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "framework/error.h"
+#include "framework/options.h"
 
 namespace autorig {
 
@@ -153,11 +154,15 @@ void parse_guides(const json& guides, const std::string& file, const std::string
             if (full == name) id = full;
         }
         if (id.empty()) {
-          std::vector<std::string> known;
-          for (const auto& [label, full] : label_to_id) known.push_back(full);
+          std::vector<std::string> keys, known;
+          for (const auto& [label, full] : label_to_id) {
+            keys.push_back(label);
+            if (label == full) known.push_back(full);
+          }
+          std::string hint = closest(name, keys);
           throw Error(file, jp,
-                      fmt::format("guide for an unknown joint '{}'; this module's joints are: {}", name,
-                                  fmt::join(known, ", ")));
+                      fmt::format("guide for an unknown joint '{}'{}; this module's joints are: {}", name,
+                                  hint.empty() ? "" : " (did you mean '" + hint + "'?)", fmt::join(known, ", ")));
         }
         out.joints[id] = p;
         out.joint_pointers[id] = jp;

@@ -221,8 +221,12 @@ RigTemplate load_template_impl(const json& j, const std::string& file, std::vect
     std::string resolved = path.lexically_normal().string();
     std::error_code ec;
     std::string canonical = fs::weakly_canonical(path, ec).string();
-    if (std::find(stack.begin(), stack.end(), canonical) != stack.end())
-      throw Error(file, "/extends", fmt::format("'{}' extends itself through {}", base, join_keys(stack)));
+    if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+      std::vector<std::string> names;
+      for (const std::string& s : stack) names.push_back(fs::path(s).filename().string());
+      names.push_back(fs::path(canonical).filename().string());
+      throw Error(file, "/extends", fmt::format("extends cycle: {}", fmt::join(names, " -> ")));
+    }
     if (!fs::is_regular_file(path))
       throw Error(file, "/extends", fmt::format("cannot read the extended template '{}' (looked for {})", base, resolved));
     stack.push_back(canonical);

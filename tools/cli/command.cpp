@@ -1,0 +1,46 @@
+#include "cli/command.h"
+
+#include <iostream>
+
+#include "framework/error.h"
+#include "framework/skeleton_json.h"
+
+namespace autorig::cli {
+
+std::string exit_codes_help() {
+  return "Exit codes:\n"
+         "  0  success\n"
+         "  1  usage error: the command line is wrong\n"
+         "  2  invalid input: a template, guides or mesh file is wrong (the message names the file\n"
+         "     and the place in it)\n"
+         "  3  cannot write the output file; nothing is left half-written\n"
+         "  4  internal error: an unexpected failure in autorig (please report it)\n"
+         "Errors are printed as one line, \"autorig: error: ...\", on stderr.";
+}
+
+Input load_input(const std::string& template_path, const std::string& guides_path) {
+  Input input{load_template(template_path), std::nullopt};
+  if (!guides_path.empty()) input.guides = load_guides(guides_path);
+  return input;
+}
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    print(text);
+    return;
+  }
+  try {
+    write_file_atomically(path, text);
+  } catch (const std::exception& e) {
+    // Whatever went wrong (autorig::Error or a filesystem error), it is a failure to write.
+    throw OutputError(e.what());
+  }
+}
+
+void print(const std::string& text) {
+  std::cout << text;
+  std::cout.flush();
+  if (!std::cout) throw OutputError("cannot write to standard output");
+}
+
+}  // namespace autorig::cli

@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# autorig's one-step set-up on Debian 12: installs the Debian packages the project needs (only the
+# missing ones), configures with CMake and Ninja, builds, and runs one job:
+#
+#   tools/setup.sh example    build, then build configs/brachur.json into out/brachur.skeleton.json
+#   tools/setup.sh test       build, then run the whole test suite (ctest) in build/
+#   tools/setup.sh sanitize   build with AddressSanitizer + UBSan in build-asan/, then run the tests
+#
+# With CI=true in the environment, compiler warnings are errors (-DAUTORIG_WERROR=ON).
+set -euo pipefail
+
+# Everything the project builds against or runs with, as Debian packages. The one list.
+PACKAGES=(
+  cmake ninja-build g++
+  nlohmann-json3-dev libopenmesh-dev libfmt-dev libgtest-dev libcli11-dev libtinygltf-dev
+  libeigen3-dev python3-numpy
+)
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+JOBS=$(nproc 2>/dev/null || echo 2)
+
+say() { echo "setup.sh: $*"; }
+die() { echo "setup.sh: error: $*" >&2; exit 1; }
+
+usage() {
+  sed -n '2,10s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  echo
+  echo "usage: tools/setup.sh example|test|sanitize"
+}
+
+is_installed() {
+  [[ $(dpkg-query -W -f='${Status}' "$1" 2>/dev/null || true) == "install ok installed" ]]
+}
+
+install_packages() {
+  local missing=() package
+  for package in "${PACKAGES[@]}"; do
+    is_installed "$package" || missing+=("$package")
+  done
+  if ((${#missing[@]} == 0)); then
+    return 0
+  fi
+  local as_root=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || die "need root (or sudo) to install: ${missing[*]}"
+    as_root=(sudo)
+  fi
+  say "installing ${missing[*]}"
+  "${as_root[@]}" apt-get update
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+}
+
+# configure_and_build DIR [CMAKE ARGS...]
+configure_and_build() {
+  local dir=$1
+  shift
+  local args=(-S "$ROOT" -B "$dir" "$@")
+  # An existing build folder keeps the generator it was made with.
+  if [[ ! -f $dir/CMakeCache.txt ]]; then
+    args+=(-G Ninja)
+  fi
+  if [[ ${CI:-} == true ]]; then
+    args+=(-DAUTORIG_WERROR=ON)
+  fi
+  cmake "${args[@]}"
+  cmake --build "$dir" -j "$JOBS"
+}
+
+run_tests() {
+  ctest --test-dir "$1" --output-on-failure -j "$JOBS"
+}
+
+main() {
+  local job=${1:-}
+  case $job in
+    example)
+      install_packages
+      configure_and_build "$ROOT/build"
+      mkdir -p "$ROOT/out"
+      (cd "$ROOT" && build/tools/autorig build configs/brachur.json --guides configs/brachur.guides.json \
+        -o out/brachur.skeleton.json)
+      say "the Brachur skeleton is in $ROOT/out/brachur.skeleton.json"
+      ;;
+    test)
+      install_packages
+      configure_and_build "$ROOT/build"
+      run_tests "$ROOT/build"
+      ;;
+    sanitize)
+      install_packages
+      # RelWithDebInfo: optimised enough to keep the suite quick, with line numbers in reports.
+      configure_and_build "$ROOT/build-asan" -DAUTORIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
+        UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+        run_tests "$ROOT/build-asan"
+      ;;
+    -h | --help | help)
+      usage
+      ;;
+    *)
+      usage >&2
+      exit 1
+      ;;
+  esac
+}
+
+main "$@"
