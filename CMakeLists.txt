@@ -34,6 +34,7 @@ find_package(fmt REQUIRED)
 
 add_subdirectory(framework)
 add_subdirectory(modules)
+add_subdirectory(skinning)
 add_subdirectory(tools)
 
 if(AUTORIG_BUILD_TESTS)

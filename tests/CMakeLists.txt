@@ -24,6 +24,7 @@ endfunction()
 
 autorig_test_suite(framework autorig_framework autorig::modules)
 autorig_test_suite(modules autorig_framework autorig::modules)
+autorig_test_suite(skinning autorig_skinning autorig_framework autorig::modules)
 autorig_test_suite(cli autorig_framework autorig::modules)
 if(TARGET test_cli)
   add_dependencies(test_cli autorig)

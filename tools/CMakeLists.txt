@@ -1,5 +1,6 @@
-# The `autorig` command-line tool. It sits on top of the framework and the modules; nothing below
-# it depends on it. Each subcommand lives in its own file under cli/.
+# The `autorig` command-line tool and the programs beside it. They sit on top of the framework, the
+# modules and the skinning library; nothing below them depends on them. Each subcommand lives in its
+# own file under cli/.
 find_package(CLI11 2.1 CONFIG QUIET)
 if(NOT TARGET CLI11::CLI11)
   # CLI11 is header-only; without a CMake package config the header is enough.
@@ -12,4 +13,25 @@ file(GLOB AUTORIG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/
 add_executable(autorig autorig.cpp ${AUTORIG_CLI_SOURCES})
 target_include_directories(autorig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(autorig PRIVATE AUTORIG_VERSION="${PROJECT_VERSION}")
-target_link_libraries(autorig PRIVATE autorig_framework autorig::modules CLI11::CLI11 fmt::fmt autorig_warnings)
+target_link_libraries(autorig PRIVATE autorig_skinning autorig_framework autorig::modules CLI11::CLI11 fmt::fmt
+  autorig_warnings)
+
+# The generated creature (rigid pieces along a rig's bones) that make_example and bench_skin share.
+add_library(autorig_creature STATIC creature_mesh.cpp)
+target_include_directories(autorig_creature PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(autorig_creature PUBLIC autorig_skinning autorig_framework autorig::modules
+  PRIVATE fmt::fmt autorig_warnings)
+
+# make_example: the bundled Brachur-like example mesh (OBJ) and its true skinning (GLB).
+add_executable(make_example make_example.cpp)
+target_compile_definitions(make_example PRIVATE AUTORIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(make_example PRIVATE autorig_creature CLI11::CLI11 fmt::fmt autorig_warnings)
+
+# bench_skin: times the skinning stages and `autorig skin` at 10^4 .. 10^6 vertices (not a test).
+add_executable(bench_skin bench_skin.cpp)
+target_compile_definitions(bench_skin PRIVATE
+  AUTORIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AUTORIG_BENCH_DIR="${PROJECT_BINARY_DIR}/bench"
+  AUTORIG_CLI="$<TARGET_FILE:autorig>")
+target_link_libraries(bench_skin PRIVATE autorig_creature CLI11::CLI11 fmt::fmt autorig_warnings)
+add_dependencies(bench_skin autorig)

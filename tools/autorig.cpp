@@ -18,6 +18,10 @@ constexpr AddCommand commands[] = {
     add_validate_command,
     add_modules_command,
     add_schema_command,
+    add_rig_command,
+    add_skin_command,
+    add_eval_command,
+    add_shells_command,
 };
 
 int fail(const std::string& message, int code) {

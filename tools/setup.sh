@@ -2,7 +2,7 @@
 # autorig's one-step set-up on Debian 12: installs the Debian packages the project needs (only the
 # missing ones), configures with CMake and Ninja, builds, and runs one job:
 #
-#   tools/setup.sh example    build, then build configs/brachur.json into out/brachur.skeleton.json
+#   tools/setup.sh example    build, make the example creature and rig it: out/brachur.glb, its report, skeleton
 #   tools/setup.sh test       build, then run the whole test suite (ctest) in build/
 #   tools/setup.sh sanitize   build with AddressSanitizer + UBSan in build-asan/, then run the tests
 #
@@ -12,7 +12,7 @@ set -euo pipefail
 # Everything the project builds against or runs with, as Debian packages. The one list.
 PACKAGES=(
   cmake ninja-build g++
-  nlohmann-json3-dev libopenmesh-dev libfmt-dev libgtest-dev libcli11-dev libtinygltf-dev
+  nlohmann-json3-dev libopenmesh-dev libfmt-dev libgtest-dev libcli11-dev
   libeigen3-dev python3-numpy
 )
 
@@ -77,9 +77,16 @@ main() {
       install_packages
       configure_and_build "$ROOT/build"
       mkdir -p "$ROOT/out"
-      (cd "$ROOT" && build/tools/autorig build configs/brachur.json --guides configs/brachur.guides.json \
-        -o out/brachur.skeleton.json)
-      say "the Brachur skeleton is in $ROOT/out/brachur.skeleton.json"
+      # The bundled creature (rigid pieces around configs/brachur.json's skeleton) and its true
+      # skinning, then the whole job in one step: build the rig and skin the mesh to it.
+      (cd "$ROOT" && build/tools/make_example -o out)
+      (cd "$ROOT" && build/tools/autorig rig configs/brachur.json --guides configs/brachur.guides.json \
+        --mesh out/brachur_mesh.obj -o out/brachur.glb --report out/brachur.report.json \
+        --skeleton out/brachur.skeleton.json)
+      say "the rigged Brachur is in $ROOT/out/brachur.glb (shell report: out/brachur.report.json," \
+        "skeleton: out/brachur.skeleton.json)"
+      say "the true weights are in out/brachur_truth.glb; score the rig against them with" \
+        "/usr/bin/python3 ../shared/referee/referee.py score out/brachur_truth.glb out/brachur.glb"
       ;;
     test)
       install_packages

@@ -50,6 +50,10 @@ void add_modules_command(CLI::App& app, Action& action);
 void add_validate_command(CLI::App& app, Action& action);
 void add_build_command(CLI::App& app, Action& action);
 void add_schema_command(CLI::App& app, Action& action);
+void add_rig_command(CLI::App& app, Action& action);
+void add_skin_command(CLI::App& app, Action& action);
+void add_eval_command(CLI::App& app, Action& action);
+void add_shells_command(CLI::App& app, Action& action);
 
 // A template and, when a path was given, its guides file: loaded and checked for form.
 struct Input {

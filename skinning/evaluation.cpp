@@ -1,0 +1,64 @@
+// Scoring against a file's own weights, with the referee's definitions (../shared/referee).
+#include "skinning/evaluation.h"
+
+#include <fmt/format.h>
+
+#include "framework/error.h"
+
+namespace autorig {
+
+std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_key, std::size_t joint_count) {
+  if (answer_key.vertex_count() != shells.shell_of.size())
+    throw Error("", "", fmt::format("the answer key has {} vertices, the mesh {}", answer_key.vertex_count(),
+                                    shells.shell_of.size()));
+  std::vector<ShellTruth> out(shells.count());
+  std::vector<double> mass(joint_count, 0.0);
+  std::vector<int> touched;
+  for (std::size_t s = 0; s < shells.count(); ++s) {
+    double total = 0;
+    for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
+      const std::uint32_t v = shells.members[k];
+      for (std::uint32_t i = answer_key.start[v]; i < answer_key.start[v + 1]; ++i) {
+        const Influence& inf = answer_key.influences[i];
+        if (inf.joint < 0 || static_cast<std::size_t>(inf.joint) >= joint_count)
+          throw Error("", "vertex " + std::to_string(v), fmt::format("weight on joint {}, which does not exist", inf.joint));
+        if (mass[static_cast<std::size_t>(inf.joint)] == 0) touched.push_back(inf.joint);
+        mass[static_cast<std::size_t>(inf.joint)] += inf.weight;
+        total += inf.weight;
+      }
+    }
+    // The referee's argmax: the first joint of largest mass; a shell with no weight at all gets
+    // joint 0 and rigidity 0, as numpy's argmax over zeros does.
+    ShellTruth& t = out[s];
+    t.joint = joint_count > 0 ? 0 : -1;
+    double best = joint_count > 0 ? mass[0] : 0;
+    for (int j : touched)
+      if (mass[static_cast<std::size_t>(j)] > best || (mass[static_cast<std::size_t>(j)] == best && j < t.joint)) {
+        best = mass[static_cast<std::size_t>(j)];
+        t.joint = j;
+      }
+    t.rigidity = best / std::max(total, 1e-12);
+    for (int j : touched) mass[static_cast<std::size_t>(j)] = 0;
+    touched.clear();
+  }
+  return out;
+}
+
+EvalSummary evaluate(const std::vector<ShellTruth>& truth, const std::vector<ShellAssignment>& assigned) {
+  if (truth.size() != assigned.size())
+    throw Error("", "", fmt::format("{} truths for {} assignments", truth.size(), assigned.size()));
+  EvalSummary e;
+  e.shells = truth.size();
+  for (std::size_t s = 0; s < truth.size(); ++s) {
+    const bool rigid = truth[s].rigidity >= 0.95;
+    const bool correct = assigned[s].joint == truth[s].joint;
+    e.rigid += rigid;
+    e.correct += correct;
+    e.rigid_correct += rigid && correct;
+    e.flagged += assigned[s].flagged;
+    e.wrong_unflagged += !correct && !assigned[s].flagged;
+  }
+  return e;
+}
+
+}  // namespace autorig

@@ -1,0 +1,457 @@
+// Loading a glTF document (gltf_document.h): the GLB container, the JSON, the buffers (the GLB's
+// binary chunk in place, data URIs decoded, relative .bin files read), and the tables the reader
+// needs, every index and range checked once here so that the rest can trust them.
+#include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "framework/error.h"
+#include "skinning/big_arrays.h"
+#include "skinning/gltf_document.h"
+
+namespace autorig::gltf_detail {
+
+std::string pointer(const char* array, std::size_t index) {
+  return std::string("/") + array + "/" + std::to_string(index);
+}
+
+FileBytes::FileBytes(const std::string& path) {
+  std::error_code ec;
+  auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw Error(path, "", "cannot open the file: it does not exist");
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(path, "", "cannot open the file: it is not a regular file");
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error(path, "", "cannot open the file for reading");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
+    throw Error(path, "", "cannot read the file");
+  }
+  size_ = static_cast<std::size_t>(st.st_size);
+  if (size_ > 0) {
+    // Mapped and populated in one go: no copy, and none of the page faults a read would cost.
+    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (p != MAP_FAILED) {
+      data_ = static_cast<const unsigned char*>(p);
+      mapped_ = true;
+    } else {
+      copy_.resize(size_);
+      std::size_t done = 0;
+      while (done < size_) {
+        ssize_t n = ::read(fd, copy_.data() + done, size_ - done);
+        if (n <= 0) break;
+        done += static_cast<std::size_t>(n);
+      }
+      if (done != size_) {
+        ::close(fd);
+        throw Error(path, "", "cannot read the whole file");
+      }
+      data_ = copy_.data();
+    }
+  }
+  ::close(fd);
+}
+
+FileBytes::~FileBytes() {
+  if (mapped_) ::munmap(const_cast<unsigned char*>(data_), size_);
+}
+
+namespace {
+
+std::uint32_t le32(const unsigned char* p) {
+  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+}
+
+// Typed reads from the JSON, each failure an Error at its JSON pointer.
+class Fields {
+ public:
+  explicit Fields(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw Error(path_, where, what);
+  }
+
+  const json& array(const json& parent, const char* key, const std::string& where) const {
+    static const json empty = json::array();
+    auto it = parent.find(key);
+    if (it == parent.end()) return empty;
+    if (!it->is_array()) fail(where + "/" + key, "expected an array");
+    return *it;
+  }
+
+  const json& object(const json& value, const std::string& where) const {
+    if (!value.is_object()) fail(where, "expected an object");
+    return value;
+  }
+
+  // A non-negative integer; `fallback` when absent, unless the field is required (fallback < 0).
+  std::size_t size(const json& parent, const char* key, const std::string& where,
+                   long long fallback) const {
+    auto it = parent.find(key);
+    if (it == parent.end()) {
+      if (fallback < 0) fail(where, std::string("'") + key + "' is required");
+      return static_cast<std::size_t>(fallback);
+    }
+    return whole(*it, where + "/" + key);
+  }
+
+  // An index: -1 when absent.
+  int index(const json& parent, const char* key, const std::string& where) const {
+    auto it = parent.find(key);
+    if (it == parent.end()) return -1;
+    std::size_t v = whole(*it, where + "/" + key);
+    if (v > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      fail(where + "/" + key, "index too large");
+    return static_cast<int>(v);
+  }
+
+  int index_value(const json& value, const std::string& where) const {
+    std::size_t v = whole(value, where);
+    if (v > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      fail(where, "index too large");
+    return static_cast<int>(v);
+  }
+
+  std::string string(const json& parent, const char* key, const std::string& where) const {
+    auto it = parent.find(key);
+    if (it == parent.end()) return {};
+    if (!it->is_string()) fail(where + "/" + key, "expected a string");
+    return it->get<std::string>();
+  }
+
+  bool boolean(const json& parent, const char* key, const std::string& where) const {
+    auto it = parent.find(key);
+    if (it == parent.end()) return false;
+    if (!it->is_boolean()) fail(where + "/" + key, "expected true or false");
+    return it->get<bool>();
+  }
+
+ private:
+  std::size_t whole(const json& value, const std::string& where) const {
+    if (value.is_number_unsigned()) return value.get<std::size_t>();
+    if (value.is_number_integer() && value.get<long long>() >= 0)
+      return static_cast<std::size_t>(value.get<long long>());
+    if (value.is_number_float()) {
+      double d = value.get<double>();
+      if (d >= 0 && d < 9.0e15 && d == static_cast<double>(static_cast<long long>(d)))
+        return static_cast<std::size_t>(d);
+    }
+    fail(where, "expected a non-negative integer");
+  }
+  const std::string& path_;
+};
+
+int components_of(const std::string& type) {
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4") return 4;
+  if (type == "MAT2") return 4;
+  if (type == "MAT3") return 9;
+  if (type == "MAT4") return 16;
+  return 0;
+}
+
+bool valid_component_type(int t) {
+  return t == kByte || t == kUnsignedByte || t == kShort || t == kUnsignedShort ||
+         t == kUnsignedInt || t == kFloat;
+}
+
+std::vector<unsigned char> decode_base64(std::string_view text, bool& ok) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+' || c == '-') return 62;
+    if (c == '/' || c == '_') return 63;
+    return -1;
+  };
+  std::vector<unsigned char> out;
+  out.reserve(text.size() / 4 * 3);
+  std::uint32_t acc = 0;
+  int bits = 0;
+  ok = true;
+  for (char c : text) {
+    if (c == '=') break;
+    int v = value(c);
+    if (v < 0) {
+      ok = false;
+      return out;
+    }
+    acc = (acc << 6) | static_cast<std::uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<unsigned char>((acc >> bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+std::string percent_decode(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() &&
+        std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+      out += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<Document> load_document(const std::string& path) {
+  auto owner = std::make_unique<Document>();
+  Document& d = *owner;
+  d.path = path;
+  d.file = std::make_unique<FileBytes>(path);
+  const Bytes file = d.file->bytes();
+  Fields f(path);
+
+  // The container.
+  std::string_view json_text;
+  Bytes bin;
+  bool glb = file.size >= 4 && std::memcmp(file.data, "glTF", 4) == 0;
+  if (glb) {
+    if (file.size < 20) f.fail("", "truncated GLB: shorter than its 20-byte header");
+    std::uint32_t version = le32(file.data + 4), length = le32(file.data + 8);
+    if (version != 2) f.fail("", "GLB version " + std::to_string(version) + " (expected 2)");
+    if (length > file.size)
+      f.fail("", "truncated GLB: its header says " + std::to_string(length) +
+                     " bytes, the file has " + std::to_string(file.size));
+    std::uint64_t json_length = le32(file.data + 12);
+    if (le32(file.data + 16) != 0x4E4F534Au) f.fail("", "the first GLB chunk is not JSON");
+    if (20 + json_length > length)
+      f.fail("", "truncated GLB: the JSON chunk runs past the end of the file");
+    json_text = std::string_view(reinterpret_cast<const char*>(file.data) + 20,
+                                 static_cast<std::size_t>(json_length));
+    for (std::uint64_t at = 20 + json_length; at < length;) {
+      if (at + 8 > length)
+        f.fail("", "truncated GLB: a chunk header runs past the end of the file");
+      std::uint64_t chunk = le32(file.data + at);
+      if (at + 8 + chunk > length)
+        f.fail("", "truncated GLB: a chunk runs past the end of the file");
+      if (le32(file.data + at + 4) == 0x004E4942u && !bin.data)
+        bin = {file.data + at + 8, static_cast<std::size_t>(chunk)};
+      at += 8 + chunk;
+    }
+  } else {
+    json_text = std::string_view(reinterpret_cast<const char*>(file.data), file.size);
+  }
+  // Tolerated though off-spec: a UTF-8 byte order mark, and a JSON chunk padded with NULs.
+  if (json_text.substr(0, 3) == "\xEF\xBB\xBF") json_text.remove_prefix(3);
+  while (!json_text.empty() && (json_text.back() == '\0' || json_text.back() == ' '))
+    json_text.remove_suffix(1);
+  try {
+    d.doc = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    int line = 0, column = 0;
+    line_column(std::string(json_text), e.byte > 0 ? e.byte - 1 : 0, line, column);
+    throw Error(path, "",
+                std::string("not a valid glTF file: ") +
+                    (glb ? "its JSON chunk is broken: " : "broken JSON: ") + e.what(),
+                line, column);
+  }
+  if (!d.doc.is_object()) f.fail("", "not a valid glTF file: the JSON is not an object");
+  const json& asset = d.doc.contains("asset") ? f.object(d.doc["asset"], "/asset") : json::object();
+  std::string version = f.string(asset, "version", "/asset");
+  if (version.substr(0, 2) != "2.")
+    f.fail("/asset/version", "not a valid glTF 2.0 file (asset.version is '" + version + "')");
+
+  // Buffers.
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const json& buffers = f.array(d.doc, "buffers", "");
+  for (std::size_t i = 0; i < buffers.size(); ++i) {
+    const std::string where = pointer("buffers", i);
+    const json& b = f.object(buffers[i], where);
+    std::size_t length = f.size(b, "byteLength", where, -1);
+    std::string uri = f.string(b, "uri", where);
+    Bytes bytes;
+    if (uri.empty()) {
+      if (!glb || i != 0 || !bin.data)
+        f.fail(where, "a buffer without uri needs the GLB's binary chunk");
+      if (length > bin.size)
+        f.fail(where, "byteLength " + std::to_string(length) + " is more than the binary chunk's " +
+                          std::to_string(bin.size));
+      bytes = {bin.data, length};
+    } else {
+      std::vector<unsigned char> data;
+      if (uri.rfind("data:", 0) == 0) {
+        std::size_t comma = uri.find(',');
+        if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
+          f.fail(where + "/uri", "a data URI must be base64");
+        bool ok = false;
+        data = decode_base64(std::string_view(uri).substr(comma + 1), ok);
+        if (!ok) f.fail(where + "/uri", "the data URI is not valid base64");
+      } else {
+        if (uri.find("://") != std::string::npos || uri.front() == '/')
+          f.fail(where + "/uri", "only relative file URIs are supported, not '" + uri + "'");
+        std::string file_path = (std::filesystem::path(dir) / percent_decode(uri)).string();
+        std::ifstream in(file_path, std::ios::binary);
+        if (!in) f.fail(where + "/uri", "cannot open the buffer file " + file_path);
+        data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      }
+      if (data.size() < length)
+        f.fail(where, "the buffer has " + std::to_string(data.size()) +
+                          " bytes, its byteLength says " + std::to_string(length));
+      d.loaded.push_back(std::move(data));
+      bytes = {d.loaded.back().data(), length};
+    }
+    d.buffers.push_back(bytes);
+    d.buffer_has_uri.push_back(!uri.empty());
+  }
+
+  // Buffer views, inside their buffers.
+  const json& views = f.array(d.doc, "bufferViews", "");
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const std::string where = pointer("bufferViews", i);
+    const json& v = f.object(views[i], where);
+    BufferView view;
+    view.buffer = f.index(v, "buffer", where);
+    view.byte_offset = f.size(v, "byteOffset", where, 0);
+    view.byte_length = f.size(v, "byteLength", where, -1);
+    view.byte_stride = f.size(v, "byteStride", where, 0);
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= d.buffers.size())
+      f.fail(where + "/buffer", "buffer " + std::to_string(view.buffer) + " does not exist");
+    std::size_t size = d.buffers[static_cast<std::size_t>(view.buffer)].size;
+    if (view.byte_offset > size || view.byte_length > size - view.byte_offset)
+      f.fail(where, "the bufferView reaches past the end of its buffer (" + std::to_string(size) +
+                        " bytes)");
+    d.buffer_views.push_back(view);
+  }
+
+  // Accessors.
+  auto check_view = [&](int view, const std::string& where) {
+    if (view >= 0 && static_cast<std::size_t>(view) >= d.buffer_views.size())
+      f.fail(where, "bufferView " + std::to_string(view) + " does not exist");
+  };
+  const json& accessors = f.array(d.doc, "accessors", "");
+  for (std::size_t i = 0; i < accessors.size(); ++i) {
+    const std::string where = pointer("accessors", i);
+    const json& a = f.object(accessors[i], where);
+    Accessor acc;
+    acc.buffer_view = f.index(a, "bufferView", where);
+    check_view(acc.buffer_view, where + "/bufferView");
+    acc.byte_offset = f.size(a, "byteOffset", where, 0);
+    acc.count = f.size(a, "count", where, -1);
+    acc.component_type = static_cast<int>(f.size(a, "componentType", where, -1));
+    if (!valid_component_type(acc.component_type))
+      f.fail(where + "/componentType",
+             "unknown componentType " + std::to_string(acc.component_type));
+    if (!a.contains("type") || !a["type"].is_string()) f.fail(where, "'type' is required");
+    acc.components = components_of(a["type"].get<std::string>());
+    if (acc.components == 0)
+      f.fail(where + "/type", "unknown accessor type '" + a["type"].get<std::string>() + "'");
+    acc.normalized = f.boolean(a, "normalized", where);
+    if (a.contains("sparse")) {
+      const std::string sw = where + "/sparse";
+      const json& s = f.object(a["sparse"], sw);
+      acc.sparse = true;
+      acc.sparse_count = f.size(s, "count", sw, -1);
+      if (!s.contains("indices") || !s.contains("values"))
+        f.fail(sw, "'indices' and 'values' are required");
+      const json& si = f.object(s["indices"], sw + "/indices");
+      const json& sv = f.object(s["values"], sw + "/values");
+      acc.sparse_indices_view = f.index(si, "bufferView", sw + "/indices");
+      acc.sparse_indices_offset = f.size(si, "byteOffset", sw + "/indices", 0);
+      acc.sparse_indices_type = static_cast<int>(f.size(si, "componentType", sw + "/indices", -1));
+      acc.sparse_values_view = f.index(sv, "bufferView", sw + "/values");
+      acc.sparse_values_offset = f.size(sv, "byteOffset", sw + "/values", 0);
+      if (acc.sparse_indices_view < 0 || acc.sparse_values_view < 0)
+        f.fail(sw, "sparse data needs bufferViews");
+      check_view(acc.sparse_indices_view, sw + "/indices/bufferView");
+      check_view(acc.sparse_values_view, sw + "/values/bufferView");
+    }
+    d.accessors.push_back(acc);
+  }
+  auto check_accessor = [&](int index, const std::string& where) {
+    if (index >= 0 && static_cast<std::size_t>(index) >= d.accessors.size())
+      f.fail(where, "accessor " + std::to_string(index) + " does not exist");
+  };
+
+  // Meshes, skins, nodes.
+  const json& meshes = f.array(d.doc, "meshes", "");
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const std::string where = pointer("meshes", m);
+    const json& mesh = f.object(meshes[m], where);
+    const json& prims = f.array(mesh, "primitives", where);
+    std::vector<Primitive> out;
+    for (std::size_t p = 0; p < prims.size(); ++p) {
+      const std::string pw = where + "/primitives/" + std::to_string(p);
+      const json& prim = f.object(prims[p], pw);
+      Primitive primitive;
+      if (!prim.contains("attributes")) f.fail(pw, "'attributes' is required");
+      for (const auto& [key, value] : f.object(prim["attributes"], pw + "/attributes").items()) {
+        int index = f.index_value(value, pw + "/attributes/" + key);
+        check_accessor(index, pw + "/attributes/" + key);
+        primitive.attributes.emplace_back(key, index);
+      }
+      primitive.indices = f.index(prim, "indices", pw);
+      check_accessor(primitive.indices, pw + "/indices");
+      primitive.mode = static_cast<int>(f.size(prim, "mode", pw, kTriangles));
+      primitive.compressed = prim.contains("extensions") && prim["extensions"].is_object() &&
+                             prim["extensions"].contains("KHR_draco_mesh_compression");
+      out.push_back(std::move(primitive));
+    }
+    d.meshes.push_back(std::move(out));
+  }
+  const json& nodes = f.array(d.doc, "nodes", "");
+  const json& skins = f.array(d.doc, "skins", "");
+  for (std::size_t s = 0; s < skins.size(); ++s) {
+    const std::string where = pointer("skins", s);
+    const json& skin = f.object(skins[s], where);
+    Skin out;
+    out.name = f.string(skin, "name", where);
+    out.inverse_bind_matrices = f.index(skin, "inverseBindMatrices", where);
+    check_accessor(out.inverse_bind_matrices, where + "/inverseBindMatrices");
+    const json& joints = f.array(skin, "joints", where);
+    for (std::size_t k = 0; k < joints.size(); ++k) {
+      int n = f.index_value(joints[k], where + "/joints/" + std::to_string(k));
+      if (static_cast<std::size_t>(n) >= nodes.size())
+        f.fail(where + "/joints/" + std::to_string(k),
+               "node " + std::to_string(n) + " does not exist");
+      out.joints.push_back(n);
+    }
+    d.skins.push_back(std::move(out));
+  }
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    const std::string where = pointer("nodes", n);
+    const json& node = f.object(nodes[n], where);
+    Node out;
+    out.name = f.string(node, "name", where);
+    out.mesh = f.index(node, "mesh", where);
+    out.skin = f.index(node, "skin", where);
+    if (out.mesh >= 0 && static_cast<std::size_t>(out.mesh) >= d.meshes.size())
+      f.fail(where + "/mesh", "mesh " + std::to_string(out.mesh) + " does not exist");
+    if (out.skin >= 0 && static_cast<std::size_t>(out.skin) >= d.skins.size())
+      f.fail(where + "/skin", "skin " + std::to_string(out.skin) + " does not exist");
+    const json& children = f.array(node, "children", where);
+    for (std::size_t c = 0; c < children.size(); ++c) {
+      int child = f.index_value(children[c], where + "/children/" + std::to_string(c));
+      if (static_cast<std::size_t>(child) >= nodes.size())
+        f.fail(where + "/children/" + std::to_string(c),
+               "node " + std::to_string(child) + " does not exist");
+      out.children.push_back(child);
+    }
+    d.nodes.push_back(std::move(out));
+  }
+  return owner;
+}
+
+}  // namespace autorig::gltf_detail

@@ -1,0 +1,45 @@
+// Skinned glTF 2.0 (.gltf, .glb), in bind space: the vertices as stored, the
+// joints at their bind positions (the inverse of their inverse bind matrices). Where several skins
+// share joints, each skin's meshes are brought into the first skin's space through a shared joint.
+// The skeleton is the union of the skins' joints, with their node hierarchy and names; its chains
+// come from the hierarchy (framework/chain.h). The file's own weights are kept only as an answer
+// key for evaluation: nothing that re-skins reads them.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/builder.h"
+#include "skinning/mesh.h"
+#include "skinning/weights.h"
+
+namespace autorig {
+
+struct SkinnedPrimitive {
+  int node = -1, mesh = -1, primitive = -1, skin = -1;
+  std::uint32_t first_vertex = 0, vertex_count = 0;  // its range in SkinnedFile::mesh
+};
+
+struct SkinnedFile {
+  Mesh mesh;            // every skinned triangle primitive, node by node, in the file's order
+  Rig rig;              // the skeleton (parents first) and its chains from the hierarchy
+  std::vector<int> joint_node;   // glTF node of each skeleton joint
+  Weights answer_key;   // the file's own weights by skeleton joint (for `eval` only)
+  std::vector<SkinnedPrimitive> primitives;
+  std::vector<std::string> warnings;  // repaired problems (weights not summing to 1 ...)
+  std::shared_ptr<void> document;     // the parsed file, kept for re-writing it
+};
+
+SkinnedFile read_skinned_gltf(const std::string& path);
+
+// Writes `file` back as .glb with new weights (one entry list per vertex of file.mesh) and every
+// other thing as it was: vertices, materials, textures, animations, morph targets, node names and
+// unskinned nodes.
+void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const std::string& path);
+
+// Writes a new skinned .glb: the mesh as one skinned node, the rig's skeleton as nodes with
+// inverse bind matrices, JOINTS_0/WEIGHTS_0 from `weights`.
+void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights, const std::string& path);
+
+}  // namespace autorig

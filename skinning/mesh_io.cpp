@@ -1,0 +1,114 @@
+// read_mesh: picks the reader by extension and checks what every reader guarantees.
+//
+// Why most readers are our own and not OpenMesh's (OpenMesh 9.0, Debian 12), found by feeding its
+// readers small files through a recording OpenMesh::IO::BaseImporter:
+// - OBJ: a "v" line that does not parse (a NaN, two coordinates) is skipped, so every later vertex
+//   is renumbered; a face with a repeated index is dropped or loses the repeat.
+// - OFF: a truncated file or a bad number is reported as success, with faces built from
+//   uninitialised memory; a comment line in the header breaks the counts.
+// - STL: vertices are merged by position and degenerate facets dropped, so the file's vertices
+//   are not recoverable.
+// - PLY: faithful (faces passed as written, binary truncation detected), except that a bad
+//   number in an ASCII file silently reads as 0.
+// And any reader into an OpenMesh PolyMesh refuses faces that would make a complex edge or vertex,
+// or duplicates their vertices at the end. So: OBJ, OFF and STL are parsed here (they are small
+// text or fixed-layout formats); PLY goes through OpenMesh's reader into our own importer (no
+// topology, so nothing is refused or duplicated), with the header and, for ASCII, the body's
+// numbers checked here first (ply_reader.cpp).
+#include "skinning/mesh_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+
+#include "framework/error.h"
+#include "skinning/gltf_io.h"
+#include "skinning/mesh_readers.h"
+
+namespace autorig {
+
+namespace mesh_readers {
+
+std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw Error(path, "", "cannot open the file: it does not exist");
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(path, "", "cannot open the file: it is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path, "", "cannot open the file for reading");
+  in.seekg(0, std::ios::end);
+  std::streamoff size = in.tellg();
+  if (size < 0) throw Error(path, "", "cannot read the file");
+  in.seekg(0, std::ios::beg);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (size > 0) in.read(bytes.data(), size);
+  if (!in) throw Error(path, "", "cannot read the whole file");
+  return bytes;
+}
+
+}  // namespace mesh_readers
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+Mesh read_mesh(const std::string& path) {
+  std::string ext = lower_extension(path);
+  Mesh mesh;
+  if (ext == ".gltf" || ext == ".glb") {
+    mesh = read_skinned_gltf(path).mesh;
+  } else if (ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply") {
+    std::string bytes = mesh_readers::read_whole_file(path);
+    if (ext == ".obj")
+      mesh = mesh_readers::read_obj(path, bytes);
+    else if (ext == ".off")
+      mesh = mesh_readers::read_off(path, bytes);
+    else if (ext == ".stl")
+      mesh = mesh_readers::read_stl(path, bytes);
+    else
+      mesh = mesh_readers::read_ply(path, bytes);
+  } else {
+    throw Error(
+        path, "",
+        "unknown mesh format '" + ext + "' (expected .obj, .ply, .off, .stl, .gltf or .glb)");
+  }
+  mesh.file = path;
+  check_mesh(mesh);
+  return mesh;
+}
+
+void check_mesh(const Mesh& mesh) {
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    if (!mesh.positions[v].allFinite())
+      throw Error(mesh.file, "vertex " + std::to_string(v),
+                  "the position is not finite (NaN or infinity)");
+  if (!mesh.object.empty() && mesh.object.size() != mesh.positions.size())
+    throw Error(mesh.file, "", "the object list does not cover every vertex");
+  if (mesh.face_count() == 0) throw Error(mesh.file, "", "the mesh has no faces");
+  if (mesh.face_start.front() != 0 || mesh.face_start.back() != mesh.face_vertices.size())
+    throw Error(mesh.file, "", "the face list is inconsistent");
+  const std::size_t vertex_count = mesh.positions.size();
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    std::uint32_t begin = mesh.face_start[f], end = mesh.face_start[f + 1];
+    if (end < begin || end - begin < 3)
+      throw Error(mesh.file, "face " + std::to_string(f), "a face needs at least 3 vertices");
+    for (std::uint32_t i = begin; i < end; ++i)
+      if (mesh.face_vertices[i] >= vertex_count)
+        throw Error(mesh.file, "face " + std::to_string(f),
+                    "vertex index " + std::to_string(mesh.face_vertices[i]) +
+                        " is out of range (the mesh has " + std::to_string(vertex_count) +
+                        " vertices)");
+  }
+}
+
+}  // namespace autorig

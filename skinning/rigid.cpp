@@ -1,0 +1,122 @@
+// The strategy table, joints_per_vertex, and what the strategies share (rigid_detail.h).
+#include "skinning/rigid.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "framework/error.h"
+#include "framework/options.h"
+#include "skinning/rigid_detail.h"
+
+namespace autorig {
+
+namespace rigid_detail {
+
+Neighbours::Neighbours(const Skeleton& skeleton, const ChainSet& chains)
+    : previous_(skeleton.size()), next_(skeleton.size()), children_(skeleton.size()) {
+  for (std::size_t j = 0; j < skeleton.size(); ++j)
+    if (skeleton[j].parent >= 0) children_[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+  std::size_t covered = 0;
+  for (const Chain& chain : chains.chains()) covered += chain.joints.size();
+  const bool use_chains = chains.size() > 0 && covered == skeleton.size();
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    const int joint = static_cast<int>(j);
+    if (use_chains) {
+      previous_[j] = chains.previous(joint);
+      next_[j] = chains.next(joint);
+    } else {
+      previous_[j] = skeleton[j].parent >= 0 ? skeleton[j].parent : joint;
+      next_[j] = children_[j].size() == 1 ? children_[j][0] : joint;
+    }
+  }
+}
+
+Vec3 shell_mean(const Mesh& mesh, const Shells& shells, std::size_t shell) {
+  Vec3 sum = Vec3::Zero();
+  for (std::uint32_t k = shells.start[shell]; k < shells.start[shell + 1]; ++k) sum += position(mesh, shells.members[k]);
+  const std::size_t n = shells.size(shell);
+  return n ? Vec3(sum / static_cast<double>(n)) : sum;
+}
+
+NearestTwo nearest_two(const Skeleton& skeleton, const Vec3& p) {
+  NearestTwo out;
+  double d1 = std::numeric_limits<double>::infinity(), d2 = d1;
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    const double d = (skeleton[j].position - p).squaredNorm();
+    if (d < d1) {
+      d2 = d1;
+      out.second = out.first;
+      d1 = d;
+      out.first = static_cast<int>(j);
+    } else if (d < d2) {
+      d2 = d;
+      out.second = static_cast<int>(j);
+    }
+  }
+  out.first_distance = out.first >= 0 ? std::sqrt(d1) : 0;
+  out.second_distance = out.second >= 0 ? std::sqrt(d2) : 0;
+  return out;
+}
+
+int nearest_joint(const Skeleton& skeleton, const Vec3& p) { return nearest_two(skeleton, p).first; }
+
+double distance_margin(double best, double second) {
+  if (!(second > 0)) return 0;
+  double m = 1.0 - best / second;
+  return m < 0 ? 0 : (m > 1 ? 1 : m);
+}
+
+std::string short_number(double value) { return fmt::format("{:.3g}", value); }
+
+void apply_threshold(std::vector<ShellAssignment>& shells, const RigidOptions& options) {
+  for (ShellAssignment& a : shells) a.flagged = a.confidence < options.review_threshold;
+}
+
+}  // namespace rigid_detail
+
+const std::vector<RigidStrategyInfo>& rigid_strategies() {
+  static const std::vector<RigidStrategyInfo> table = {
+      {"bone_fit",
+       "the bone that best explains the shell's surface (area-weighted distance to each joint's bone), "
+       "with hubs at joints, side joints and chain ends handled; says how sure it is",
+       &rigid_bone_fit},
+      {"u_direction",
+       "the seed method: nearest joint to the centre, its previous and next joint, the shell's lowest-U "
+       "vertex, and the joint closest to it",
+       &rigid_u_direction},
+      {"nearest_center", "the joint closest to the shell's centre (the seed's first idea)", &rigid_nearest_center},
+  };
+  return table;
+}
+
+const std::string& default_rigid_strategy() { return rigid_strategies().front().name; }
+
+const RigidStrategyInfo& find_rigid_strategy(const std::string& name) {
+  std::vector<std::string> names;
+  for (const RigidStrategyInfo& s : rigid_strategies()) {
+    if (s.name == name) return s;
+    names.push_back(s.name);
+  }
+  std::string message = "unknown rigid strategy '" + name + "'";
+  const std::string near = closest(name, names);
+  if (!near.empty()) message += " (did you mean '" + near + "'?)";
+  message += "; the strategies are " + fmt::format("{}", fmt::join(names, ", "));
+  throw Error("", "--strategy", message);
+}
+
+std::vector<int> joints_per_vertex(const RigidInput& input, const std::vector<ShellAssignment>& shells) {
+  const Mesh& mesh = input.mesh;
+  if (shells.size() != input.shells.count())
+    throw Error(mesh.file, "", fmt::format("{} shell assignments for {} shells", shells.size(), input.shells.count()));
+  std::vector<int> out(mesh.vertex_count(), -1);
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const std::int32_t s = v < input.shells.shell_of.size() ? input.shells.shell_of[v] : -1;
+    if (s >= 0) out[v] = shells[static_cast<std::size_t>(s)].joint;
+    if (out[v] < 0) out[v] = rigid_detail::nearest_joint(input.skeleton, rigid_detail::position(mesh, static_cast<std::uint32_t>(v)));
+  }
+  return out;
+}
+
+}  // namespace autorig

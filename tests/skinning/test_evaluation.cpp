@@ -1,0 +1,117 @@
+// Evaluation with the referee's definitions: a shell's truth is the joint of largest summed
+// weight, its share the rigidity; the summary counts shells, rigid ones, correct, flagged and
+// wrong-but-not-flagged.
+#include <gtest/gtest.h>
+
+#include "framework/error.h"
+#include "rigid_test_helpers.h"
+#include "skinning/evaluation.h"
+#include "skinning/gltf_io.h"
+
+using namespace rigid_test;
+
+namespace {
+
+// Weights from per-vertex lists of (joint, weight).
+autorig::Weights weights(const std::vector<std::vector<autorig::Influence>>& per_vertex) {
+  autorig::Weights w;
+  w.start.push_back(0);
+  for (const auto& list : per_vertex) {
+    w.influences.insert(w.influences.end(), list.begin(), list.end());
+    w.start.push_back(static_cast<std::uint32_t>(w.influences.size()));
+  }
+  return w;
+}
+
+autorig::ShellAssignment assigned(int joint, bool flagged = false) {
+  autorig::ShellAssignment a;
+  a.joint = joint;
+  a.flagged = flagged;
+  return a;
+}
+
+}  // namespace
+
+TEST(ShellTruth, IsTheJointOfLargestSummedWeightWithItsShareAsRigidity) {
+  Mesh mesh;
+  add_box(mesh, Vec3(0, 0, 0), Vec3(1, 1, 1));  // shell 0: vertices 0..7
+  add_box(mesh, Vec3(5, 0, 0), Vec3(6, 1, 1));  // shell 1: vertices 8..15
+  const autorig::Shells shells = autorig::find_shells(mesh);
+  std::vector<std::vector<autorig::Influence>> w(16);
+  for (int v = 0; v < 8; ++v) w[v] = {{1, 0.5f}, {2, 0.5f}};  // a tie of joints 1 and 2 per vertex ...
+  w[0] = {{2, 1.0f}};                                            // ... broken by vertex 0
+  for (int v = 8; v < 16; ++v) w[v] = {{0, 1.0f}};
+  w[15] = {{0, 0.2f}, {3, 0.8f}};
+  const auto truth = autorig::shell_truth(shells, weights(w), 4);
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_EQ(truth[0].joint, 2);
+  EXPECT_NEAR(truth[0].rigidity, 4.5 / 8, 1e-6);
+  EXPECT_EQ(truth[1].joint, 0);
+  EXPECT_NEAR(truth[1].rigidity, 7.2 / 8, 1e-6);
+}
+
+TEST(ShellTruth, ATieGoesToTheLowerJointAndAShellWithoutWeightToJointZero) {
+  Mesh mesh;
+  add_box(mesh, Vec3(0, 0, 0), Vec3(1, 1, 1));
+  add_box(mesh, Vec3(5, 0, 0), Vec3(6, 1, 1));
+  const autorig::Shells shells = autorig::find_shells(mesh);
+  std::vector<std::vector<autorig::Influence>> w(16);
+  for (int v = 0; v < 8; ++v) w[v] = {{3, 0.5f}, {1, 0.5f}};
+  const auto truth = autorig::shell_truth(shells, weights(w), 4);
+  EXPECT_EQ(truth[0].joint, 1);
+  EXPECT_NEAR(truth[0].rigidity, 0.5, 1e-6);
+  EXPECT_EQ(truth[1].joint, 0);  // numpy's argmax over zeros, as the referee
+  EXPECT_EQ(truth[1].rigidity, 0.0);
+}
+
+TEST(ShellTruth, AnAnswerKeyOfTheWrongSizeOrJointIsAnError) {
+  Mesh mesh;
+  add_box(mesh, Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const autorig::Shells shells = autorig::find_shells(mesh);
+  EXPECT_THROW(autorig::shell_truth(shells, weights(std::vector<std::vector<autorig::Influence>>(7)), 2), autorig::Error);
+  std::vector<std::vector<autorig::Influence>> w(8, {{5, 1.0f}});
+  EXPECT_THROW(autorig::shell_truth(shells, weights(w), 2), autorig::Error);
+}
+
+TEST(Evaluate, CountsShellsRigidCorrectFlaggedAndWrongButNotFlagged) {
+  const std::vector<autorig::ShellTruth> truth = {{0, 1.0}, {1, 0.96}, {2, 0.95}, {3, 0.5}, {4, 0.94}};
+  const std::vector<autorig::ShellAssignment> a = {
+      assigned(0),        // rigid, correct
+      assigned(2, true),  // rigid, wrong, flagged
+      assigned(0),        // rigid (0.95 is rigid), wrong, not flagged
+      assigned(3, true),  // not rigid, correct, flagged
+      assigned(1),        // not rigid, wrong, not flagged
+  };
+  const autorig::EvalSummary e = autorig::evaluate(truth, a);
+  EXPECT_EQ(e.shells, 5u);
+  EXPECT_EQ(e.rigid, 3u);
+  EXPECT_EQ(e.correct, 2u);
+  EXPECT_EQ(e.rigid_correct, 1u);
+  EXPECT_EQ(e.flagged, 2u);
+  EXPECT_EQ(e.wrong_unflagged, 2u);
+}
+
+TEST(Evaluate, DifferentCountsOfTruthsAndAssignmentsAreAnError) {
+  EXPECT_THROW(autorig::evaluate({{0, 1.0}}, {}), autorig::Error);
+}
+
+TEST(Evaluate, TheSharedModelsHaveTheRefereesShellAndRigidCounts) {
+  if (!shared_models_present()) GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
+  // referee.py table: shells and rigid shells per model.
+  struct Counts {
+    const char* file;
+    std::size_t shells, rigid;
+  };
+  const Counts models[] = {{"Skeleton.glb", 17, 17},           {"godot_3DGodotRobot.glb", 42, 32},
+                           {"godot_ccdik_robotic_arm.glb", 21, 21}, {"godot_platformer_enemy.glb", 13, 0},
+                           {"RobotExpressive.glb", 2, 0},      {"godot_platformer_robot.glb", 1, 0}};
+  for (const Counts& m : models) {
+    const autorig::SkinnedFile f = autorig::read_skinned_gltf(shared_models() + "/" + m.file);
+    const autorig::Shells shells = autorig::find_shells(f.mesh);
+    const auto truth = autorig::shell_truth(shells, f.answer_key, f.rig.skeleton.size());
+    std::size_t rigid = 0;
+    for (const auto& t : truth) rigid += t.rigidity >= 0.95;
+    EXPECT_EQ(truth.size(), m.shells) << m.file;
+    EXPECT_EQ(rigid, m.rigid) << m.file;
+  }
+}

@@ -1,0 +1,471 @@
+// read_skinned_gltf must give exactly what the referee's bind_space() gives
+// (../shared/referee/gltf_read.py): the real models in ../shared/models, and small files made
+// here for every case the models do not show (strides, normalised weights, sparse accessors,
+// several skins, joints listed before their parents ...), and one Error for every broken file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "framework/error.h"
+#include "gltf_test_builder.h"
+#include "skinning/gltf_io.h"
+#include "skinning/mesh_io.h"
+
+namespace fs = std::filesystem;
+using autorig::Error;
+using autorig::read_skinned_gltf;
+using autorig::SkinnedFile;
+using autorig::Vec3;
+using autorig::Vec3f;
+using namespace gltf_test;
+
+namespace {
+
+const std::string models = std::string(AUTORIG_SHARED_DIR) + "/models";
+
+struct RefereeJoint {
+  const char* name;
+  int parent;  // referee index of the parent joint, -1 for a root
+  Vec3 bind;
+};
+
+struct RefereeModel {
+  const char* file;
+  std::size_t vertices, triangles, joints;
+  RefereeJoint first, last;  // the referee's first and last joint (its own order)
+};
+
+// From the referee, once: `referee.py table` (vertices=, joints=) and gltf_read.bind_space()
+// (len(tris), names, parents, joint_pos) on each model.
+const RefereeModel referee_models[] = {
+    {"RobotExpressive.glb",
+     1108,
+     544,
+     43,
+     {"Bone", -1, {-4.7982608e-06, 0.00174053968, -0.0237618256}},
+     {"PoleTarget.R", 0, {-0.00645718184, -0.0153543371, -0.0131809879}}},
+    {"Skeleton.glb",
+     2045,
+     1810,
+     12,
+     {"Hips", -1, {0.013542736, 0.122061924, -1.27492952}},
+     {"R.DownLeg.001", 10, {1.52110693, 0.1212168, 0.199568696}}},
+    {"godot_3DGodotRobot.glb",
+     11848,
+     6072,
+     25,
+     {"spine", -1, {-7.86568968e-16, 0.524575692, 0.0172703294}},
+     {"toe.R", 23, {-0.166615662, 0.0795886648, 0.144859349}}},
+    {"godot_ccdik_robotic_arm.glb",
+     1546,
+     3016,
+     9,
+     {"Root", -1, {0, -0.000657522585, 0}},
+     {"Joint_05_Jaw_Left", 6, {0.618594633, 7.10994199, 0.460793418}}},
+    {"godot_platformer_enemy.glb",
+     655,
+     818,
+     11,
+     {"MASTER", -1, {0, 0, 0}},
+     {"l-backleg001", 9, {-1.05436005, 0.0471274881, -0.654576399}}},
+    {"godot_platformer_robot.glb",
+     1396,
+     1911,
+     27,
+     {"MASTER", -1, {6.36169315e-24, -0.00338310021, 9.79152932e-17}},
+     {"l-ARMORIENT", 0, {-0.471554971, 1.03092167, -0.153075927}}},
+};
+
+double sum_of(const autorig::Weights& w, std::size_t v) {
+  double s = 0;
+  for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i) s += w.influences[i].weight;
+  return s;
+}
+
+float weight_of(const autorig::Weights& w, std::size_t v, int joint) {
+  for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i)
+    if (w.influences[i].joint == joint) return w.influences[i].weight;
+  return 0;
+}
+
+bool has_warning(const SkinnedFile& f, const std::string& part) {
+  for (const std::string& w : f.warnings)
+    if (w.find(part) != std::string::npos) return true;
+  return false;
+}
+
+void expect_error(const std::string& path, const std::string& part) {
+  try {
+    read_skinned_gltf(path);
+    ADD_FAILURE() << path << " was read without an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(GltfRead, SharedModelsHaveTheRefereesVerticesTrianglesAndJoints) {
+  if (!fs::is_directory(models))
+    GTEST_SKIP() << models << " is absent: no real models to check against";
+  for (const RefereeModel& m : referee_models) {
+    SCOPED_TRACE(m.file);
+    SkinnedFile f = read_skinned_gltf(models + "/" + m.file);
+    EXPECT_EQ(f.mesh.vertex_count(), m.vertices);
+    EXPECT_EQ(f.mesh.face_count(), m.triangles);
+    EXPECT_EQ(f.rig.skeleton.size(), m.joints);
+    EXPECT_EQ(f.joint_node.size(), m.joints);
+    EXPECT_EQ(f.answer_key.vertex_count(), m.vertices);
+    EXPECT_EQ(f.mesh.object.size(), m.vertices);
+    EXPECT_NO_THROW(f.rig.skeleton.validate());
+    for (const RefereeJoint& want : {m.first, m.last}) {
+      auto j = f.rig.skeleton.find(want.name);
+      ASSERT_TRUE(j.has_value()) << want.name;
+      EXPECT_LT((f.rig.skeleton[static_cast<std::size_t>(*j)].position - want.bind).norm(), 1e-7)
+          << want.name;
+      EXPECT_EQ(f.rig.skeleton[static_cast<std::size_t>(*j)].parent < 0, want.parent < 0)
+          << want.name;
+    }
+    std::uint32_t covered = 0;
+    for (const auto& p : f.primitives) {
+      EXPECT_EQ(p.first_vertex, covered);
+      covered += p.vertex_count;
+    }
+    EXPECT_EQ(covered, m.vertices);
+  }
+}
+
+TEST(GltfRead, SharedModelsAnswerKeysSumToOne) {
+  if (!fs::is_directory(models))
+    GTEST_SKIP() << models << " is absent: no real models to check against";
+  for (const RefereeModel& m : referee_models) {
+    SCOPED_TRACE(m.file);
+    SkinnedFile f = read_skinned_gltf(models + "/" + m.file);
+    for (std::size_t v = 0; v < f.answer_key.vertex_count(); ++v)
+      ASSERT_NEAR(sum_of(f.answer_key, v), 1.0, 1e-6) << v;
+  }
+}
+
+TEST(GltfRead, SkeletonGlbWeightsNotSummingToOneAreRenormalisedWithAWarning) {
+  if (!fs::is_directory(models))
+    GTEST_SKIP() << models << " is absent: no real models to check against";
+  SkinnedFile f = read_skinned_gltf(models + "/Skeleton.glb");
+  EXPECT_TRUE(has_warning(f, "do not sum to 1")) << (f.warnings.empty() ? "" : f.warnings[0]);
+}
+
+TEST(GltfRead, RobotExpressiveTwoSkinsGiveOneSkeletonOfTheirUnion) {
+  if (!fs::is_directory(models))
+    GTEST_SKIP() << models << " is absent: no real models to check against";
+  SkinnedFile f = read_skinned_gltf(models + "/RobotExpressive.glb");
+  ASSERT_EQ(f.primitives.size(), 4u);  // Hand.R and Hand.L, two primitives each
+  EXPECT_EQ(f.primitives[0].skin, 0);
+  EXPECT_EQ(f.primitives[2].skin, 1);
+  EXPECT_EQ(f.mesh.object_of(0), 72u);  // node index, so welding stays inside one node
+  EXPECT_EQ(f.mesh.object_of(f.mesh.vertex_count() - 1), 73u);
+}
+
+TEST(GltfRead, TwoBonesGivesPositionsTrianglesJointsAndTheAnswerKey) {
+  SkinnedFile f = read_skinned_gltf(two_bones().write_glb("two_bones.glb"));
+  ASSERT_EQ(f.mesh.vertex_count(), 4u);
+  EXPECT_EQ(f.mesh.positions[3], Vec3f(1, 1, 0));
+  EXPECT_EQ(f.mesh.face_vertices, (std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3}));
+  ASSERT_EQ(f.rig.skeleton.size(), 2u);
+  EXPECT_EQ(f.rig.skeleton[0].id, "root");
+  EXPECT_EQ(f.rig.skeleton[1].id, "tip");
+  EXPECT_EQ(f.rig.skeleton[1].parent, 0);
+  EXPECT_LT((f.rig.skeleton[1].position - Vec3(0, 1, 0)).norm(), 1e-12);
+  EXPECT_EQ(f.joint_node, (std::vector<int>{0, 1}));
+  EXPECT_EQ(weight_of(f.answer_key, 0, 0), 1.0f);
+  EXPECT_EQ(weight_of(f.answer_key, 3, 1), 1.0f);
+  EXPECT_EQ(f.rig.chains.size(), 1u);
+  EXPECT_EQ(f.rig.chains.next(0), 1);
+  ASSERT_EQ(f.primitives.size(), 1u);
+  EXPECT_EQ(f.primitives[0].node, 2);
+  EXPECT_EQ(f.primitives[0].vertex_count, 4u);
+  EXPECT_TRUE(f.warnings.empty()) << f.warnings[0];
+}
+
+TEST(GltfRead, ADataUriGltfReadsLikeTheGlb) {
+  Builder b = two_bones();
+  SkinnedFile glb = read_skinned_gltf(b.write_glb("same.glb"));
+  SkinnedFile text = read_skinned_gltf(Builder::write("same.gltf", b.gltf_with_data_uri()));
+  EXPECT_EQ(glb.mesh.positions, text.mesh.positions);
+  EXPECT_EQ(glb.mesh.face_vertices, text.mesh.face_vertices);
+  EXPECT_EQ(glb.rig.skeleton.size(), text.rig.skeleton.size());
+}
+
+TEST(GltfRead, ReadMeshGivesTheSkinnedMeshOfAGlb) {
+  autorig::Mesh mesh = autorig::read_mesh(two_bones().write_glb("as_mesh.glb"));
+  EXPECT_EQ(mesh.vertex_count(), 4u);
+  EXPECT_EQ(mesh.face_count(), 2u);
+}
+
+TEST(GltfRead, JointOrientationIsTheBindRotationWithoutScale) {
+  Builder b = two_bones();
+  // tip: rotated 90 degrees about z and scaled by 2 at bind; IBM = inverse of that.
+  std::vector<float> ibm = {1, 0,     0, 0, 0,    1, 0, 0, 0, 0, 1,    0, 0,     0, 0, 1,
+                            0, -0.5f, 0, 0, 0.5f, 0, 0, 0, 0, 0, 0.5f, 0, -0.5f, 0, 0, 1};
+  b.doc["skins"][0]["inverseBindMatrices"] = b.accessor(ibm, kFloat, "MAT4");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("rotated.glb"));
+  autorig::Quat want(Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitZ()));
+  EXPECT_LT(f.rig.skeleton[1].orientation.angularDistance(want), 1e-6);
+  EXPECT_LT((f.rig.skeleton[1].position - Vec3(0, 1, 0)).norm(), 1e-6);
+  EXPECT_NO_THROW(f.rig.skeleton.validate());
+}
+
+TEST(GltfRead, NormalisedByteWeightsShortJointsAndInterleavedStridesAreRead) {
+  Builder b = two_bones();
+  // One interleaved view, 8 bytes a vertex: 4 normalised ubyte weights, then 4 bytes of other data.
+  std::vector<std::uint8_t> weights = {255, 0,   0, 0, 9, 9, 9, 9, 128, 127, 0, 0, 9, 9, 9, 9,
+                                       0,   255, 0, 0, 9, 9, 9, 9, 0,   255, 0, 0, 9, 9, 9, 9};
+  int wv = b.view(weights.data(), weights.size(), 8);
+  std::vector<std::uint16_t> joints = {0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["WEIGHTS_0"] = b.accessor_on(wv, 0, kUnsignedByte, 4, "VEC4", true);
+  attributes["JOINTS_0"] = b.accessor(joints, kUnsignedShort, "VEC4");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("normalised.glb"));
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 0), 1.0f);
+  EXPECT_NEAR(weight_of(f.answer_key, 1, 0), 128.0 / 255, 1e-6);
+  EXPECT_NEAR(weight_of(f.answer_key, 1, 1), 127.0 / 255, 1e-6);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 3, 1), 1.0f);
+}
+
+TEST(GltfRead, InterleavedPositionsWithAStrideAreRead) {
+  Builder b = two_bones();
+  std::vector<float> interleaved = {0, 0, 0, 7, 1, 0, 0, 7, 0, 1, 0, 7, 1, 1, 0, 7};
+  int v = b.view(interleaved.data(), interleaved.size() * 4, 16);
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] =
+      b.accessor_on(v, 0, kFloat, 4, "VEC3");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("strided.glb"));
+  EXPECT_EQ(f.mesh.positions[1], Vec3f(1, 0, 0));
+  EXPECT_EQ(f.mesh.positions[3], Vec3f(1, 1, 0));
+}
+
+TEST(GltfRead, SparsePositionsAreSubstituted) {
+  Builder b = two_bones();
+  std::vector<std::uint16_t> at = {2};
+  std::vector<float> values = {5, 6, 7};
+  int iv = b.view(at.data(), 2), vv = b.view(values.data(), 12);
+  json& position =
+      b.doc["accessors"][b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()];
+  position["sparse"] = {{"count", 1},
+                        {"indices", {{"bufferView", iv}, {"componentType", kUnsignedShort}}},
+                        {"values", {{"bufferView", vv}}}};
+  SkinnedFile f = read_skinned_gltf(b.write_glb("sparse.glb"));
+  EXPECT_EQ(f.mesh.positions[2], Vec3f(5, 6, 7));
+  EXPECT_EQ(f.mesh.positions[1], Vec3f(1, 0, 0));
+}
+
+TEST(GltfRead, AMissingInverseBindMatrixIsTheIdentityWithAWarning) {
+  Builder b = two_bones();
+  b.doc["skins"][0].erase("inverseBindMatrices");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("no_ibm.glb"));
+  EXPECT_TRUE(has_warning(f, "no inverseBindMatrices"));
+  EXPECT_LT(f.rig.skeleton[1].position.norm(), 1e-12);  // the identity: every joint at the origin
+}
+
+TEST(GltfRead, WeightsNotSummingToOneAreRenormalisedAndRepeatedJointsMerged) {
+  Builder b = two_bones();
+  std::vector<float> weights = {0.5f, 0.25f, 0.25f, 0, 2, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<std::uint8_t> joints = {0, 1, 1, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["WEIGHTS_0"] = b.accessor(weights, kFloat, "VEC4");
+  attributes["JOINTS_0"] = b.accessor(joints, kUnsignedByte, "VEC4");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("unnormalised.glb"));
+  EXPECT_EQ(f.answer_key.start[1] - f.answer_key.start[0], 2u);  // joint 1 twice: one entry
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 1), 0.5f);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 1, 1), 1.0f);  // 2 renormalised
+  EXPECT_TRUE(has_warning(f, "1 vertices have weights that do not sum to 1"));
+}
+
+TEST(GltfRead, MoreThanFourInfluencesComeFromJointsAndWeightsOne) {
+  Builder b = two_bones();
+  std::vector<float> w1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<std::uint8_t> j1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["WEIGHTS_1"] = b.accessor(w1, kFloat, "VEC4");
+  attributes["JOINTS_1"] = b.accessor(j1, kUnsignedByte, "VEC4");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("eight.glb"));
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 3, 0), 0.5f);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 3, 1), 0.5f);
+}
+
+TEST(GltfRead, UnskinnedMeshesAndNonTrianglePrimitivesAreNotPartOfTheMesh) {
+  Builder b = two_bones();
+  json lines = b.doc["meshes"][0]["primitives"][0];
+  lines["mode"] = 1;
+  b.doc["meshes"][0]["primitives"].push_back(lines);
+  b.node({{"name", "prop"}, {"mesh", 0}}, true);  // no skin
+  b.node({{"name", "moved"}, {"mesh", 0}, {"skin", 0}, {"translation", {9, 9, 9}}}, true);
+  SkinnedFile f = read_skinned_gltf(b.write_glb("mixed.glb"));
+  ASSERT_EQ(f.primitives.size(), 2u);  // "body" and "moved", triangles only
+  EXPECT_EQ(f.mesh.vertex_count(), 8u);
+  EXPECT_EQ(f.mesh.positions[7], Vec3f(1, 1, 0));  // a skinned node's own transform is ignored
+  EXPECT_EQ(f.mesh.object_of(7), 4u);
+  EXPECT_EQ(f.mesh.face_vertices[6], 4u);  // the second copy's triangles point at its own vertices
+}
+
+TEST(GltfRead, JointsListedBeforeTheirParentsComeAfterThemInTheSkeleton) {
+  Builder b = two_bones();
+  b.doc["skins"][0]["joints"] = {1, 0};  // tip first; its inverse bind matrices swap too
+  std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1,
+                            1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1};
+  b.doc["skins"][0]["inverseBindMatrices"] = b.accessor(ibm, kFloat, "MAT4");
+  SkinnedFile f = read_skinned_gltf(b.write_glb("child_first.glb"));
+  ASSERT_EQ(f.rig.skeleton.size(), 2u);
+  EXPECT_EQ(f.rig.skeleton[0].id, "root");
+  EXPECT_EQ(f.joint_node, (std::vector<int>{0, 1}));
+  EXPECT_EQ(f.rig.skeleton[1].parent, 0);
+  // Skin joint 0 is "tip" now, so the vertices on skin joint 0 are on skeleton joint 1.
+  EXPECT_EQ(weight_of(f.answer_key, 0, 1), 1.0f);
+  EXPECT_EQ(weight_of(f.answer_key, 3, 1), 0.0f);
+  EXPECT_EQ(weight_of(f.answer_key, 3, 0), 1.0f);
+}
+
+TEST(GltfRead, ParentsSkipNodesThatAreNoJoints) {
+  Builder b = two_bones();
+  // root -> helper (no joint) -> tip
+  b.doc["nodes"][0]["children"] = {3};
+  b.node({{"name", "helper"}, {"children", {1}}});
+  SkinnedFile f = read_skinned_gltf(b.write_glb("helper.glb"));
+  EXPECT_EQ(f.rig.skeleton[1].parent, 0);
+}
+
+TEST(GltfRead, UnnamedAndRepeatedJointNamesGetUniqueIds) {
+  Builder b = two_bones();
+  b.doc["nodes"][1]["name"] = "root";
+  SkinnedFile f = read_skinned_gltf(b.write_glb("same_names.glb"));
+  EXPECT_EQ(f.rig.skeleton[1].id, "root_2");
+  EXPECT_TRUE(has_warning(f, "unique"));
+  b.doc["nodes"][1].erase("name");
+  SkinnedFile g = read_skinned_gltf(b.write_glb("no_name.glb"));
+  EXPECT_EQ(g.rig.skeleton[1].id, "joint1");  // the referee's name for it
+}
+
+TEST(GltfRead, ASecondSkinIsBroughtIntoTheFirstSkinsSpaceThroughASharedJoint) {
+  Builder b = two_bones();
+  // Skin 1 lists tip and a new joint "end" (child of tip, at y = 2), in a mesh space shifted by
+  // +10 in x: there tip's bind is at (10, 1, 0), so its IBM translates by (-10, -1, 0).
+  b.doc["nodes"][1]["children"] = {3};
+  int end = b.node({{"name", "end"}, {"translation", {0, 1, 0}}});
+  std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -10, -1, 0, 1,
+                            1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -10, -2, 0, 1};
+  b.add("skins", {{"joints", {1, end}}, {"inverseBindMatrices", b.accessor(ibm, kFloat, "MAT4")}});
+  std::vector<float> positions = {10, 1, 0, 11, 1, 0, 10, 2, 0};
+  std::vector<std::uint8_t> joints = {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<float> weights = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  json prim = {{"attributes",
+                {{"POSITION", b.accessor(positions, kFloat, "VEC3")},
+                 {"JOINTS_0", b.accessor(joints, kUnsignedByte, "VEC4")},
+                 {"WEIGHTS_0", b.accessor(weights, kFloat, "VEC4")}}}};
+  b.add("meshes", {{"primitives", {prim}}});
+  b.node({{"name", "second"}, {"mesh", 1}, {"skin", 1}}, true);
+  SkinnedFile f = read_skinned_gltf(b.write_glb("two_skins.glb"));
+  ASSERT_EQ(f.mesh.vertex_count(), 7u);
+  EXPECT_LT((f.mesh.positions[4] - Vec3f(0, 1, 0)).norm(), 1e-6);
+  EXPECT_LT((f.mesh.positions[6] - Vec3f(0, 2, 0)).norm(), 1e-6);
+  ASSERT_EQ(f.rig.skeleton.size(), 3u);
+  EXPECT_EQ(f.rig.skeleton[2].id, "end");
+  EXPECT_EQ(f.rig.skeleton[2].parent, 1);
+  EXPECT_LT((f.rig.skeleton[2].position - Vec3(0, 2, 0)).norm(), 1e-9);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 6, 2), 1.0f);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 4, 1), 1.0f);
+}
+
+TEST(GltfRead, BrokenFilesGiveOneErrorNamingTheFile) {
+  expect_error(gltf_test::output_path("missing.glb"), "does not exist");
+  expect_error(Builder::write("not_gltf.glb", "this is no glTF"), "not a valid glTF");
+  expect_error(Builder::write("empty.glb", ""), "not a valid glTF");
+  std::string glb = two_bones().glb();
+  expect_error(Builder::write("short.glb", glb.substr(0, 10)), "truncated GLB");
+  expect_error(Builder::write("cut.glb", glb.substr(0, glb.size() - 8)), "truncated GLB");
+  std::string version = glb;
+  version[4] = 1;
+  expect_error(Builder::write("version.glb", version), "GLB version 1");
+
+  Builder b = two_bones();
+  b.doc["skins"] = json::array();
+  b.doc["nodes"][2].erase("skin");
+  expect_error(b.write_glb("no_skin.glb"), "no skin");
+
+  b = two_bones();
+  std::vector<std::uint16_t> bad = {0, 1, 9, 2, 1, 3};
+  b.doc["meshes"][0]["primitives"][0]["indices"] = b.accessor(bad, kUnsignedShort, "SCALAR");
+  expect_error(b.write_glb("bad_index.glb"), "index 9 is out of range");
+
+  b = two_bones();
+  std::vector<std::uint8_t> joints = {0, 0, 0, 0, 5, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] =
+      b.accessor(joints, kUnsignedByte, "VEC4");
+  expect_error(b.write_glb("bad_joint.glb"), "uses joint 5 of a skin with 2 joints");
+
+  b = two_bones();
+  b.doc["nodes"][1]["children"] = {0};
+  expect_error(b.write_glb("cycle.glb"), "cycle");
+
+  b = two_bones();
+  std::vector<float> one = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  b.doc["skins"][0]["inverseBindMatrices"] = b.accessor(one, kFloat, "MAT4");
+  expect_error(b.write_glb("few_ibm.glb"), "1 matrices for 2 joints");
+
+  b = two_bones();
+  b.doc["accessors"][b.doc["meshes"][0]["primitives"][0]["indices"].get<int>()]["count"] = 402;
+  expect_error(b.write_glb("long_accessor.glb"), "do not fit in bufferView");
+
+  b = two_bones();
+  b.doc["accessors"][b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()]
+       ["count"] = 5;
+  expect_error(b.write_glb("more_positions.glb"), "JOINTS_0 must have one element per vertex (5)");
+
+  b = two_bones();
+  b.doc["bufferViews"][0]["byteLength"] = 100000;
+  expect_error(b.write_glb("long_view.glb"), "reaches past the end of its buffer");
+
+  b = two_bones();
+  b.doc["asset"]["version"] = "1.0";
+  expect_error(b.write_glb("version_one.glb"), "not a valid glTF 2.0 file");
+
+  b = two_bones();
+  b.doc["nodes"][2]["mesh"] = 7;
+  expect_error(b.write_glb("no_mesh.glb"), "mesh 7 does not exist");
+
+  b = two_bones();
+  b.doc["nodes"][0]["children"] = {"one"};
+  expect_error(b.write_glb("bad_child.glb"), "expected a non-negative integer");
+
+  b = two_bones();
+  std::vector<float> nan = {0, 0, 0, 1, NAN, 0, 0, 1, 0, 1, 1, 0};
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = b.accessor(nan, kFloat, "VEC3");
+  expect_error(b.write_glb("nan.glb"), "not finite");
+
+  b = two_bones();
+  b.doc["meshes"][0]["primitives"][0]["mode"] = 0;
+  expect_error(b.write_glb("points.glb"), "no skinned triangle mesh");
+}
+
+TEST(GltfRead, CuttingOrCorruptingAGlbAnywhereGivesAFileOrAnErrorNeverACrash) {
+  const std::string glb = two_bones().glb();
+  int serial = 0;
+  auto attempt = [&](const std::string& bytes) {
+    std::string path =
+        Builder::write("fuzz_" + std::to_string(serial++) + ".glb", bytes);  // one test: no clash
+    try {
+      read_skinned_gltf(path);
+    } catch (const Error&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << path << ": " << e.what();
+    }
+    fs::remove(path);
+  };
+  for (std::size_t size = 0; size < glb.size(); size += 3) attempt(glb.substr(0, size));
+  for (std::size_t at = 0; at < glb.size(); ++at) {
+    std::string changed = glb;
+    changed[at] = static_cast<char>(changed[at] ^ 0x5A);
+    attempt(changed);
+  }
+}

@@ -1,0 +1,155 @@
+// `autorig skin`: rigid skinning, each shell whole to one joint.
+//   autorig skin IN.glb -o OUT.glb [--strategy NAME] [--overrides F] [--report R.json]
+//       re-skins a skinned glTF against its own skeleton; the file's weights are never read, and
+//       everything but the weights is written back as it was;
+//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json
+//       skins a mesh (OBJ, PLY, OFF, STL or a glTF's mesh) to a rig built from a template or read
+//       from a skeleton file, writing a new skinned .glb or the weights as JSON.
+// Everything is computed before any file is touched, and all outputs appear together or not at all.
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli/command.h"
+#include "cli/skin_stage.h"
+#include "framework/skeleton_json.h"
+#include "skinning/skin_report.h"
+
+namespace autorig::cli {
+namespace {
+
+struct SkinArgs {
+  std::string input_path;  // a skinned glTF to re-skin; empty with --rig
+  RigAndMeshArgs rig;      // --rig, --mesh, --guides and the outputs
+};
+
+std::string json_text(const nlohmann::ordered_json& json) {
+  return json.dump(2) + "\n";
+}
+
+std::string report_text(const Mesh& mesh, const Rig& rig, const SkinResult& result) {
+  const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
+  return json_text(shell_report_to_json(input, result.assignments, result.strategy));
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) warn(w);
+}
+
+std::string written_text(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::string out;
+  for (const auto& [what, path] : files) out += fmt::format("  {} -> {}\n", what, path);
+  return out;
+}
+
+int run_reskin(const SkinArgs& args) {
+  const RigAndMeshArgs& a = args.rig;
+  SkinnedFile file = read_skinned_gltf(args.input_path);
+  print_warnings(file.warnings);
+  SkinResult result = skin_mesh(file.mesh, file.rig, a.strategy, a.overrides_path);
+  print_warnings(result.unmatched_overrides);
+
+  OutputSet outputs;
+  std::vector<std::pair<std::string, std::string>> written;
+  if (has_extension(a.output_path, ".json")) {
+    outputs.add_text(a.output_path, json_text(weights_to_json(file.rig.skeleton, result.weights)));
+    written.emplace_back("weights", a.output_path);
+  } else {
+    outputs.add(a.output_path,
+                [&](const std::string& path) { write_reskinned_glb(file, result.weights, path); });
+    written.emplace_back("re-skinned glTF", a.output_path);
+  }
+  if (!a.report_path.empty()) {
+    outputs.add_text(a.report_path, report_text(file.mesh, file.rig, result));
+    written.emplace_back("shell report", a.report_path);
+  }
+  outputs.commit();
+  print(skin_summary(args.input_path, file.mesh, file.rig, result) + written_text(written));
+  return exit_ok;
+}
+
+}  // namespace
+
+int skin_rig_and_mesh(const RigAndMeshArgs& a) {
+  Rig rig = load_rig(a.rig_path, a.guides_path);
+  std::vector<std::string> warnings;
+  Mesh mesh = load_mesh(a.mesh_path, warnings);
+  print_warnings(warnings);
+  SkinResult result = skin_mesh(mesh, rig, a.strategy, a.overrides_path);
+  print_warnings(result.unmatched_overrides);
+
+  OutputSet outputs;
+  std::vector<std::pair<std::string, std::string>> written;
+  if (has_extension(a.output_path, ".json")) {
+    outputs.add_text(a.output_path, json_text(weights_to_json(rig.skeleton, result.weights)));
+    written.emplace_back("weights", a.output_path);
+  } else {
+    outputs.add(a.output_path, [&](const std::string& path) {
+      write_skinned_glb(mesh, rig, result.weights, path);
+    });
+    written.emplace_back("skinned glTF", a.output_path);
+  }
+  if (!a.report_path.empty()) {
+    outputs.add_text(a.report_path, report_text(mesh, rig, result));
+    written.emplace_back("shell report", a.report_path);
+  }
+  if (!a.skeleton_path.empty()) {
+    outputs.add_text(a.skeleton_path, skeleton_to_text(rig));
+    written.emplace_back("skeleton", a.skeleton_path);
+  }
+  outputs.commit();
+  print(skin_summary(a.mesh_path, mesh, rig, result) + written_text(written));
+  return exit_ok;
+}
+
+void add_skin_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<SkinArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "skin", "Rigid-skin a mesh: each shell (connected piece) follows exactly one joint");
+  sub->footer(
+      "\nTwo forms:\n"
+      "  autorig skin IN.glb -o OUT.glb [OPTIONS]\n"
+      "      re-skin a skinned glTF against its own skeleton (everything but the weights kept)\n"
+      "  autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o "
+      "OUT.glb|OUT.json [OPTIONS]\n"
+      "      skin a mesh to a rig built from a template, or read from a skeleton file\n\n" +
+      exit_codes_help());
+  CLI::Option* input = sub->add_option(
+      "IN", args->input_path,
+      "Skinned glTF (.glb/.gltf) to re-skin against its own skeleton; its weights are never read");
+  CLI::Option* rig =
+      sub->add_option("-r,--rig", args->rig.rig_path,
+                      "Rig template (JSON) or skeleton file (\"format\": \"autorig-skeleton\")");
+  CLI::Option* mesh =
+      sub->add_option("-m,--mesh", args->rig.mesh_path,
+                      "Mesh to skin with --rig: OBJ, PLY, OFF, STL, or the meshes of a glTF");
+  CLI::Option* guides = sub->add_option("-g,--guides", args->rig.guides_path,
+                                        "Guides file (JSON) for a rig template given with --rig");
+  sub->add_option("-o,--output", args->rig.output_path,
+                  "File to write: a skinned .glb, or .json for the weights alone (per joint, "
+                  "vertex -> weight)")
+      ->required()
+      ->check(output_extension({".glb", ".json"}));
+  sub->add_option("--report", args->rig.report_path,
+                  "Also write the per-shell report (JSON): joint, confidence, reason, candidates")
+      ->check(output_extension({".json"}));
+  sub->add_option(
+      "--overrides", args->rig.overrides_path,
+      "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
+  add_strategy_options(sub, args->rig.strategy);
+  input->excludes(rig)->excludes(mesh)->excludes(guides);
+  rig->needs(mesh);
+  mesh->needs(rig);
+  guides->needs(rig);
+  sub->callback([args, &action, sub] {
+    if (args->input_path.empty() && args->rig.rig_path.empty())
+      throw CLI::RequiredError(sub->get_name() +
+                               ": give a skinned glTF to re-skin (IN.glb), or --rig and --mesh");
+    if (!args->input_path.empty())
+      action = [args] { return run_reskin(*args); };
+    else
+      action = [args] { return skin_rig_and_mesh(args->rig); };
+  });
+}
+
+}  // namespace autorig::cli

@@ -1,0 +1,247 @@
+#include "cli/skin_stage.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli/command.h"
+#include "framework/error.h"
+#include "framework/rig_template.h"
+#include "framework/skeleton_json.h"
+#include "skinning/mesh_io.h"
+
+namespace autorig::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The flagged shells the summary lists before pointing at the report for the rest.
+constexpr std::size_t flagged_listed = 40;
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  if (from.empty()) return text;
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string strategy_help() {
+  std::string help = "Rigid strategy (each shell goes, whole, to one joint); default: " +
+                     default_rigid_strategy() + ".";
+  for (const RigidStrategyInfo& s : rigid_strategies()) help += "\n  " + s.name + ": " + s.help;
+  return help;
+}
+
+}  // namespace
+
+bool has_extension(const std::string& path, const std::string& extension) {
+  if (path.size() < extension.size()) return false;
+  return std::equal(extension.begin(), extension.end(),
+                    path.end() - static_cast<std::ptrdiff_t>(extension.size()), [](char a, char b) {
+                      return std::tolower(static_cast<unsigned char>(a)) ==
+                             std::tolower(static_cast<unsigned char>(b));
+                    });
+}
+
+CLI::Validator output_extension(const std::vector<std::string>& extensions) {
+  std::string list = fmt::format("{}", fmt::join(extensions, " or "));
+  return CLI::Validator(
+      [extensions, list](std::string& path) -> std::string {
+        for (const std::string& e : extensions)
+          if (has_extension(path, e)) return "";
+        return "'" + path + "': expected a file name ending in " + list;
+      },
+      "", "output file");
+}
+
+void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
+  std::vector<std::string> names;
+  for (const RigidStrategyInfo& s : rigid_strategies()) names.push_back(s.name);
+  sub->add_option("-s,--strategy", args.strategy, strategy_help())
+      ->type_name("NAME")
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            try {
+              find_rigid_strategy(name);
+              return "";
+            } catch (const Error& e) {
+              return e.message();
+            }
+          },
+          "{" + fmt::format("{}", fmt::join(names, ",")) + "}", "strategy"));
+  sub->add_option("--review-threshold", args.review_threshold,
+                  "Shells with a confidence under this are flagged for review")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+}
+
+Rig load_rig(const std::string& path, const std::string& guides_path) {
+  nlohmann::json json = read_json_file(path);
+  if (json.is_object() && json.contains("format") && json["format"] == "autorig-skeleton") {
+    if (!guides_path.empty())
+      throw Error(guides_path, "",
+                  "guides place the joints of a rig template, but " + path +
+                      " is a skeleton file (its joints are already placed)");
+    return rig_from_skeleton_json(json, path);
+  }
+  RigTemplate rig_template = load_template_json(json, path);
+  std::optional<GuideFile> guides;
+  if (!guides_path.empty()) guides = load_guides(guides_path);
+  return build_rig(rig_template, guides ? &*guides : nullptr);
+}
+
+Mesh load_mesh(const std::string& path, std::vector<std::string>& warnings) {
+  if (has_extension(path, ".glb") || has_extension(path, ".gltf")) {
+    SkinnedFile file = read_skinned_gltf(path);
+    warnings.insert(warnings.end(), file.warnings.begin(), file.warnings.end());
+    return std::move(file.mesh);
+  }
+  return read_mesh(path);
+}
+
+SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strategy,
+                     const std::string& overrides_path) {
+  const RigidStrategyInfo& info =
+      find_rigid_strategy(strategy.strategy.empty() ? default_rigid_strategy() : strategy.strategy);
+  // A broken overrides file fails before any work is done.
+  std::optional<OverrideSet> overrides;
+  if (!overrides_path.empty()) overrides = load_overrides(overrides_path);
+
+  SkinResult result;
+  result.strategy = info.name;
+  result.shells = find_shells(mesh);
+  const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
+  RigidOptions options;
+  options.review_threshold = strategy.review_threshold;
+  result.assignments = info.run(input, options);
+  if (overrides)
+    result.unmatched_overrides = apply_overrides(*overrides, input, result.assignments);
+  result.weights = Weights::rigid(joints_per_vertex(input, result.assignments));
+  return result;
+}
+
+std::string joint_name(const Skeleton& skeleton, int joint) {
+  if (joint < 0 || static_cast<std::size_t>(joint) >= skeleton.size()) return "(none)";
+  return skeleton[static_cast<std::size_t>(joint)].id;
+}
+
+std::string shell_label(const Mesh& mesh, const Shells& shells, std::size_t shell) {
+  ShellKey key = shell_key(mesh, shells, shell);
+  return fmt::format("shell {} ({} welded vertices, centre [{:.6g}, {:.6g}, {:.6g}])", shell,
+                     key.welded_vertices, key.center.x(), key.center.y(), key.center.z());
+}
+
+std::string skin_summary(const std::string& mesh_path, const Mesh& mesh, const Rig& rig,
+                         const SkinResult& result) {
+  const Skeleton& skeleton = rig.skeleton;
+  std::size_t flagged = 0, overridden = 0;
+  for (const ShellAssignment& a : result.assignments) {
+    flagged += a.flagged ? 1 : 0;
+    overridden += a.overridden ? 1 : 0;
+  }
+  std::string out =
+      fmt::format("skinned {}: {} vertices, {} shells, {} joints{}, strategy {}\n", mesh_path,
+                  mesh.vertex_count(), result.shells.count(), skeleton.size(),
+                  rig.name.empty() ? "" : " (" + rig.name + ")", result.strategy);
+  if (overridden > 0)
+    out += fmt::format("{} shell{} set by overrides\n", overridden, overridden == 1 ? "" : "s");
+  if (flagged == 0) {
+    out += "no shell flagged for review\n";
+    return out;
+  }
+  out += fmt::format("{} shell{} flagged for review:\n", flagged, flagged == 1 ? "" : "s");
+  std::size_t listed = 0;
+  for (std::size_t s = 0; s < result.assignments.size(); ++s) {
+    const ShellAssignment& a = result.assignments[s];
+    if (!a.flagged) continue;
+    if (listed++ == flagged_listed) {
+      out += fmt::format("  ... and {} more (the report lists every shell)\n",
+                         flagged - flagged_listed);
+      break;
+    }
+    std::vector<std::string> candidates;
+    for (std::size_t c = 0; c < a.candidates.size() && c < 2; ++c)
+      candidates.push_back(joint_name(skeleton, a.candidates[c]));
+    out += fmt::format(
+        "  {}: {} (confidence {:.2f}); candidates {}{}\n", shell_label(mesh, result.shells, s),
+        joint_name(skeleton, a.joint), a.confidence,
+        candidates.empty() ? std::string("none") : fmt::format("{}", fmt::join(candidates, ", ")),
+        a.reason.empty() ? "" : ": " + a.reason);
+  }
+  return out;
+}
+
+void warn(const std::string& message) {
+  std::cerr << "autorig: warning: " << message << std::endl;
+}
+
+void OutputSet::add(const std::string& path, std::function<void(const std::string&)> write) {
+  for (const Pending& p : pending_)
+    if (fs::path(p.path).lexically_normal() == fs::path(path).lexically_normal())
+      throw Error(path, "", "two outputs would go to the same file");
+  pending_.push_back({path, std::move(write)});
+}
+
+void OutputSet::add_text(const std::string& path, std::string text) {
+  add(path,
+      [text = std::move(text)](const std::string& temp) { write_file_atomically(temp, text); });
+}
+
+void OutputSet::commit() {
+  std::vector<std::string> temps, placed;
+  auto clean_up = [&] {
+    std::error_code ignored;
+    for (const std::string& t : temps) fs::remove(t, ignored);
+    for (const std::string& p : placed) fs::remove(p, ignored);
+  };
+  // Messages name the output, not its temporary.
+  auto rename_temps = [&](std::string message) {
+    for (std::size_t i = 0; i < temps.size(); ++i)
+      message = replace_all(message, temps[i], pending_[i].path);
+    return message;
+  };
+  try {
+    for (const Pending& p : pending_) {
+      fs::path target(p.path);
+      if (target.filename().empty()) throw OutputError(p.path + ": not a file name");
+      fs::path temp = target.parent_path() / ("." + target.filename().string() + ".autorig-" +
+                                              std::to_string(static_cast<long>(::getpid())));
+      temps.push_back(temp.string());
+      p.write(temp.string());
+    }
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      std::error_code ec;
+      if (fs::is_directory(pending_[i].path, ec))
+        throw OutputError(pending_[i].path + ": is a folder, not a file");
+      fs::rename(temps[i], pending_[i].path, ec);
+      if (ec)
+        throw OutputError(pending_[i].path +
+                          ": cannot move the finished file into place: " + ec.message());
+      placed.push_back(pending_[i].path);
+    }
+  } catch (const autorig::OutputError& e) {
+    std::string message = rename_temps(e.what());
+    clean_up();
+    throw OutputError(message);
+  } catch (const Error& e) {
+    // Not the output's fault (the writer refused the data): the input's error, as it is.
+    clean_up();
+    throw Error(e.file() == "" ? "" : rename_temps(e.file()), e.pointer(), e.message(), e.line(),
+                e.column());
+  } catch (const fs::filesystem_error& e) {
+    std::string message = rename_temps(e.what());
+    clean_up();
+    throw OutputError(message);
+  } catch (...) {
+    clean_up();
+    throw;
+  }
+}
+
+}  // namespace autorig::cli

@@ -1,0 +1,99 @@
+// What the skinning subcommands (skin, rig, eval, shells) share: reading a rig (template or
+// skeleton file) and a mesh (OBJ/PLY/OFF/STL or a glTF's mesh), running the rigid-skin stage
+// (shells, strategy, overrides, per-vertex joints), the summary a rigger reads, warnings, and
+// writing several outputs so that either all of them appear or none does.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "framework/builder.h"
+#include "skinning/gltf_io.h"
+#include "skinning/overrides.h"
+#include "skinning/rigid.h"
+#include "skinning/shells.h"
+#include "skinning/weights.h"
+
+namespace autorig::cli {
+
+// --strategy (its help lists rigid_strategies(), the default first) and --review-threshold.
+struct StrategyArgs {
+  std::string strategy;  // empty: the default
+  double review_threshold = RigidOptions{}.review_threshold;
+};
+void add_strategy_options(CLI::App* sub, StrategyArgs& args);
+
+// A rig from a template (built with `guides_path` when given) or from a skeleton file ("format":
+// "autorig-skeleton"). Throws Error for a broken file, or for guides given with a skeleton file.
+Rig load_rig(const std::string& path, const std::string& guides_path);
+
+// A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb (their weights unused).
+// The glTF reader's warnings are added to `warnings`.
+Mesh load_mesh(const std::string& path, std::vector<std::string>& warnings);
+
+// The rigid-skin stage on one mesh and rig: find_shells, the strategy, the overrides, then one
+// joint per vertex. `shells` and `assignments` stay valid together with the mesh and the rig.
+struct SkinResult {
+  std::string strategy;
+  Shells shells;
+  std::vector<ShellAssignment> assignments;
+  std::vector<std::string> unmatched_overrides;  // one message per override that matched no shell
+  Weights weights;
+};
+SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strategy,
+                     const std::string& overrides_path);
+
+// "shell 17 (64 welded vertices, centre [x, y, z])": how the summary and eval name a shell; the
+// centre and welded vertex count are an override's key, so a rigger can copy them into an overrides
+// file.
+std::string shell_label(const Mesh& mesh, const Shells& shells, std::size_t shell);
+std::string joint_name(const Skeleton& skeleton, int joint);
+
+// The summary every skinning command prints: the mesh, shells and strategy, then the flagged shells
+// (id, joint, the best two candidates, the reason).
+std::string skin_summary(const std::string& mesh_path, const Mesh& mesh, const Rig& rig,
+                         const SkinResult& result);
+
+// Prints "autorig: warning: ..." on stderr.
+void warn(const std::string& message);
+
+// Several output files written together: each is first written to a temporary beside its target,
+// then all are renamed into place. If anything fails, every temporary (and every file already
+// renamed) is removed and the error is rethrown (autorig::OutputError and filesystem errors as
+// OutputError), so a failed command leaves no output.
+class OutputSet {
+ public:
+  // `write` writes the output to the path it is given.
+  void add(const std::string& path, std::function<void(const std::string&)> write);
+  void add_text(const std::string& path, std::string text);
+  void commit();
+
+ private:
+  struct Pending {
+    std::string path;
+    std::function<void(const std::string&)> write;
+  };
+  std::vector<Pending> pending_;
+};
+
+// The one job of `autorig skin --rig ... --mesh ...` and `autorig rig`: a rig (template or skeleton
+// file) and a mesh in, a new skinned .glb (or the weights as .json), the report and the skeleton
+// file out. Returns the exit code.
+struct RigAndMeshArgs {
+  std::string rig_path, guides_path, mesh_path;
+  std::string output_path, report_path, skeleton_path, overrides_path;
+  StrategyArgs strategy;
+};
+int skin_rig_and_mesh(const RigAndMeshArgs& args);
+
+// Checks an output option's file name: one of `extensions` (".glb", ".json" ...).
+CLI::Validator output_extension(const std::vector<std::string>& extensions);
+
+// "out/a.glb" ends with ".glb" (ASCII case-insensitive).
+bool has_extension(const std::string& path, const std::string& extension);
+
+}  // namespace autorig::cli
