@@ -384,6 +384,7 @@ class Builder {
       j.side = side_name(chain(r).side.value_or(inst.module->side()));
       j.position = positions_.at(id);
       j.orientation = orientations_.at(id);
+      j.deform = inst.module->deforms(chain(r).labels[static_cast<std::size_t>(r.position)]);
       rig.skeleton.add(std::move(j));
     }
     rig.skeleton.validate();

@@ -72,6 +72,11 @@ class ModuleBase {
   // World positions of every joint of chains(), by ID. The default spreads each chain along the
   // guide line of its key; modules with derived joints (twists, correctives) override it.
   virtual std::map<std::string, Vec3> place(const ModuleGuides& guides) const;
+  // Whether the joint of this label moves the mesh; false for control joints (a placement root).
+  virtual bool deforms(const std::string& label) const {
+    (void)label;
+    return true;
+  }
 
  protected:
   // A joint ID of this module: the naming pattern filled with (name, side, label).

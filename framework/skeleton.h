@@ -20,6 +20,9 @@ struct Joint {
   std::string side;    // "left", "right", "center" or empty
   Vec3 position = Vec3::Zero();          // world-space bind position
   Quat orientation = Quat::Identity();   // world-space bind orientation
+  // False for a control joint that moves other joints but never the mesh (a rig's placement root on
+  // the ground); skinning gives it no shell.
+  bool deform = true;
 };
 
 class Skeleton {

@@ -56,6 +56,7 @@ ordered_json skeleton_to_json(const Rig& rig) {
     o["parent"] = id_or_null(s, j.parent);
     o["module"] = j.module;
     o["side"] = j.side;
+    o["deform"] = j.deform;
     o["chain"] = rig.chains.chains()[static_cast<std::size_t>(rig.chains.chain_of(index))].name;
     o["previous"] = s[static_cast<std::size_t>(rig.chains.previous(index))].id;
     o["next"] = s[static_cast<std::size_t>(rig.chains.next(index))].id;
@@ -117,6 +118,10 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
     }
     joint.module = o.value("module", "");
     joint.side = o.value("side", "");
+    if (o.contains("deform")) {
+      if (!o["deform"].is_boolean()) fail(at + "/deform", "expected true or false");
+      joint.deform = o["deform"].get<bool>();
+    }
     auto p = point(o.value("position", json()), at + "/position", 3);
     joint.position = Vec3(p[0], p[1], p[2]);
     auto q = point(o.value("orientation", json::array({0, 0, 0, 1})), at + "/orientation", 4);

@@ -14,6 +14,8 @@ class Root : public ModuleBasic {
 
   std::vector<ChainDef> chains() const override { return {make_chain("", {"", "cog"})}; }
   std::vector<std::string> extra_guide_keys() const override { return {"cog"}; }
+  // root_C places the whole rig on the ground; the body hangs from the cog.
+  bool deforms(const std::string& label) const override { return label != ""; }
 
   std::map<std::string, Vec3> place(const ModuleGuides& guides) const override {
     const std::string root = id(""), cog = id("cog");

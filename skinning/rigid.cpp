@@ -62,6 +62,20 @@ NearestTwo nearest_two(const Skeleton& skeleton, const Vec3& p) {
 
 int nearest_joint(const Skeleton& skeleton, const Vec3& p) { return nearest_two(skeleton, p).first; }
 
+int nearest_deforming_joint(const Skeleton& skeleton, const Vec3& p) {
+  int best = -1;
+  double best_d2 = 0;
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    if (!skeleton[j].deform) continue;
+    const double d2 = (skeleton[j].position - p).squaredNorm();
+    if (best < 0 || d2 < best_d2) {
+      best = static_cast<int>(j);
+      best_d2 = d2;
+    }
+  }
+  return best >= 0 ? best : nearest_joint(skeleton, p);
+}
+
 double distance_margin(double best, double second) {
   if (!(second > 0)) return 0;
   double m = 1.0 - best / second;
@@ -114,7 +128,7 @@ std::vector<int> joints_per_vertex(const RigidInput& input, const std::vector<Sh
   for (std::size_t v = 0; v < out.size(); ++v) {
     const std::int32_t s = v < input.shells.shell_of.size() ? input.shells.shell_of[v] : -1;
     if (s >= 0) out[v] = shells[static_cast<std::size_t>(s)].joint;
-    if (out[v] < 0) out[v] = rigid_detail::nearest_joint(input.skeleton, rigid_detail::position(mesh, static_cast<std::uint32_t>(v)));
+    if (out[v] < 0) out[v] = rigid_detail::nearest_deforming_joint(input.skeleton, rigid_detail::position(mesh, static_cast<std::uint32_t>(v)));
   }
   return out;
 }

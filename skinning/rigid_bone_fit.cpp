@@ -68,8 +68,8 @@ constexpr double kHubCentred = 0.15;      // |share - 0.5| up to this: centred o
 constexpr double kHubSize = 1.0;          // a hub is no longer than the two bones meeting at it
 constexpr double kSideCap = 0.45;         // confidence cap when a nearer side joint was passed over
 constexpr double kRootCap = 0.45;         // confidence cap for a shell given to a branching root
-constexpr double kFastenTie = 1.1;        // a fit this close to a tie (d2/d1) may follow what it is fastened to
-constexpr double kFastenInside = 0.5;     // share of a piece's box inside the larger piece's box
+constexpr double kFastenTie = 1.15;       // a fit this close to a tie (d2/d1) may follow what it is fastened to
+constexpr double kFastenInside = 0.25;    // share of a piece's box inside the larger piece's box
 constexpr double kFastenLarger = 1.5;     // the larger piece's box diagonal, in the piece's
 constexpr double kFastenConfidence = 0.6;
 constexpr double kNestedConfidence = 0.55;
@@ -186,9 +186,14 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
   for (std::size_t ju = 0; ju < n; ++ju)
     m.branching_root[ju] = skeleton[ju].parent < 0 && chain.children(static_cast<int>(ju)).size() >= 2;
   std::vector<char> dropped(n, 0);
+  for (std::size_t ju = 0; ju < n; ++ju)
+    if (!skeleton[ju].deform) {
+      dropped[ju] = 1;  // a control joint (a placement root): no bone, no shell
+      m.candidate[ju] = 0;
+    }
   for (std::size_t ju = 0; ju < n; ++ju) {
     const int j = static_cast<int>(ju);
-    if (!chain.children(j).empty()) continue;
+    if (!chain.children(j).empty() || dropped[ju]) continue;
     for (std::size_t k = 0; k < n; ++k)
       if (k != ju && !chain.children(static_cast<int>(k)).empty() &&
           (pos(static_cast<int>(k)) - pos(j)).norm() <= kCoincident * model_size) {
@@ -230,6 +235,7 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
   };
   for (std::size_t ju = 0; ju < n; ++ju) {
     const int j = static_cast<int>(ju);
+    if (!skeleton[ju].deform) continue;
     for (int c : m.reaches[ju]) add(j, pos(j), pos(c));
     if (!chain.children(j).empty() || dropped[ju]) continue;
     const int prev = chain.previous(j);
@@ -467,7 +473,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     for (int j : measure)
       if (nearest < 0 || better(j, nearest)) nearest = j;
     if (d.order.empty()) {  // nothing allowed has a bone: the nearest joint by position
-      d.joint = rigid_detail::nearest_joint(skeleton, centroid);
+      d.joint = rigid_detail::nearest_deforming_joint(skeleton, centroid);
       d.order = {d.joint};
       d.scores = {(centroid - jpos(d.joint)).norm()};
       d.confidence = 0;

@@ -34,6 +34,8 @@ Vec3 shell_mean(const Mesh& mesh, const Shells& shells, std::size_t shell);
 
 // The joint closest to `p` (the lowest index on a tie); -1 for an empty skeleton.
 int nearest_joint(const Skeleton& skeleton, const Vec3& p);
+// The nearest joint that moves the mesh (Joint::deform); the nearest of all where none does.
+int nearest_deforming_joint(const Skeleton& skeleton, const Vec3& p);
 // The two closest joints and their distances (second = -1 when there is one joint).
 struct NearestTwo {
   int first = -1, second = -1;

@@ -233,6 +233,28 @@ TEST(BoneFit, APieceOnABranchingRootsBoneIsFlagged) {
   EXPECT_FALSE(chain.shell[0].flagged);
 }
 
+TEST(BoneFit, AControlJointThatMovesNoMeshTakesNoShell) {
+  // A template's placement root on the ground, its bone up to the centre of gravity: a piece beside
+  // that bone, between the legs, goes to the nearest joint that moves the mesh.
+  autorig::Skeleton sk = skeleton({{"root", "", Vec3(0, 0, 0)},
+                                   {"cog", "root", Vec3(0, 20, 0)},
+                                   {"hip", "cog", Vec3(3, 19, 0)},
+                                   {"knee", "hip", Vec3(3, 10, 0)},
+                                   {"ankle", "knee", Vec3(3, 1, 0)}});
+  Mesh mesh;
+  add_box(mesh, Vec3(0.5, 12, -1), Vec3(1.5, 17, 1));
+  EXPECT_EQ(run(rigid_bone_fit, mesh, sk, hierarchy_chains(sk)).joint(0), "root");
+  autorig::Skeleton placed;
+  for (std::size_t i = 0; i < sk.size(); ++i) {
+    autorig::Joint j = sk[i];
+    j.deform = j.id != "root";
+    placed.add(j);
+  }
+  const StrategyRun fit = run(rigid_bone_fit, mesh, placed, hierarchy_chains(placed));
+  EXPECT_EQ(fit.joint(0), "hip");
+  for (int c : fit.shell[0].candidates) EXPECT_NE(c, 0);
+}
+
 TEST(BoneFit, ASampleEquallyNearTwoBonesCountsHalfToEach) {
   // Two joints at one place with bones along the same line: nothing tells them apart, so the
   // shell is flagged rather than given with full confidence.
