@@ -59,6 +59,7 @@ struct BenchOptions {
   std::string configs = (fs::path(AUTORIG_SOURCE_DIR) / "configs").string();
   int repeat = 3;
   bool blender = true;
+  std::size_t blender_max = 100'000;  // Blender's bone heat grows fast: larger sizes are left out
 };
 
 template <class F>
@@ -247,7 +248,9 @@ SizeResult bench_size(const BenchOptions& options, const Rig& rig, std::size_t s
     r.by_strategy[s].end_to_end = run.seconds;
     r.by_strategy[s].peak_kib = run.peak_kib;
   }
-  if (!blender.empty()) {
+  if (!blender.empty() && size > options.blender_max)
+    r.blender_note = fmt::format("skipped (over --blender-max {})", options.blender_max);
+  if (!blender.empty() && size <= options.blender_max) {
     r.blender_tried = true;
     r.blender =
         time_blender(blender, input, (dir / fmt::format("bench_{}.blender.log", size)).string());
@@ -301,7 +304,8 @@ void print_size(const SizeResult& r, const SizeResult& first, const std::string&
   };
   std::cout << row("autorig skin, peak RSS", peak(d), peak(u));
   if (!r.blender_tried)
-    std::cout << "  Blender automatic weights: skipped (no `blender` on PATH)\n";
+    std::cout << "  Blender automatic weights: "
+              << (r.blender_note.empty() ? "skipped (no `blender` on PATH)" : r.blender_note) << "\n";
   else if (!r.blender)
     std::cout << "  Blender automatic weights: " << r.blender_note << "\n";
   else
@@ -363,6 +367,15 @@ int run(const BenchOptions& options) {
     std::cout.flush();
   }
   if (!results.empty()) print_targets(results.front(), results.back());
+  // Against Blender, on the largest file both ran on.
+  for (auto it = results.rbegin(); it != results.rend(); ++it) {
+    if (!it->blender) continue;
+    const double ratio = *it->blender / it->by_strategy[0].end_to_end;
+    std::cout << fmt::format("  {:<60} {:>8.0f}x     {}\n",
+                             fmt::format("Blender automatic weights / autorig skin at {} >= 100x", it->requested),
+                             ratio, ratio >= 100 ? "ok" : "MISSED");
+    break;
+  }
   return 0;
 }
 
@@ -388,6 +401,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool no_blender = false;
   app.add_flag("--no-blender", no_blender, "Do not time Blender even where it is on PATH");
+  app.add_option("--blender-max", options.blender_max,
+                 "Time Blender only on sizes up to this many vertices (its automatic weights take "
+                 "minutes beyond)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   options.blender = !no_blender;
   std::sort(options.sizes.begin(), options.sizes.end());
