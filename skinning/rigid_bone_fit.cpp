@@ -609,46 +609,96 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   auto box_inside = [&](std::size_t a, std::size_t b) {  // a's box within b's
     return (box_lo[a].array() >= box_lo[b].array() - tiny).all() && (box_hi[a].array() <= box_hi[b].array() + tiny).all();
   };
-  // The shells' boxes by x, in classes of width (each class at most twice as wide as the next), so
-  // that finding the boxes that meet one box along x looks only at a window of each class.
-  struct WidthClass {
-    double width = 0;                // the widest box in the class
-    std::vector<std::size_t> by_lo;  // its shells, by the low x of their boxes
-  };
-  std::vector<WidthClass> classes;
-  {
-    constexpr int kClasses = 48;
-    std::vector<std::vector<std::size_t>> members(kClasses);
-    const double unit_width = std::max(model_size, tiny) * std::ldexp(1.0, -(kClasses - 2));
-    for (std::size_t s = 0; s < shells.count(); ++s) {
-      const double w = box_hi[s].x() - box_lo[s].x();
-      int k = w > unit_width ? static_cast<int>(std::ceil(std::log2(w / unit_width))) : 0;
-      members[static_cast<std::size_t>(std::clamp(k, 0, kClasses - 1))].push_back(s);
-    }
-    for (std::vector<std::size_t>& list : members) {
-      if (list.empty()) continue;
-      WidthClass c;
-      for (std::size_t s : list) c.width = std::max(c.width, box_hi[s].x() - box_lo[s].x());
-      std::sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) {
-        return box_lo[a].x() < box_lo[b].x() || (box_lo[a].x() == box_lo[b].x() && a < b);
-      });
-      c.by_lo = std::move(list);
-      classes.push_back(std::move(c));
-    }
+  // A uniform grid over the shells' boxes, so that finding the boxes that meet one box looks at
+  // its neighbourhood only: each box is listed in every cell it covers (cells about as large as
+  // the typical box), except boxes that would cover more than kGridMaxCells cells, which every
+  // query checks.
+  constexpr std::size_t kGridMaxCells = 64;
+  const std::size_t shell_count = shells.count();
+  Vec3 grid_lo = Vec3::Constant(inf), grid_hi = -grid_lo;
+  std::vector<double> extents(shell_count);
+  for (std::size_t s = 0; s < shell_count; ++s) {
+    grid_lo = grid_lo.cwiseMin(box_lo[s]);
+    grid_hi = grid_hi.cwiseMax(box_hi[s]);
+    extents[s] = (box_hi[s] - box_lo[s]).maxCoeff();
   }
-  auto overlapping = [&](std::size_t s, auto&& visit) {  // every other shell whose box meets s's
-    const double from = box_lo[s].x() - tiny, to = box_hi[s].x() + tiny;
-    for (const WidthClass& c : classes) {
-      auto it = std::lower_bound(c.by_lo.begin(), c.by_lo.end(), from - c.width,
-                                 [&](std::size_t b, double x) { return box_lo[b].x() < x; });
-      for (; it != c.by_lo.end() && box_lo[*it].x() <= to; ++it) {
-        const std::size_t t = *it;
-        if (t == s || box_hi[t].x() < from) continue;
-        bool meet = true;
-        for (int k = 1; k < 3; ++k) meet &= box_lo[t][k] <= box_hi[s][k] + tiny && box_hi[t][k] >= box_lo[s][k] - tiny;
-        if (meet) visit(t);
-      }
+  double cell = std::max(model_size, tiny);
+  if (shell_count > 0) {
+    std::nth_element(extents.begin(), extents.begin() + static_cast<long>(shell_count / 2), extents.end());
+    const Vec3 span = (grid_hi - grid_lo).cwiseMax(Vec3::Constant(tiny));
+    // At least the median box, and no more cells than about eight per shell.
+    cell = std::max({extents[shell_count / 2], std::cbrt(span.prod() / (8.0 * static_cast<double>(shell_count))), tiny});
+  }
+  std::array<long, 3> dims{1, 1, 1};
+  for (int k = 0; k < 3 && shell_count > 0; ++k)
+    dims[static_cast<std::size_t>(k)] = std::clamp(static_cast<long>((grid_hi[k] - grid_lo[k]) / cell) + 1, 1L, 1L << 10);
+  auto cell_of = [&](double x, int k) {
+    const long c = static_cast<long>(std::floor((x - grid_lo[k]) / cell));
+    return std::clamp(c, 0L, dims[static_cast<std::size_t>(k)] - 1);
+  };
+  auto cell_range = [&](const Vec3& lo, const Vec3& hi) {
+    std::array<long, 6> r{};
+    for (int k = 0; k < 3; ++k) {
+      r[static_cast<std::size_t>(k)] = cell_of(lo[k] - tiny, k);
+      r[static_cast<std::size_t>(k + 3)] = cell_of(hi[k] + tiny, k);
     }
+    return r;
+  };
+  auto cells_in = [](const std::array<long, 6>& r) {
+    return static_cast<std::size_t>((r[3] - r[0] + 1) * (r[4] - r[1] + 1) * (r[5] - r[2] + 1));
+  };
+  const std::size_t cell_count = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
+  std::vector<std::uint32_t> cell_start(cell_count + 1, 0), cell_items, large;
+  {
+    auto for_cells = [&](std::size_t s, auto&& f) {
+      const std::array<long, 6> r = cell_range(box_lo[s], box_hi[s]);
+      for (long z = r[2]; z <= r[5]; ++z)
+        for (long y = r[1]; y <= r[4]; ++y)
+          for (long x = r[0]; x <= r[3]; ++x) f(static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x));
+    };
+    std::vector<char> is_large(shell_count, 0);
+    for (std::size_t s = 0; s < shell_count; ++s) {
+      if (cells_in(cell_range(box_lo[s], box_hi[s])) > kGridMaxCells) {
+        is_large[s] = 1;
+        large.push_back(static_cast<std::uint32_t>(s));
+        continue;
+      }
+      for_cells(s, [&](std::size_t c) { ++cell_start[c + 1]; });
+    }
+    for (std::size_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
+    cell_items.resize(cell_start[cell_count]);
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t s = 0; s < shell_count; ++s)
+      if (!is_large[s]) for_cells(s, [&](std::size_t c) { cell_items[fill[c]++] = static_cast<std::uint32_t>(s); });
+  }
+  std::vector<std::uint32_t> seen(shell_count, 0);
+  std::uint32_t query = 0;
+  auto boxes_meet = [&](std::size_t a, std::size_t b) {
+    return (box_lo[a].array() <= box_hi[b].array() + tiny).all() && (box_hi[a].array() >= box_lo[b].array() - tiny).all();
+  };
+  // Every other shell whose box meets s's, in increasing shell order.
+  std::vector<std::size_t> met_shells;
+  auto overlapping = [&](std::size_t s, auto&& visit) {
+    if (++query == 0) {  // the stamps wrapped around: start afresh
+      std::fill(seen.begin(), seen.end(), 0);
+      query = 1;
+    }
+    met_shells.clear();
+    auto consider = [&](std::uint32_t t) {
+      if (t == s || seen[t] == query) return;
+      seen[t] = query;
+      if (boxes_meet(s, t)) met_shells.push_back(t);
+    };
+    const std::array<long, 6> r = cell_range(box_lo[s], box_hi[s]);
+    for (long z = r[2]; z <= r[5]; ++z)
+      for (long y = r[1]; y <= r[4]; ++y)
+        for (long x = r[0]; x <= r[3]; ++x) {
+          const std::size_t c = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x);
+          for (std::uint32_t i = cell_start[c]; i < cell_start[c + 1]; ++i) consider(cell_items[i]);
+        }
+    for (std::uint32_t t : large) consider(t);
+    std::sort(met_shells.begin(), met_shells.end());
+    for (std::size_t t : met_shells) visit(t);  // (visit must not query again)
   };
 
   // Step 4: pieces fastened to a larger one. A fit that is a near tie between two bones (a jaw
