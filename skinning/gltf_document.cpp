@@ -16,6 +16,7 @@
 #include "framework/error.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
+#include "skinning/mesh_readers.h"
 
 namespace autorig::gltf_detail {
 
@@ -24,12 +25,7 @@ std::string pointer(const char* array, std::size_t index) {
 }
 
 FileBytes::FileBytes(const std::string& path) {
-  std::error_code ec;
-  auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw Error(path, "", "cannot open the file: it does not exist");
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(path, "", "cannot open the file: it is not a regular file");
+  mesh_readers::require_regular_file(path);
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error(path, "", "cannot open the file for reading");
   struct stat st {};

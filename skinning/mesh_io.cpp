@@ -30,13 +30,17 @@ namespace autorig {
 
 namespace mesh_readers {
 
-std::string read_whole_file(const std::string& path) {
+void require_regular_file(const std::string& path) {
   std::error_code ec;
   auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status))
     throw Error(path, "", "cannot open the file: it does not exist");
   if (!std::filesystem::is_regular_file(status))
     throw Error(path, "", "cannot open the file: it is not a regular file");
+}
+
+std::string read_whole_file(const std::string& path) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "", "cannot open the file for reading");
   in.seekg(0, std::ios::end);

@@ -14,6 +14,8 @@
 
 namespace autorig::mesh_readers {
 
+// Throws Error when `path` is missing or not a regular file (a folder, a device).
+void require_regular_file(const std::string& path);
 // The whole file as bytes. Throws Error when it is missing, not a regular file, or unreadable.
 std::string read_whole_file(const std::string& path);
 

@@ -191,4 +191,27 @@ inline Builder two_bones() {
   return b;
 }
 
+// two_bones() and a second skin: skin 1 lists tip and a new joint "end" (child of tip, at y = 2),
+// in a mesh space shifted by +10 in x (there tip's bind is at (10, 1, 0), so its IBM translates
+// by (-10, -1, 0)); "end" is node 3. Its mesh "second" is a triangle (10,1,0) (11,1,0) (10,2,0), the first two
+// vertices on tip and the third on end.
+inline Builder two_bones_and_a_second_skin() {
+  Builder b = two_bones();
+  b.doc["nodes"][1]["children"] = {3};
+  int end = b.node({{"name", "end"}, {"translation", {0, 1, 0}}});
+  std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -10, -1, 0, 1,
+                            1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -10, -2, 0, 1};
+  b.add("skins", {{"joints", {1, end}}, {"inverseBindMatrices", b.accessor(ibm, kFloat, "MAT4")}});
+  std::vector<float> positions = {10, 1, 0, 11, 1, 0, 10, 2, 0};
+  std::vector<std::uint8_t> joints = {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<float> weights = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  json prim = {{"attributes",
+                {{"POSITION", b.accessor(positions, kFloat, "VEC3")},
+                 {"JOINTS_0", b.accessor(joints, kUnsignedByte, "VEC4")},
+                 {"WEIGHTS_0", b.accessor(weights, kFloat, "VEC4")}}}};
+  b.add("meshes", {{"primitives", {prim}}});
+  b.node({{"name", "second"}, {"mesh", 1}, {"skin", 1}}, true);
+  return b;
+}
+
 }  // namespace gltf_test

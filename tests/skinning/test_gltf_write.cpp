@@ -474,21 +474,8 @@ TEST(GltfReskin, MoreThanFourInfluencesGoToJointsAndWeightsOne) {
 TEST(GltfReskin, AJointMissingFromASkinIsAppendedWithItsInverseBindMatrix) {
   // Skin 1 (mesh "second", in a space shifted by +10 in x) lists only tip and end; re-skinning
   // its vertices to root must add root to skin 1, bound where root is, in skin 1's space.
-  Builder b = two_bones();
-  b.doc["nodes"][1]["children"] = {3};
-  int end = b.node({{"name", "end"}, {"translation", {0, 1, 0}}});
-  std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -10, -1, 0, 1,
-                            1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -10, -2, 0, 1};
-  b.add("skins", {{"joints", {1, end}}, {"inverseBindMatrices", b.accessor(ibm, kFloat, "MAT4")}});
-  std::vector<float> positions = {10, 1, 0, 11, 1, 0, 10, 2, 0};
-  std::vector<std::uint8_t> joints = {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0};
-  std::vector<float> weights = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-  json prim = {{"attributes",
-                {{"POSITION", b.accessor(positions, kFloat, "VEC3")},
-                 {"JOINTS_0", b.accessor(joints, kUnsignedByte, "VEC4")},
-                 {"WEIGHTS_0", b.accessor(weights, kFloat, "VEC4")}}}};
-  b.add("meshes", {{"primitives", {prim}}});
-  b.node({{"name", "second"}, {"mesh", 1}, {"skin", 1}}, true);
+  Builder b = two_bones_and_a_second_skin();
+  const int end = 3;  // the node of joint "end"
   SkinnedFile f = read_skinned_gltf(b.write_glb("append.glb"));
   ASSERT_EQ(f.rig.skeleton.size(), 3u);
   std::vector<int> rigid = {0, 0, 1, 1, 0, 0, 0};  // "second" entirely on root
