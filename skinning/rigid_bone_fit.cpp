@@ -22,10 +22,10 @@
 //    go to the other side than a piece that is clearly on one side (mating parts of one hinge); two
 //    or more centred ones are split, the one reaching furthest toward P to P, the rest to C; a lone
 //    centred one is the housing at the end of P's bone and goes to P.
-// 4. Fastened pieces. A fit that is a near tie between two bones (second distance within 10% of
-//    the first: a jaw between the neck's bone and the head's, an ear beside the top of the head)
-//    follows the larger piece whose box holds at least half of its own, when that piece goes to
-//    the other of the two joints and is itself sure.
+// 4. Fastened pieces. A fit that is a near tie between two bones (second distance within 15% of
+//    the first: a jaw between the neck's bone and the head's, an ear beside the top of the head,
+//    a bolt on a plate near the next bone) follows the larger piece whose box holds most of its
+//    own (at least a quarter), when that piece goes to one of the two joints and is itself sure.
 // 5. Nested pieces. A side joint that would move nothing (a look-at joint between the eyes) takes
 //    the innermost pieces nested in a larger piece of its parent joint (an eye disc in its
 //    socket) when it is nearer to them than its parent's bone. A nearer side joint passed over
