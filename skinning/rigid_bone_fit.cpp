@@ -113,6 +113,14 @@ Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim) {
   return r.col(aim / 2) * (aim % 2 == 0 ? 1.0 : -1.0);
 }
 
+// The distance from p to joint j's bone (the nearest of its segments); infinite for a joint
+// without one.
+inline double bone_distance(const BoneModel& bones, std::size_t j, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t g : bones.segments_of[j]) best = std::min(best, segment_distance(p, bones.segments[g]));
+  return best;
+}
+
 BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& chain, double model_size) {
   const std::size_t n = skeleton.size();
   const double eps = 1e-9 * model_size;
@@ -428,8 +436,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       allowed[j] = bones.candidate[j] && (!bones.side_leaf[j] || inside(static_cast<int>(j)));
       lower[j] = upper[j] = inf;
       if (!bones.candidate[j] || bones.segments_of[j].empty()) continue;
-      double dc = inf;
-      for (std::size_t g : bones.segments_of[j]) dc = std::min(dc, segment_distance(centroid, bones.segments[g]));
+      const double dc = bone_distance(bones, j, centroid);
       lower[j] = std::max(0.0, dc - rho);
       upper[j] = dc + rho;
       first_candidate = std::min(first_candidate, upper[j]);
@@ -455,8 +462,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       const Vec3& p = points[i];
       const double w = weights[i];
       for (std::size_t q = 0; q < nm; ++q) {
-        double best = inf;
-        for (std::size_t g : bones.segments_of[static_cast<std::size_t>(measure[q])]) best = std::min(best, segment_distance(p, bones.segments[g]));
+        const double best = bone_distance(bones, static_cast<std::size_t>(measure[q]), p);
         sum[static_cast<std::size_t>(measure[q])] += w * best;
         if (keep) distances[i * nm + q] = best;
       }
@@ -521,20 +527,17 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     };
     const std::size_t qa = slot(d.joint), qb = d.second >= 0 ? slot(d.second) : 0;
     const std::size_t qp = hub >= 0 ? slot(hub_parent) : 0, qc = hub >= 0 ? slot(hub) : 0;
-    auto bone_distance = [&](std::size_t i, std::size_t q) {
-      if (keep) return distances[i * nm + q];
-      double best = inf;
-      for (std::size_t g : bones.segments_of[static_cast<std::size_t>(measure[q])]) best = std::min(best, segment_distance(points[i], bones.segments[g]));
-      return best;
+    auto sample_distance = [&](std::size_t i, std::size_t q) {
+      return keep ? distances[i * nm + q] : bone_distance(bones, static_cast<std::size_t>(measure[q]), points[i]);
     };
     if (d.second >= 0 || hub >= 0)
       for (std::size_t i = 0; i < ns; ++i) {
         if (d.second >= 0) {  // a sample equally near both bones counts half to each
-          const double da = bone_distance(i, qa), db = bone_distance(i, qb);
+          const double da = sample_distance(i, qa), db = sample_distance(i, qb);
           if (da < db) near_winner += weights[i];
           else if (da == db) near_winner += 0.5 * weights[i];
         }
-        if (hub >= 0 && bone_distance(i, qp) < bone_distance(i, qc)) near_parent += weights[i];
+        if (hub >= 0 && sample_distance(i, qp) < sample_distance(i, qc)) near_parent += weights[i];
       }
     if (d.second < 0) {
       d.share = 1;
@@ -771,9 +774,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
         if (diagonal(t) < diagonal(s) && box_inside(t, s)) innermost = false;
       });
       if (container < 0 || !innermost) continue;
-      double bone = inf;
-      for (std::size_t g : bones.segments_of[static_cast<std::size_t>(d.joint)])
-        bone = std::min(bone, segment_distance(centre[s], bones.segments[g]));
+      const double bone = bone_distance(bones, static_cast<std::size_t>(d.joint), centre[s]);
       int pick = -1;
       double pick_distance = inf;
       for (int l : idle_side) {
@@ -838,9 +839,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       }
     if (other < 0) continue;
     d.bridge = other;
-    d.bridge_score = inf;
-    for (std::size_t g : bones.segments_of[static_cast<std::size_t>(other)])
-      d.bridge_score = std::min(d.bridge_score, segment_distance(centre[s], bones.segments[g]));
+    d.bridge_score = bone_distance(bones, static_cast<std::size_t>(other), centre[s]);
     if (!(d.bridge_score < inf)) d.bridge_score = (centre[s] - jpos(other)).norm();
     d.confidence = std::min(d.confidence, kBridgeCap);
   }
