@@ -9,6 +9,7 @@
 
 #include "framework/error.h"
 #include "framework/registry.h"
+#include "framework/skeleton_json.h"
 
 namespace autorig {
 
@@ -419,6 +420,21 @@ Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides) {
 void validate_rig(const RigTemplate& rig_template, const GuideFile* guides) {
   if (rig_template.modules.empty()) throw Error(rig_template.file, "/modules", "the template has no modules");
   Builder(rig_template, guides, guides != nullptr).run();
+}
+
+Rig load_rig(const std::string& path, const std::string& guides_path) {
+  nlohmann::json document = read_json_file(path);
+  if (document.is_object() && document.contains("format") && document["format"] == "autorig-skeleton") {
+    if (!guides_path.empty())
+      throw Error(guides_path, "",
+                  "guides place the joints of a rig template, but " + path +
+                      " is a skeleton file (its joints are already placed)");
+    return rig_from_skeleton_json(document, path);
+  }
+  RigTemplate rig_template = load_template_json(document, path);
+  std::optional<GuideFile> guides;
+  if (!guides_path.empty()) guides = load_guides(guides_path);
+  return build_rig(rig_template, guides ? &*guides : nullptr);
 }
 
 }  // namespace autorig

@@ -26,4 +26,9 @@ Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides = nullptr
 // Throws like build_rig; guide positions are checked only when `guides` is given or inline.
 void validate_rig(const RigTemplate& rig_template, const GuideFile* guides = nullptr);
 
+// A rig from a file: a template (built with the guides at `guides_path` when it is not empty) or a
+// skeleton file ("format": "autorig-skeleton"). Throws Error for a broken file, or for guides given
+// with a skeleton file. The CLI and the bridges read rigs through this one function.
+Rig load_rig(const std::string& path, const std::string& guides_path = "");
+
 }  // namespace autorig

@@ -14,6 +14,9 @@ PACKAGES=(
   cmake ninja-build g++
   nlohmann-json3-dev libopenmesh-dev libfmt-dev libgtest-dev libcli11-dev
   libeigen3-dev python3-numpy
+  # FBX input (Assimp); the Python module (pybind11 against Debian's python3); the Blender bridge's
+  # tests run Debian's Blender headless.
+  libassimp-dev pybind11-dev python3-dev blender
 )
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

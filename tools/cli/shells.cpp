@@ -49,7 +49,7 @@ double median(const std::vector<std::size_t>& sorted) {
 
 int run_shells(const ShellsArgs& args) {
   std::vector<std::string> warnings;
-  Mesh mesh = load_mesh(args.mesh_path, warnings);
+  Mesh mesh = read_input_mesh(args.mesh_path, warnings);
   for (const std::string& w : warnings) warn(w);
   Shells shells = find_shells(mesh);
 

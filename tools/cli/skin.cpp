@@ -73,7 +73,7 @@ int run_reskin(const SkinArgs& args) {
 int skin_rig_and_mesh(const RigAndMeshArgs& a) {
   Rig rig = load_rig(a.rig_path, a.guides_path);
   std::vector<std::string> warnings;
-  Mesh mesh = load_mesh(a.mesh_path, warnings);
+  Mesh mesh = read_input_mesh(a.mesh_path, warnings);
   print_warnings(warnings);
   SkinResult result = skin_mesh(mesh, rig, a.strategy, a.overrides_path);
   print_warnings(result.unmatched_overrides);

@@ -81,49 +81,14 @@ void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
       ->capture_default_str();
 }
 
-Rig load_rig(const std::string& path, const std::string& guides_path) {
-  nlohmann::json json = read_json_file(path);
-  if (json.is_object() && json.contains("format") && json["format"] == "autorig-skeleton") {
-    if (!guides_path.empty())
-      throw Error(guides_path, "",
-                  "guides place the joints of a rig template, but " + path +
-                      " is a skeleton file (its joints are already placed)");
-    return rig_from_skeleton_json(json, path);
-  }
-  RigTemplate rig_template = load_template_json(json, path);
-  std::optional<GuideFile> guides;
-  if (!guides_path.empty()) guides = load_guides(guides_path);
-  return build_rig(rig_template, guides ? &*guides : nullptr);
-}
-
-Mesh load_mesh(const std::string& path, std::vector<std::string>& warnings) {
-  if (has_extension(path, ".glb") || has_extension(path, ".gltf")) {
-    SkinnedFile file = read_skinned_gltf(path);
-    warnings.insert(warnings.end(), file.warnings.begin(), file.warnings.end());
-    return std::move(file.mesh);
-  }
-  return read_mesh(path);
-}
-
 SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strategy,
                      const std::string& overrides_path) {
-  const RigidStrategyInfo& info =
-      find_rigid_strategy(strategy.strategy.empty() ? default_rigid_strategy() : strategy.strategy);
-  // A broken overrides file fails before any work is done.
   std::optional<OverrideSet> overrides;
   if (!overrides_path.empty()) overrides = load_overrides(overrides_path);
-
-  SkinResult result;
-  result.strategy = info.name;
-  result.shells = find_shells(mesh);
-  const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
-  RigidOptions options;
+  RigidSkinOptions options;
+  options.strategy = strategy.strategy;
   options.review_threshold = strategy.review_threshold;
-  result.assignments = info.run(input, options);
-  if (overrides)
-    result.unmatched_overrides = apply_overrides(*overrides, input, result.assignments);
-  result.weights = Weights::rigid(joints_per_vertex(input, result.assignments));
-  return result;
+  return rigid_skin(mesh, rig, options, overrides ? &*overrides : nullptr);
 }
 
 std::string joint_name(const Skeleton& skeleton, int joint) {

@@ -14,6 +14,7 @@
 #include "framework/builder.h"
 #include "skinning/gltf_io.h"
 #include "skinning/overrides.h"
+#include "skinning/pipeline.h"
 #include "skinning/rigid.h"
 #include "skinning/shells.h"
 #include "skinning/weights.h"
@@ -27,23 +28,11 @@ struct StrategyArgs {
 };
 void add_strategy_options(CLI::App* sub, StrategyArgs& args);
 
-// A rig from a template (built with `guides_path` when given) or from a skeleton file ("format":
-// "autorig-skeleton"). Throws Error for a broken file, or for guides given with a skeleton file.
-Rig load_rig(const std::string& path, const std::string& guides_path);
+// load_rig (framework/builder.h) reads a rig; read_input_mesh (skinning/pipeline.h) a mesh.
 
-// A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb (their weights unused).
-// The glTF reader's warnings are added to `warnings`.
-Mesh load_mesh(const std::string& path, std::vector<std::string>& warnings);
-
-// The rigid-skin stage on one mesh and rig: find_shells, the strategy, the overrides, then one
-// joint per vertex. `shells` and `assignments` stay valid together with the mesh and the rig.
-struct SkinResult {
-  std::string strategy;
-  Shells shells;
-  std::vector<ShellAssignment> assignments;
-  std::vector<std::string> unmatched_overrides;  // one message per override that matched no shell
-  Weights weights;
-};
+// skinning's rigid_skin with the CLI's options: the overrides file is read first, so a broken one
+// fails before any work is done.
+using SkinResult = RigidSkinResult;
 SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strategy,
                      const std::string& overrides_path);
 

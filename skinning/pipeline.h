@@ -1,0 +1,39 @@
+// The rigid-skin stage as one call, and the one mesh reader that takes every input format. The CLI
+// (tools/cli) and the bridges (bridges/python, and through it Blender and Maya) call these, so a
+// mesh skinned from Python gets the weights the CLI would give it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/builder.h"
+#include "skinning/overrides.h"
+#include "skinning/rigid.h"
+#include "skinning/shells.h"
+#include "skinning/weights.h"
+
+namespace autorig {
+
+// A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb (their weights unused).
+// The glTF reader's warnings (repaired problems) are added to `warnings`.
+Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings);
+
+struct RigidSkinOptions {
+  std::string strategy;  // empty: default_rigid_strategy()
+  double review_threshold = RigidOptions{}.review_threshold;
+};
+
+struct RigidSkinResult {
+  std::string strategy;  // the strategy that ran
+  Shells shells;
+  std::vector<ShellAssignment> assignments;        // one per shell
+  std::vector<std::string> unmatched_overrides;    // one message per override that matched no shell
+  Weights weights;                                 // one list per mesh vertex, in the mesh's order
+};
+
+// find_shells, the strategy, the overrides (when given), then one joint per vertex. Throws Error
+// for an unknown strategy or an override naming a joint the skeleton lacks.
+RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOptions& options,
+                           const OverrideSet* overrides = nullptr);
+
+}  // namespace autorig
