@@ -37,6 +37,13 @@ add_subdirectory(modules)
 add_subdirectory(skinning)
 add_subdirectory(tools)
 
+# The DCC bridges (bridges/). Not in AUTORIG_SANITIZE builds: an ASan-instrumented module cannot be
+# loaded cleanly into python3 or Blender, which are not linked with the ASan runtime.
+option(AUTORIG_BUILD_BRIDGES "Build the DCC bridges (the Python module and what runs through it)" ON)
+if(AUTORIG_BUILD_BRIDGES AND NOT AUTORIG_SANITIZE)
+  add_subdirectory(bridges)
+endif()
+
 if(AUTORIG_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

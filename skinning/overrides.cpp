@@ -85,8 +85,9 @@ double model_size(const Mesh& mesh) {
 
 }  // namespace
 
-OverrideSet load_overrides(const std::string& path) {
-  const json doc = read_json_file(path);
+OverrideSet load_overrides(const std::string& path) { return overrides_from_json(read_json_file(path), path); }
+
+OverrideSet overrides_from_json(const json& doc, const std::string& path) {
   OverrideSet set;
   set.file = path;
   if (!doc.is_object()) throw Error(path, "", "expected an object {\"overrides\": [...]}");

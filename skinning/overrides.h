@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "skinning/rigid.h"
 
 namespace autorig {
@@ -32,6 +34,8 @@ struct OverrideSet {
 };
 
 OverrideSet load_overrides(const std::string& path);
+// The same from a parsed document (the Python bridge's dict); `file` names it in messages.
+OverrideSet overrides_from_json(const nlohmann::json& document, const std::string& file);
 ShellKey shell_key(const Mesh& mesh, const Shells& shells, std::size_t shell);
 
 // Applies the overrides to `assignments`; returns one message per override that matched no shell

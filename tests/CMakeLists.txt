@@ -29,3 +29,8 @@ autorig_test_suite(cli autorig_framework autorig::modules)
 if(TARGET test_cli)
   add_dependencies(test_cli autorig)
 endif()
+
+# The bridges' tests: the Python module (tests/bridges/python).
+if(TARGET autorig_python)
+  add_subdirectory(bridges/python)
+endif()

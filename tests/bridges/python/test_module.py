@@ -1,0 +1,409 @@
+"""The Python module's own behaviour: rigs (template, skeleton file and dict, joints from Python),
+meshes from lists, n-gons and numpy buffers in the caller's vertex order, shells, every strategy,
+overrides (file and dict), and errors as autorig.Error with the CLI's text."""
+
+import array
+import glob
+import json
+import math
+import os
+import random
+import tempfile
+import unittest
+
+import numpy
+
+import autorig
+import support
+
+
+def assert_close(case, a, b, where="", tolerance=1e-7):
+    """Equal JSON-like values, numbers within `tolerance`."""
+    if isinstance(a, float) or isinstance(b, float):
+        case.assertAlmostEqual(a, b, delta=tolerance, msg=where)
+    elif isinstance(a, dict):
+        case.assertIsInstance(b, dict, where)
+        case.assertEqual(list(a), list(b), where)
+        for k in a:
+            assert_close(case, a[k], b[k], where + "/" + k, tolerance)
+    elif isinstance(a, list):
+        case.assertIsInstance(b, list, where)
+        case.assertEqual(len(a), len(b), where)
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_close(case, x, y, f"{where}/{i}", tolerance)
+    else:
+        case.assertEqual(a, b, where)
+
+
+def biped():
+    return autorig.load_rig(os.path.join(support.CONFIGS, "biped.json"),
+                            os.path.join(support.CONFIGS, "biped.guides.json"))
+
+
+def brachur():
+    return autorig.load_rig(support.BRACHUR, support.BRACHUR_GUIDES)
+
+
+def box(center, size, first=0):
+    """A closed box as 8 positions and 6 quads (n-gons), vertex numbers from `first`."""
+    cx, cy, cz = center
+    sx, sy, sz = size
+    positions = [[cx + sx * (i & 1 and 1 or -1) / 2, cy + sy * (i & 2 and 1 or -1) / 2,
+                  cz + sz * (i & 4 and 1 or -1) / 2] for i in range(8)]
+    quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]
+    return positions, [[first + i for i in q] for q in quads]
+
+
+def boxes_along(rig, joints):
+    """One small box at the middle of each named joint's bone (joint -> next joint), so each box
+    belongs to that joint."""
+    skeleton = rig.skeleton()
+    by_id = {j["id"]: j for j in skeleton["joints"]}
+    positions, faces = [], []
+    for name in joints:
+        j = by_id[name]
+        a, b = j["position"], by_id[j["next"]]["position"]
+        mid = [(x + y) / 2 for x, y in zip(a, b)]
+        p, f = box(mid, (1.0, 1.0, 1.0), len(positions))
+        positions += p
+        faces += f
+    return positions, faces
+
+
+class TestRigs(unittest.TestCase):
+    def test_template_and_skeleton_file(self):
+        rig = brachur()
+        self.assertEqual(rig.name, "brachur")
+        self.assertGreater(len(rig), 100)
+        skeleton = rig.skeleton()
+        self.assertEqual(skeleton["format"], "autorig-skeleton")
+        self.assertEqual([j["id"] for j in skeleton["joints"]], rig.joint_names)
+        # The skeleton file the CLI builds is the same document, and loads back to the same rig.
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "s.json")
+            run = support.run_cli("build", support.BRACHUR, "--guides", support.BRACHUR_GUIDES, "-o", path)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            self.assertEqual(support.load_json(path), skeleton)
+            with open(path) as f:
+                self.assertEqual(f.read(), rig.skeleton_text())
+            # Read back: the same rig, to the file's 9 decimals.
+            assert_close(self, autorig.load_rig(path).skeleton(), skeleton)
+        assert_close(self, autorig.rig_from_skeleton(skeleton).skeleton(), skeleton)
+
+    def test_joints_from_python_match_an_imported_skeleton(self):
+        models = support.shared_models(".glb")
+        if not models:
+            self.skipTest("no shared models")
+        gltf = autorig.read_skinned_gltf(models[0])
+        s = gltf.rig.skeleton()
+        names = [j["id"] for j in s["joints"]]
+        parents = [j["parent"] for j in s["joints"]]  # names or None
+        positions = numpy.array([j["position"] for j in s["joints"]])
+        orientations = [j["orientation"] for j in s["joints"]]
+        rig = autorig.rig_from_joints(names, parents, positions, orientations, name=s["name"])
+        # The same skeleton (chains from the hierarchy, as the glTF reader makes them); the
+        # orientations went through the file's 9 decimals, so numbers agree to 1e-7.
+        assert_close(self, rig.skeleton(), s)
+
+    def test_joints_out_of_order_are_put_parents_first(self):
+        names = ["hand", "root", "arm", "tip"]
+        parents = [2, None, "root", 0]
+        positions = [[3, 0, 0], [0, 0, 0], [1, 0, 0], [4, 0, 0]]
+        rig = autorig.rig_from_joints(names, parents, positions)
+        self.assertEqual(rig.joint_names, ["root", "arm", "hand", "tip"])
+        self.assertEqual(rig.parents, [-1, 0, 1, 2])
+        numpy.testing.assert_array_equal(rig.positions, [[0, 0, 0], [1, 0, 0], [3, 0, 0], [4, 0, 0]])
+        chains = rig.skeleton()["chains"]
+        self.assertEqual([c["joints"] for c in chains], [["root", "arm", "hand", "tip"]])
+
+    def test_joint_errors(self):
+        cases = [
+            (dict(names=["a", "b"], parents=[None, "c"], positions=[[0, 0, 0]] * 2),
+             "<joints>: at parents[1]: unknown parent joint 'c'"),
+            (dict(names=["a", "b"], parents=[1, 0], positions=[[0, 0, 0]] * 2),
+             "<joints>: at parents: the parents form a cycle: a -> b -> a"),
+            (dict(names=["a", "a"], parents=[None, 0], positions=[[0, 0, 0]] * 2),
+             "<joints>: at joint 1 ('a'): duplicate joint ID 'a'"),
+            (dict(names=["a"], parents=[None], positions=[[0, math.nan, 0]]),
+             "<joints>: at joint 0 ('a'): the position is not finite (NaN or infinity)"),
+            (dict(names=["a", "b"], parents=[None, 0], positions=[[0, 0, 0]]),
+             "<joints>: at positions: expected one position per joint (2), got 1"),
+            (dict(names=["a", "b"], parents=[None, 5], positions=[[0, 0, 0]] * 2),
+             "<joints>: at parents[1]: parent index 5 is out of range (there are 2 joints)"),
+            (dict(names=[], parents=[], positions=[]), "<joints>: at names: a rig needs at least one joint"),
+        ]
+        for kwargs, message in cases:
+            with self.subTest(message=message):
+                with self.assertRaises(autorig.Error) as caught:
+                    autorig.rig_from_joints(**kwargs)
+                self.assertEqual(str(caught.exception), message)
+
+
+class TestMeshes(unittest.TestCase):
+    def test_caller_order_ngons_and_buffers(self):
+        rig = brachur()
+        joints = ["arm_L_1", "arm_R_1", "spine_C_2", "tail_C_3", "neck_C_1"]
+        joints = [j for j in joints if j in rig.joint_names] or rig.joint_names[1:6]
+        positions, faces = boxes_along(rig, joints)
+        # A vertex no face uses: still weighted (to the joint nearest to it).
+        positions.append([0.0, 0.0, 0.0])
+        base = autorig.rigid_skin(positions, faces, rig)
+        self.assertEqual(base.vertex_count, len(positions))
+        self.assertEqual(len(base.shells), len(joints))
+        joint_of = base.vertex_joints
+        self.assertEqual(joint_of.shape, (len(positions),))
+        self.assertTrue((joint_of >= 0).all())
+        self.assertEqual(base.shells.shell_of[-1], -1)
+        for b in range(len(joints)):
+            self.assertEqual(len(set(joint_of[8 * b:8 * b + 8])), 1, "a box is one shell on one joint")
+
+        # The same mesh as numpy arrays of several types, a flat list, array.array, quads as (m, 4).
+        variants = {
+            "float32": (numpy.array(positions, dtype=numpy.float32), faces, None),
+            "float64 flat": (numpy.array(positions, dtype=numpy.float64).ravel(), faces, None),
+            "quads array": (positions, numpy.array(faces, dtype=numpy.uint32), None),
+            "flat faces": (positions, numpy.array(faces, dtype=numpy.int64).ravel(), [4] * len(faces)),
+            "array.array": (array.array("d", [c for p in positions for c in p]),
+                            array.array("i", [i for f in faces for i in f]), array.array("i", [4] * len(faces))),
+            "non-contiguous": (numpy.array([[c for p in positions for c in (p[0], 9, p[1], 9, p[2])]]
+                                           , dtype=numpy.float64).reshape(-1, 5)[:, ::2], faces, None),
+            "tuples": (tuple(tuple(p) for p in positions), tuple(tuple(f) for f in faces), None),
+        }
+        for name, (p, f, sizes) in variants.items():
+            with self.subTest(variant=name):
+                r = autorig.rigid_skin(p, f, rig, face_sizes=sizes)
+                numpy.testing.assert_array_equal(r.vertex_joints, joint_of)
+                self.assertEqual(r.weights(), base.weights())
+
+        # Triangles instead of quads (fan split): the same shells, the same joints.
+        tris = [[q[0], q[i], q[i + 1]] for q in faces for i in (1, 2)]
+        numpy.testing.assert_array_equal(autorig.rigid_skin(positions, tris, rig).vertex_joints, joint_of)
+
+        # Mixed sizes (3-, 4- and 5-gons) come back as given.
+        mixed = [list(q) for q in faces]
+        mixed[0] = [faces[0][0], faces[0][1], faces[0][2]]
+        mixed.append([faces[0][0], faces[0][2], faces[0][3], faces[1][0], faces[1][1]])  # a pentagon
+        mesh = autorig.Mesh(positions, mixed)
+        self.assertEqual(mesh.faces, mixed)
+        self.assertEqual(list(mesh.face_sizes), [len(f) for f in mixed])
+
+        # The caller's vertex order is kept: shuffle the vertices, and the weights follow them.
+        order = list(range(len(positions)))
+        random.Random(4).shuffle(order)
+        new_index = {old: new for new, old in enumerate(order)}
+        shuffled = [positions[old] for old in order]
+        shuffled_faces = [[new_index[i] for i in f] for f in faces]
+        r = autorig.rigid_skin(shuffled, shuffled_faces, rig)
+        for new, old in enumerate(order):
+            self.assertEqual(r.vertex_joints[new], joint_of[old])
+        numpy.testing.assert_array_equal(autorig.Mesh(shuffled, shuffled_faces).positions,
+                                         numpy.array(shuffled, dtype=numpy.float32))
+
+    def test_read_mesh_keeps_the_file(self):
+        mesh = autorig.read_mesh(support.PIECES_OBJ)
+        positions, faces, objects = support.read_obj(support.PIECES_OBJ)
+        self.assertEqual(mesh.vertex_count, 16)
+        self.assertEqual(mesh.faces, faces)
+        numpy.testing.assert_array_equal(mesh.positions, numpy.array(positions, dtype=numpy.float32))
+        self.assertEqual(list(mesh.objects), objects)
+
+    def test_mesh_errors(self):
+        square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+        cases = [
+            ((square, [[0, 1, 2], [0, 2, 9]]),
+             "<mesh>: at face 1: vertex index 9 is out of range (the mesh has 4 vertices)"),
+            ((square, [[0, 1]]), "<mesh>: at face 0: a face needs at least 3 vertices"),
+            ((square, [[0, -1, 2]]), "<mesh>: at face 0[1]: expected a whole number >= 0, got -1"),
+            ((square, [[0, 1.5, 2]]), "<mesh>: at face 0[1]: expected a whole number, got float"),
+            ((square[:3] + [[0, math.inf, 0]], [[0, 1, 2]]),
+             "<mesh>: at vertex 3: the position is not finite (NaN or infinity)"),
+            ((square, []), "<mesh>: the mesh has no faces"),
+            (([[0, 0], [1, 0], [1, 1]], [[0, 1, 2]]), "<mesh>: at positions[0]: expected 3 numbers, got 2"),
+            ((numpy.zeros((4, 2)), [[0, 1, 2]]),
+             "<mesh>: at positions: expected an array of shape (n, 3) or a flat array of n*3 numbers, got shape (4, 2)"),
+            ((square, numpy.array([0.0, 1.0, 2.0])),
+             "<mesh>: at faces: expected whole numbers (an integer array), got format 'd'"),
+            ((square, [0, 1, 2, 3]),
+             "<mesh>: at faces: a flat list of indices without face_sizes is read as triangles, but its length 4 is not a multiple of 3"),
+            ((square, "0 1 2"), "<mesh>: at faces: expected a sequence of faces (each a sequence of vertex indices) or an integer array, got str"),
+            (([], [[0, 1, 2]]), "<mesh>: at positions: the mesh has no vertices"),
+        ]
+        rig = biped()
+        for args, message in cases:
+            with self.subTest(message=message):
+                with self.assertRaises(autorig.Error) as caught:
+                    autorig.rigid_skin(*args, rig)
+                self.assertEqual(str(caught.exception), message)
+                self.assertIsInstance(caught.exception, Exception)
+        # A DCC names its mesh: messages (and the report) use that name as they use a file's path.
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(square, [[0, 1, 2], [0, 2, 9]], rig, name="Cube.001")
+        self.assertEqual(str(caught.exception),
+                         "Cube.001: at face 1: vertex index 9 is out of range (the mesh has 4 vertices)")
+        self.assertEqual((caught.exception.file, caught.exception.pointer), ("Cube.001", "face 1"))
+        self.assertEqual(autorig.rigid_skin(square, [[0, 1, 2, 3]], rig, name="Cube.001").report()["mesh"], "Cube.001")
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.Mesh(square, [0, 1, 2, 3], face_sizes=[3, 2])
+        self.assertEqual(str(caught.exception),
+                         "<mesh>: at face_sizes: the face sizes add up to 5 indices, but 4 were given")
+
+
+class TestStrategiesAndOverrides(unittest.TestCase):
+    def test_every_strategy(self):
+        names = [s["name"] for s in autorig.strategies()]
+        self.assertEqual(names[0], autorig.default_strategy())
+        self.assertEqual(set(names), {"bone_fit", "u_direction", "nearest_center"})
+        obj = support.example_obj() or support.PIECES_OBJ
+        mesh = autorig.read_mesh(obj)
+        rig = brachur()
+        shells = autorig.find_shells(mesh)
+        for name in names:
+            with self.subTest(strategy=name):
+                r = autorig.rigid_skin(mesh, rig, strategy=name)
+                self.assertEqual(r.strategy, name)
+                self.assertEqual(r.report()["strategy"], name)
+                joints = r.vertex_joints
+                self.assertEqual(len(joints), mesh.vertex_count)
+                self.assertTrue((joints >= 0).all(), "every vertex has a joint")
+                for s in range(len(shells)):
+                    self.assertEqual(len(set(joints[shells.members(s)])), 1, f"shell {s} is on one joint")
+                self.assertEqual(list(r.shell_joints),
+                                 [rig.joint_index(e["joint"]) for e in r.report()["shells"]])
+        self.assertEqual(autorig.rigid_skin(mesh, rig).strategy, autorig.default_strategy())
+
+    def test_overrides_dict_and_file(self):
+        obj = support.example_obj() or support.PIECES_OBJ
+        mesh = autorig.read_mesh(obj)
+        rig = brachur()
+        base = autorig.rigid_skin(mesh, rig)
+        shells = base.shells
+        target_shell = 0
+        old_joint = base.shell_joints[target_shell]
+        new_joint = next(j for j in rig.joint_names if rig.joint_index(j) != old_joint)
+        key = shells.key(target_shell)
+        overrides = {"overrides": [
+            {"shell": {"center": list(key["center"]), "vertices": key["vertices"]}, "joint": new_joint,
+             "note": "moved by the test"},
+            {"shell": {"center": [1e6, 1e6, 1e6], "vertices": 3}, "joint": new_joint},
+        ]}
+        fixed = autorig.rigid_skin(mesh, rig, overrides=overrides)
+        members = shells.members(target_shell)
+        self.assertTrue((fixed.vertex_joints[members] == rig.joint_index(new_joint)).all())
+        others = numpy.setdiff1d(numpy.arange(mesh.vertex_count), members)
+        numpy.testing.assert_array_equal(fixed.vertex_joints[others], base.vertex_joints[others])
+        self.assertTrue(fixed.report()["shells"][target_shell]["overridden"])
+        self.assertEqual(len(fixed.unmatched_overrides), 1)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "overrides.json")
+            support.write_json(path, overrides)
+            from_file = autorig.rigid_skin(mesh, rig, overrides=path)
+            self.assertEqual(from_file.weights(), fixed.weights())
+            # The CLI with the same file: the same weights, report and warning.
+            w, r, _, stderr = support.cli_skin(["--rig", support.BRACHUR, "--guides", support.BRACHUR_GUIDES],
+                                               mesh=obj, overrides=path)
+            self.assertEqual(fixed.weights(), w)
+            self.assertEqual(from_file.report(), r)
+            self.assertEqual(from_file.unmatched_overrides, support.cli_warnings(stderr))
+            # From the dict, the report and warnings name "<overrides>" where the file's name was.
+            self.assertEqual(json.dumps(fixed.report()), json.dumps(r).replace(path, "<overrides>"))
+            self.assertEqual(fixed.unmatched_overrides,
+                             [m.replace(path, "<overrides>") for m in support.cli_warnings(stderr)])
+
+    def test_override_errors(self):
+        mesh = autorig.read_mesh(support.PIECES_OBJ)
+        rig = brachur()
+        bad = {"overrides": [{"shell": {"center": [0, 0, 0], "vertices": 4}, "joint": "arm_L_9999"}]}
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(mesh, rig, overrides=bad)
+        self.assertTrue(str(caught.exception).startswith("<overrides>: at /overrides/0/joint: the skeleton has no joint 'arm_L_9999'"),
+                        str(caught.exception))
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "bad.json")
+            support.write_json(path, bad)
+            with self.assertRaises(autorig.Error) as from_file:
+                autorig.rigid_skin(mesh, rig, overrides=path)
+            self.assertEqual(str(from_file.exception),
+                             support.cli_error("skin", "--rig", support.BRACHUR, "--guides", support.BRACHUR_GUIDES,
+                                               "--mesh", support.PIECES_OBJ, "-o", os.path.join(tmp, "w.json"),
+                                               "--overrides", path))
+            self.assertEqual(str(caught.exception), str(from_file.exception).replace(path, "<overrides>"))
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(mesh, rig, overrides={"overrides": [{"shell": {"center": [0, 0], "vertices": 4},
+                                                                    "joint": "x"}]})
+        self.assertEqual(str(caught.exception), "<overrides>: at /overrides/0/shell/center: expected three numbers [x, y, z]")
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(mesh, rig, overrides=[1, 2])
+        self.assertIn("expected the path of an overrides file or a dict", str(caught.exception))
+
+
+class TestErrorsAsTheCli(unittest.TestCase):
+    def test_bad_templates(self):
+        folder = os.path.join(support.TEST_DATA, "bad")
+        cases = sorted(p for p in glob.glob(os.path.join(folder, "*.json")) if not p.endswith(".guides.json"))
+        self.assertGreater(len(cases), 20)
+        with tempfile.TemporaryDirectory() as tmp:
+            for template in cases:
+                guides = ""
+                expect = template[:-5] + ".expect"
+                if os.path.exists(expect):
+                    with open(expect) as f:
+                        for line in f:
+                            if line.startswith("guides:"):
+                                guides = os.path.join(folder, line.split(":", 1)[1].strip())
+                with self.subTest(template=os.path.basename(template)):
+                    args = ["skin", "--rig", template, "--mesh", support.PIECES_OBJ, "-o", os.path.join(tmp, "w.json")]
+                    if guides:
+                        args += ["--guides", guides]
+                    message = support.cli_error(*args)
+                    with self.assertRaises(autorig.Error) as caught:
+                        autorig.load_rig(template, guides)
+                    self.assertEqual(str(caught.exception), message)
+                    e = caught.exception
+                    self.assertTrue(e.file.startswith(folder), e.file)  # the case, its guides, or what it extends
+                    self.assertIn(e.message, message)
+
+    def test_bad_meshes(self):
+        folder = os.path.join(support.TEST_DATA, "meshes", "bad")
+        cases = sorted(glob.glob(os.path.join(folder, "*.*")))
+        cases = [c for c in cases if not c.endswith(".md")]
+        self.assertGreater(len(cases), 10)
+        with tempfile.TemporaryDirectory() as tmp:
+            for mesh in cases + [os.path.join(tmp, "missing.obj"), os.path.join(tmp, "mesh.xyz")]:
+                with self.subTest(mesh=os.path.basename(mesh)):
+                    if mesh.endswith(".xyz"):
+                        support.write_text(mesh, "x")
+                    message = support.cli_error("skin", "--rig", support.BRACHUR, "--guides", support.BRACHUR_GUIDES,
+                                                "--mesh", mesh, "-o", os.path.join(tmp, "w.json"))
+                    with self.assertRaises(autorig.Error) as caught:
+                        autorig.read_mesh(mesh)
+                    self.assertEqual(str(caught.exception), message)
+
+    def test_unknown_strategy_and_output(self):
+        mesh = autorig.read_mesh(support.PIECES_OBJ)
+        rig = biped()
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(mesh, rig, strategy="bone_fits")
+        run = support.run_cli("skin", "--rig", os.path.join(support.CONFIGS, "biped.json"), "--mesh",
+                              support.PIECES_OBJ, "-o", "/tmp/never.json", "--strategy", "bone_fits")
+        self.assertNotEqual(run.returncode, 0)
+        self.assertIn(caught.exception.message, run.stderr)
+        self.assertIn("bone_fit", caught.exception.message)
+        with self.assertRaises(autorig.Error):
+            autorig.rigid_skin(mesh, rig, review_threshold=1.5)
+        # An output that cannot be written: autorig.OutputError, a kind of autorig.Error.
+        with tempfile.TemporaryDirectory() as tmp:
+            blocker = os.path.join(tmp, "file")
+            support.write_text(blocker, "x")
+            target = os.path.join(blocker, "out.glb")
+            with self.assertRaises(autorig.OutputError) as caught:
+                autorig.rigid_skin(mesh, rig).write_glb(target)
+            self.assertIsInstance(caught.exception, autorig.Error)
+            message = support.cli_error("skin", "--rig", os.path.join(support.CONFIGS, "biped.json"), "--guides",
+                                        os.path.join(support.CONFIGS, "biped.guides.json"),
+                                        "--mesh", support.PIECES_OBJ, "-o", target)
+            self.assertEqual(str(caught.exception).split(":")[0], message.split(":")[0])
+            self.assertFalse(os.path.exists(target))
+
+
+if __name__ == "__main__":
+    unittest.main()
