@@ -30,7 +30,9 @@ if(TARGET test_cli)
   add_dependencies(test_cli autorig)
 endif()
 
-# The bridges' tests: the Python module (tests/bridges/python).
+# The bridges' tests: the Python module (tests/bridges/python) and the Blender add-on
+# (tests/bridges/blender), both through the module built in bridges/python.
 if(TARGET autorig_python)
   add_subdirectory(bridges/python)
+  add_subdirectory(bridges/blender)
 endif()

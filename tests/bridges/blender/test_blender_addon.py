@@ -1,0 +1,488 @@
+"""The Blender add-on, run headless by CTest:
+
+    blender -b --factory-startup --python-exit-code 1 --python test_blender_addon.py -- \
+        --addon-dir bridges/blender --module-dir build/bridges/python --source-dir . \
+        --example-dir build/tests/bridges/example --shared-dir ../shared --case template|armature|gltf
+
+Cases:
+  template  the example creature (or a mesh the test makes) with configs/brachur.json: the add-on
+            builds the armature; bones = skeleton, groups = autorig's weights, rigid shells under a pose;
+  armature  a mesh parented to an existing armature (rest-pose bones -> joints), once for the armature
+            the template case made (compared with autorig run on the same joints) and once for each
+            shared .glb model imported with Blender's glTF importer (compared with autorig's re-skin of
+            the file, vertices matched by position);
+  gltf      a .glb written by autorig, imported with Blender's own glTF importer: joints and weights
+            arrive intact (vertices matched by position, since the importer may split or merge).
+Exits 0 when every check holds, 1 otherwise (sys.exit, and --python-exit-code for an uncaught error)."""
+
+import argparse
+import math
+import os
+import sys
+import tempfile
+import traceback
+
+import bpy
+import numpy
+from mathutils import Matrix, Quaternion, Vector
+
+argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+parser = argparse.ArgumentParser()
+parser.add_argument("--addon-dir", required=True)
+parser.add_argument("--module-dir", required=True)
+parser.add_argument("--source-dir", required=True)
+parser.add_argument("--example-dir", default="")
+parser.add_argument("--shared-dir", default="")
+parser.add_argument("--case", required=True, choices=["template", "armature", "gltf"])
+ARGS = parser.parse_args(argv)
+sys.dont_write_bytecode = True  # no __pycache__ beside the add-on in the source tree
+
+# The add-on as a user installs it: enabled through addon_utils, the module found through its preference.
+sys.path.insert(0, ARGS.addon_dir)
+import addon_utils  # noqa: E402
+
+addon_utils.enable("autorig_blender", default_set=True, handle_error=None)
+import autorig_blender  # noqa: E402
+
+bpy.context.preferences.addons["autorig_blender"].preferences.module_dir = ARGS.module_dir
+autorig = autorig_blender.import_autorig()
+assert os.path.dirname(autorig.__file__) == os.path.abspath(ARGS.module_dir), autorig.__file__
+
+BRACHUR = os.path.join(ARGS.source_dir, "configs", "brachur.json")
+BRACHUR_GUIDES = os.path.join(ARGS.source_dir, "configs", "brachur.guides.json")
+failures = []
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+        print("FAIL:", message)
+    return condition
+
+
+def report(message):
+    print("autorig blender test:", message)
+
+
+def reset_scene():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("autorig_blender", default_set=True, handle_error=None)
+    bpy.context.preferences.addons["autorig_blender"].preferences.module_dir = ARGS.module_dir
+
+
+def read_obj(path):
+    positions, faces = [], []
+    for raw in open(path):
+        line = raw.split("#", 1)[0].split()
+        if not line:
+            continue
+        if line[0] == "v":
+            positions.append([float(x) for x in line[1:4]])
+        elif line[0] == "f":
+            faces.append([int(t.split("/")[0]) - 1 if int(t.split("/")[0]) > 0 else len(positions) + int(t.split("/")[0])
+                          for t in line[1:]])
+    return positions, faces
+
+
+def example_mesh():
+    path = os.path.join(ARGS.example_dir, "brachur_mesh.obj") if ARGS.example_dir else ""
+    if not os.path.isfile(path):
+        raise SystemExit("the example creature is missing (run make_example): " + path)
+    return path, *read_obj(path)
+
+
+def make_mesh_object(name, positions, faces):
+    """A mesh object from positions and faces, in this vertex order (from_pydata keeps it)."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([tuple(p) for p in positions], [], [tuple(f) for f in faces])
+    mesh.validate(verbose=False, clean_customdata=False)
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def select_only(obj):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+
+
+def groups_per_vertex(mesh_object, bone_names):
+    """Per vertex, the sorted (bone name, weight) pairs of its groups named after bones."""
+    names = {g.index: g.name for g in mesh_object.vertex_groups}
+    out = []
+    for v in mesh_object.data.vertices:
+        out.append(sorted((names[g.group], g.weight) for g in v.groups if names[g.group] in bone_names and g.weight > 0))
+    return out
+
+
+def expected_per_vertex(result, joint_names):
+    return [sorted((joint_names[j], w) for j, w in influences) for influences in result.vertex_weights()]
+
+
+def compare_groups(mesh_object, result, joint_names, label):
+    actual = groups_per_vertex(mesh_object, set(joint_names))
+    expected = expected_per_vertex(result, joint_names)
+    check(len(actual) == len(expected) == result.vertex_count,
+          f"{label}: {len(actual)} Blender vertices, {result.vertex_count} weighted by autorig")
+    bad = 0
+    for v, (a, e) in enumerate(zip(actual, expected)):
+        same = [n for n, _ in a] == [n for n, _ in e] and all(abs(x - y) < 1e-6 for (_, x), (_, y) in zip(a, e))
+        if not same:
+            if bad < 5:
+                print(f"  vertex {v}: groups {a}, autorig {e}")
+            bad += 1
+    check(bad == 0, f"{label}: {bad} vertices whose groups differ from autorig's weights")
+    report(f"{label}: {len(actual)} vertices, every vertex's groups equal autorig's weights" if bad == 0 else
+           f"{label}: {bad} vertices differ")
+
+
+def evaluated_world_positions(mesh_object):
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    depsgraph.update()
+    evaluated = mesh_object.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    co = numpy.empty(len(mesh.vertices) * 3, dtype=numpy.float64)
+    mesh.vertices.foreach_get("co", co)
+    evaluated.to_mesh_clear()
+    co = co.reshape(-1, 3)
+    m = numpy.array(mesh_object.matrix_world, dtype=numpy.float64)
+    return co @ m[:3, :3].T + m[:3, 3]
+
+
+def shell_pairs(members, rng, limit=400):
+    """Vertex pairs inside a shell: all of them for a small shell, else a random sample."""
+    k = len(members)
+    if k * (k - 1) // 2 <= limit:
+        i, j = numpy.triu_indices(k, 1)
+    else:
+        i = rng.integers(0, k, limit)
+        j = rng.integers(0, k, limit)
+    return members[i], members[j]
+
+
+def check_rigid_under_pose(mesh_object, armature_object, result, joint_names, label, joints_to_turn):
+    """Turns each joint's pose bone; every shell keeps its inner distances, and the joint's own shells move."""
+    shells = result.shells
+    joint_of_shell = list(result.shell_joints)
+    rest = evaluated_world_positions(mesh_object)
+    size = float(numpy.linalg.norm(rest.max(axis=0) - rest.min(axis=0)))
+    rng = numpy.random.default_rng(7)
+    pairs = [shell_pairs(numpy.asarray(shells.members(s), dtype=numpy.int64), rng) for s in range(len(shells))]
+    worst_change, turned, moved_shells = 0.0, 0, 0
+    for name in joints_to_turn:
+        pose_bone = armature_object.pose.bones[name]
+        saved = pose_bone.rotation_mode, pose_bone.rotation_quaternion.copy(), pose_bone.rotation_euler.copy()
+        pose_bone.rotation_mode = 'QUATERNION'
+        pose_bone.rotation_quaternion = (pose_bone.rotation_quaternion @
+                                         Quaternion(Vector((0.3, 1.0, 0.2)).normalized(), math.radians(40)))
+        posed = evaluated_world_positions(mesh_object)
+        for s, (a, b) in enumerate(pairs):
+            if len(a) == 0:
+                continue
+            before = numpy.linalg.norm(rest[a] - rest[b], axis=1)
+            after = numpy.linalg.norm(posed[a] - posed[b], axis=1)
+            worst_change = max(worst_change, float(numpy.abs(after - before).max()))
+        own = [s for s in range(len(shells)) if joint_names[joint_of_shell[s]] == name]
+        for s in own:
+            members = numpy.asarray(shells.members(s), dtype=numpy.int64)
+            moved = float(numpy.linalg.norm(posed[members] - rest[members], axis=1).max())
+            if check(moved > 1e-4 * size, f"{label}: shell {s} of {name} did not move when {name} turned ({moved})"):
+                moved_shells += 1
+        pose_bone.rotation_mode, pose_bone.rotation_quaternion, pose_bone.rotation_euler = saved
+        turned += 1
+    back = evaluated_world_positions(mesh_object)
+    check(float(numpy.abs(back - rest).max()) < 1e-5 * size, f"{label}: the rest pose does not come back")
+    check(worst_change < 1e-5 * size,
+          f"{label}: a shell's inner distance changed by {worst_change} (model size {size})")
+    report(f"{label}: turned {turned} joints by 40 degrees; {len(shells)} shells, largest change of an inner "
+           f"distance {worst_change:.3g} (model size {size:.4g}); {moved_shells} shells of the turned joints moved")
+    return worst_change
+
+
+def joints_with_shells(result, joint_names, count):
+    used = sorted(set(int(j) for j in result.shell_joints))
+    step = max(1, len(used) // count)
+    return [joint_names[j] for j in used[::step]][:count]
+
+
+# ---- cases
+
+def case_template():
+    path, positions, faces = example_mesh()
+    # Blender is Z-up: the Y-up creature as Blender's OBJ importer would bring it in.
+    z_up = [[x, -z, y] for x, y, z in positions]
+    obj = make_mesh_object("creature", z_up, faces)
+    obj.matrix_world = Matrix.Translation((0.5, -2.0, 1.0)) @ Matrix.Rotation(math.radians(30), 4, 'Z')
+    select_only(obj)
+    bpy.context.scene.autorig.source = 'TEMPLATE'
+    # A broken template: the operator refuses with autorig's message and changes nothing.
+    bad = os.path.join(ARGS.source_dir, "tests", "data", "bad", "length_zero.json")
+    bpy.context.scene.autorig.template = bad
+    try:
+        autorig.load_rig(bad)
+        message = None
+    except autorig.Error as e:
+        message = str(e)
+    try:
+        outcome = bpy.ops.object.autorig_skin()
+    except RuntimeError as e:  # an operator's error report, raised in background mode
+        outcome = str(e)
+    check(message is not None and message in str(outcome), f"broken template: the operator said {outcome!r}")
+    check(obj.parent is None and len(obj.vertex_groups) == 0 and len(obj.modifiers) == 0 and
+          not any(o.type == 'ARMATURE' for o in bpy.data.objects), "a failed run left something behind")
+    report(f"broken template: the operator refused with autorig's message: {message}")
+    bpy.context.scene.autorig.template = BRACHUR
+    bpy.context.scene.autorig.guides = BRACHUR_GUIDES
+    check(bpy.ops.object.autorig_skin() == {'FINISHED'}, "the operator did not finish")
+    arm = obj.parent
+    if not check(arm is not None and arm.type == 'ARMATURE', "the mesh is not parented to a new armature"):
+        return
+    check(numpy.allclose(numpy.array(arm.matrix_world), numpy.array(obj.matrix_world), atol=1e-6),
+          "the armature is not in the mesh's space")
+
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    result = autorig.rigid_skin(positions, faces, rig)  # the Y-up file as the CLI reads it
+    skeleton = result.skeleton()
+    # Bones = the skeleton: names, parents, heads.
+    bones = arm.data.bones
+    check([b.name for b in bones] == rig.joint_names or sorted(b.name for b in bones) == sorted(rig.joint_names),
+          "bone names differ from the skeleton's joints")
+    worst = 0.0
+    for j in skeleton["joints"]:
+        bone = bones.get(j["id"])
+        if not check(bone is not None, f"no bone {j['id']}"):
+            continue
+        check((bone.parent.name if bone.parent else None) == j["parent"], f"bone {j['id']}: parent differs")
+        x, y, z = j["position"]
+        worst = max(worst, (bone.head_local - Vector((x, -z, y))).length)
+        check(bone.use_deform == j["deform"], f"bone {j['id']}: deform differs")
+    check(worst < 1e-4, f"bone heads differ from the joint positions by up to {worst}")
+    report(f"template: {len(bones)} bones, names, parents and heads equal the skeleton's (largest head difference {worst:.2g})")
+    mods = [m for m in obj.modifiers if m.type == 'ARMATURE']
+    check(len(mods) == 1 and mods[0].object == arm, "no Armature modifier on the new armature")
+    compare_groups(obj, result, rig.joint_names, "template")
+    check_rigid_under_pose(obj, arm, result, rig.joint_names, "template",
+                           joints_with_shells(result, rig.joint_names, 12))
+
+    # The same armature as an existing one: a fresh copy of the mesh parented to it, skinned from its bones.
+    copy = make_mesh_object("creature_copy", z_up, faces)
+    copy.matrix_world = obj.matrix_world.copy()
+    copy.parent = arm
+    copy.matrix_parent_inverse = arm.matrix_world.inverted()
+    copy.matrix_world = obj.matrix_world.copy()
+    arm.matrix_world = Matrix.Translation((1.0, 2.0, 0.0)) @ arm.matrix_world  # moves both; spaces must still agree
+    select_only(copy)
+    bpy.context.scene.autorig.source = 'ARMATURE'
+    check(bpy.ops.object.autorig_skin() == {'FINISHED'}, "the operator did not finish (armature)")
+    names, parents, heads, orientations, deform = autorig_blender.armature_joints(arm)
+    joints_rig = autorig.rig_from_joints(names, parents, heads, orientations, deform=deform)
+    # In the armature's space the mesh is the template's Y-up creature turned to Z-up.
+    expected = autorig.rigid_skin(numpy.array(z_up), faces, joints_rig)
+    compare_groups(copy, expected, joints_rig.joint_names, "existing armature (from the template)")
+    check_rigid_under_pose(copy, arm, expected, joints_rig.joint_names, "existing armature (from the template)",
+                           joints_with_shells(expected, joints_rig.joint_names, 6))
+
+
+def import_gltf(path):
+    numpy.bool = bool  # Blender 3.4's importer uses the alias numpy 1.24 removed; only in this test
+    before = set(bpy.data.objects)
+    bpy.ops.import_scene.gltf(filepath=path)
+    return [o for o in bpy.data.objects if o not in before]
+
+
+def y_up_to_z_up(points):
+    p = numpy.asarray(points, dtype=numpy.float64)
+    return numpy.stack([p[:, 0], -p[:, 2], p[:, 1]], axis=1)
+
+
+def rest_world_positions(mesh_object, world=True):
+    """The mesh's own (undeformed) vertices in world space (or as stored, world=False)."""
+    co = numpy.empty(len(mesh_object.data.vertices) * 3, dtype=numpy.float64)
+    mesh_object.data.vertices.foreach_get("co", co)
+    if not world:
+        return co.reshape(-1, 3)
+    m = numpy.array(mesh_object.matrix_world, dtype=numpy.float64)
+    return co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+
+
+class ByPosition:
+    """autorig's joint names by vertex position: which joints have a vertex within `eps` of a point."""
+
+    def __init__(self, points, names, eps):
+        from mathutils.kdtree import KDTree
+        self.tree = KDTree(len(points))
+        for i, p in enumerate(points):
+            self.tree.insert(Vector(p), i)
+        self.tree.balance()
+        self.names, self.eps = names, eps
+
+    def joints_at(self, point):
+        return {self.names[i] for _, i, _ in self.tree.find_range(Vector(point), self.eps)}
+
+
+def match_by_position(by_position, points, groups):
+    """Compares each vertex's single group with autorig's joint(s) at its position. Returns counts:
+    unique (one joint there) agreeing, unique disagreeing, shared position (several joints) where the
+    group is one of them, shared where it is not, and vertices with no autorig vertex there."""
+    counts = dict(agree=0, disagree=0, shared_agree=0, shared_disagree=0, nowhere=0)
+    for p, g in zip(points, groups):
+        joints = by_position.joints_at(p)
+        name = g[0][0] if len(g) == 1 else None
+        if not joints:
+            counts["nowhere"] += 1
+        elif len(joints) == 1:
+            counts["agree" if name in joints else "disagree"] += 1
+        else:
+            counts["shared_agree" if name in joints else "shared_disagree"] += 1
+    return counts
+
+
+def case_armature_models():
+    models = []
+    folder = os.path.join(ARGS.shared_dir, "models") if ARGS.shared_dir else ""
+    if os.path.isdir(folder):
+        models = sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".glb"))
+    if not models:
+        report("no shared models: the imported-armature case on them is skipped")
+        return
+    compared = 0
+    for model in models:
+        reset_scene()
+        label = "imported " + os.path.basename(model)
+        try:
+            objects = import_gltf(model)
+        except Exception as e:  # the importer itself
+            check(False, f"{label}: Blender's importer failed: {e}")
+            continue
+        meshes = [o for o in objects if o.type == 'MESH' and autorig_blender.parent_armature(o) is not None]
+        if not check(meshes, f"{label}: no mesh parented to an armature"):
+            continue
+        gltf = autorig.read_skinned_gltf(model)
+        theirs = autorig.rigid_skin(gltf.mesh, gltf.rig)
+        # autorig's joint at every position of the file (in Blender's Z-up).
+        file_points = y_up_to_z_up(gltf.mesh.positions)
+        size = float(numpy.linalg.norm(file_points.max(axis=0) - file_points.min(axis=0)))
+        by_position = ByPosition(file_points, [gltf.rig.joint_names[j] for j in theirs.vertex_joints], 1e-5 * size)
+        totals = dict(agree=0, disagree=0, shared_agree=0, shared_disagree=0, nowhere=0)
+        vertices = 0
+        for obj in meshes:
+            arm = autorig_blender.parent_armature(obj)
+            for g in list(obj.vertex_groups):
+                obj.vertex_groups.remove(g)  # the file's own weights are not kept
+            select_only(obj)
+            bpy.context.scene.autorig.source = 'ARMATURE'
+            if not check(bpy.ops.object.autorig_skin() == {'FINISHED'}, f"{label}: the operator did not finish"):
+                continue
+            names = [b.name for b in arm.data.bones]
+            groups = groups_per_vertex(obj, set(names))
+            check(all(len(g) == 1 and abs(g[0][1] - 1.0) < 1e-6 for g in groups),
+                  f"{label}: a vertex is not in exactly one group at weight 1")
+            vertices += len(groups)
+            # Compare with autorig's re-skin of the file, by position: the importer keeps the vertices as
+            # stored (the mesh's own coordinates) and places the object by its node; autorig reads the
+            # vertices as stored too, so one of the two spaces matches.
+            in_armature = autorig_blender.transform_points(arm.matrix_world.inverted() @ obj.matrix_world,
+                                                            rest_world_positions(obj, world=False))
+            heads = {b.name: b.head_local for b in arm.data.bones}
+            offset = max((heads[n] - Vector(p)).length for n, p in
+                         zip(gltf.rig.joint_names, y_up_to_z_up(gltf.rig.positions)) if n in heads)
+            if offset > 1e-4 * size:
+                report(f"{label} / {obj.name}: Blender's rest pose is not the file's bind pose (bone heads off by "
+                       f"{offset:.3g}): not compared by position")
+                continue
+            counts = match_by_position(by_position, in_armature, groups)
+            if counts["nowhere"] == len(groups):
+                report(f"{label} / {obj.name}: the imported mesh is not in the file's bind space (no vertex lands "
+                       "on one of autorig's): not compared by position")
+                continue
+            for k, v in counts.items():
+                totals[k] += v
+            positions, faces, sizes = autorig_blender.mesh_arrays(obj.data)
+            to_arm = arm.matrix_world.inverted() @ obj.matrix_world
+            bn, bp, bh, bo, bd = autorig_blender.armature_joints(arm)
+            expected = autorig.rigid_skin(autorig_blender.transform_points(to_arm, positions), faces,
+                                          autorig.rig_from_joints(bn, bp, bh, bo, deform=bd), face_sizes=sizes)
+            compare_groups(obj, expected, expected.rig.joint_names, f"{label} / {obj.name}")
+            check_rigid_under_pose(obj, arm, expected, expected.rig.joint_names, f"{label} / {obj.name}",
+                                   joints_with_shells(expected, expected.rig.joint_names, 4))
+        check(totals["disagree"] == 0 and totals["shared_disagree"] == 0 and totals["nowhere"] == 0,
+              f"{label}: by position, against autorig's re-skin of the file: {totals}")
+        compared += sum(totals.values())
+        report(f"{label}: {vertices} vertices in {len(meshes)} meshes; by position against `autorig skin` on the "
+               f"file: {totals}")
+
+
+    check(compared > 0, "no imported model could be compared with autorig's re-skin by position")
+
+
+def case_gltf():
+    path, positions, faces = example_mesh()
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    result = autorig.rigid_skin(autorig.read_mesh(path), rig)
+    with tempfile.TemporaryDirectory() as tmp:
+        glb = os.path.join(tmp, "creature.glb")
+        result.write_glb(glb)
+        objects = import_gltf(glb)
+    arms = [o for o in objects if o.type == 'ARMATURE']
+    meshes = [o for o in objects if o.type == 'MESH']
+    if not check(len(arms) == 1 and meshes, f"import: {len(arms)} armatures, {len(meshes)} meshes"):
+        return
+    arm = arms[0]
+    bones = arm.data.bones
+    check(sorted(b.name for b in bones) == sorted(rig.joint_names),
+          f"import: {len(bones)} bones, the skeleton has {len(rig)} joints")
+    worst = 0.0
+    skeleton = result.skeleton()
+    for j in skeleton["joints"]:
+        bone = bones.get(j["id"])
+        if bone is None:
+            continue
+        check((bone.parent.name if bone.parent else None) == j["parent"], f"import: bone {j['id']}: parent differs")
+        x, y, z = j["position"]
+        head = arm.matrix_world @ bone.head_local
+        worst = max(worst, (head - Vector((x, -z, y))).length)
+    check(worst < 1e-3, f"import: bone heads off by {worst}")
+    # Weights by position: autorig's joint at each (Z-up) position.
+    points = y_up_to_z_up(numpy.asarray(positions, dtype=numpy.float32))
+    size = float(numpy.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+    by_position = ByPosition(points, [rig.joint_names[j] for j in result.vertex_joints], 1e-5 * size)
+    totals = dict(agree=0, disagree=0, shared_agree=0, shared_disagree=0, nowhere=0)
+    imported = unweighted = 0
+    names = set(rig.joint_names)
+    for obj in meshes:
+        groups = groups_per_vertex(obj, names)
+        imported += len(groups)
+        unweighted += sum(1 for g in groups if not g or abs(sum(w for _, w in g) - 1.0) > 1e-4)
+        for k, v in match_by_position(by_position, rest_world_positions(obj), groups).items():
+            totals[k] += v
+    check(unweighted == 0, f"import: {unweighted} vertices without weights summing to 1")
+    check(imported == len(positions), f"import: {imported} vertices imported, autorig wrote {len(positions)}")
+    check(totals["disagree"] == 0 and totals["shared_disagree"] == 0 and totals["nowhere"] == 0,
+          f"import: by position against autorig's weights: {totals}")
+    report(f"glTF import: {len(bones)} bones (heads within {worst:.2g}), {imported} imported vertices "
+           f"({len(positions)} in autorig's file); by position against autorig's weights: {totals}")
+
+
+def main():
+    try:
+        if ARGS.case == "template":
+            case_template()
+        elif ARGS.case == "armature":
+            case_armature_models()
+        else:
+            case_gltf()
+    except SystemExit:
+        raise
+    except Exception:
+        traceback.print_exc()
+        failures.append("an exception")
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        sys.exit(1)
+    print("all checks passed")
+    sys.exit(0)
+
+
+main()
