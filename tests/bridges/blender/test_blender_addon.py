@@ -10,7 +10,8 @@ Cases:
   armature  a mesh parented to an existing armature (rest-pose bones -> joints), once for the armature
             the template case made (compared with autorig run on the same joints) and once for each
             shared .glb model imported with Blender's glTF importer (compared with autorig's re-skin of
-            the file, vertices matched by position);
+            the file, vertices matched by position, where Blender's rest pose is the file's bind pose
+            and the mesh is one of the file's skinned meshes);
   gltf      a .glb written by autorig, imported with Blender's own glTF importer: joints and weights
             arrive intact (vertices matched by position, since the importer may split or merge).
 Exits 0 when every check holds, 1 otherwise (sys.exit, and --python-exit-code for an uncaught error)."""
@@ -394,8 +395,10 @@ def case_armature_models():
                 continue
             counts = match_by_position(by_position, in_armature, groups)
             if counts["nowhere"] == len(groups):
-                report(f"{label} / {obj.name}: the imported mesh is not in the file's bind space (no vertex lands "
-                       "on one of autorig's): not compared by position")
+                # e.g. RobotExpressive's unskinned meshes hung under bones, which the file's skin (and so
+                # autorig's reading of it) does not hold.
+                report(f"{label} / {obj.name}: no vertex lands on one of the file's skinned vertices: not "
+                       "compared by position")
                 continue
             for k, v in counts.items():
                 totals[k] += v
