@@ -276,12 +276,16 @@ def case_template():
     arm.matrix_world = Matrix.Translation((1.0, 2.0, 0.0)) @ arm.matrix_world  # moves both; spaces must still agree
     select_only(copy)
     bpy.context.scene.autorig.source = 'ARMATURE'
+    bpy.context.scene.autorig.strategy = 'u_direction'  # the seed method this time, chosen in the UI's list
     check(bpy.ops.object.autorig_skin() == {'FINISHED'}, "the operator did not finish (armature)")
+    bpy.context.scene.autorig.strategy = 'DEFAULT'
+    check(bpy.data.texts["autorig_report.json"].as_string().find('"strategy": "u_direction"') >= 0,
+          "the report text does not name the strategy chosen")
     names, parents, heads, orientations, deform = autorig_blender.armature_joints(arm)
     joints_rig = autorig.rig_from_joints(names, parents, heads, orientations, deform=deform)
     # In the armature's space the mesh is the template's Y-up creature turned to Z-up.
-    expected = autorig.rigid_skin(numpy.array(z_up), faces, joints_rig)
-    compare_groups(copy, expected, joints_rig.joint_names, "existing armature (from the template)")
+    expected = autorig.rigid_skin(numpy.array(z_up), faces, joints_rig, strategy="u_direction")
+    compare_groups(copy, expected, joints_rig.joint_names, "existing armature (from the template), u_direction")
     check_rigid_under_pose(copy, arm, expected, joints_rig.joint_names, "existing armature (from the template)",
                            joints_with_shells(expected, joints_rig.joint_names, 6))
 
