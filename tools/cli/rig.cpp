@@ -1,4 +1,4 @@
-// `autorig rig TEMPLATE --mesh MESH [--guides G] -o OUT.glb [--report R] [--skeleton S.json]`:
+// `autorig rig TEMPLATE --mesh MESH [--guides G] -o OUT.glb|.json|.xml [--report R] [--skeleton S.json]`:
 // builds the rig and skins the mesh to it in one step (what `build` then `skin --rig` would do),
 // writing the skinned .glb and, when asked, the shell report and the skeleton file. All outputs
 // appear together or not at all.
@@ -22,9 +22,10 @@ void add_rig_command(CLI::App& app, Action& action) {
   sub->add_option("-g,--guides", args->guides_path,
                   "Guides file (JSON) overriding the template's guides");
   sub->add_option("-o,--output", args->output_path,
-                  "Skinned glTF to write (.glb), or .json for the weights alone")
+                  "Skinned glTF to write (.glb), .json for the weights alone, or .xml for Maya's "
+                  "deformerWeights -import")
       ->required()
-      ->check(output_extension({".glb", ".json"}));
+      ->check(output_extension({".glb", ".json", ".xml"}));
   sub->add_option("--report", args->report_path,
                   "Also write the per-shell report (JSON): joint, confidence, reason, candidates")
       ->check(output_extension({".json"}));
@@ -35,6 +36,7 @@ void add_rig_command(CLI::App& app, Action& action) {
       "--overrides", args->overrides_path,
       "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
   add_strategy_options(sub, args->strategy);
+  add_maya_options(sub, *args);
   sub->callback([args, &action] { action = [args] { return skin_rig_and_mesh(*args); }; });
 }
 

@@ -2,9 +2,10 @@
 //   autorig skin IN.glb -o OUT.glb [--strategy NAME] [--overrides F] [--report R.json]
 //       re-skins a skinned glTF against its own skeleton; the file's weights are never read, and
 //       everything but the weights is written back as it was;
-//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json
+//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json|OUT.xml
 //       skins a mesh (OBJ, PLY, OFF, STL or a glTF's mesh) to a rig built from a template or read
-//       from a skeleton file, writing a new skinned .glb or the weights as JSON.
+//       from a skeleton file, writing a new skinned .glb, the weights as JSON, or the weights as
+//       Maya's deformerWeights XML (skinning/maya_weights.h; either form takes .json and .xml).
 // Everything is computed before any file is touched, and all outputs appear together or not at all.
 #include <memory>
 
@@ -13,6 +14,7 @@
 #include "cli/command.h"
 #include "cli/skin_stage.h"
 #include "framework/skeleton_json.h"
+#include "skinning/maya_weights.h"
 #include "skinning/skin_report.h"
 
 namespace autorig::cli {
@@ -42,6 +44,26 @@ std::string written_text(const std::vector<std::pair<std::string, std::string>>&
   return out;
 }
 
+// The .json (weights alone) or .xml (Maya's deformerWeights) output, when `path` asks for one.
+bool add_weights_output(OutputSet& outputs, std::vector<std::pair<std::string, std::string>>& written,
+                        const RigAndMeshArgs& a, const Mesh& mesh, const Skeleton& skeleton,
+                        const Weights& weights) {
+  if (has_extension(a.output_path, ".json")) {
+    outputs.add_text(a.output_path, json_text(weights_to_json(skeleton, weights)));
+    written.emplace_back("weights", a.output_path);
+    return true;
+  }
+  if (has_extension(a.output_path, ".xml")) {
+    MayaWeightsOptions maya;
+    maya.shape = a.maya_shape;
+    maya.deformer = a.maya_deformer;
+    outputs.add_text(a.output_path, maya_weights_xml(mesh, skeleton, weights, maya));
+    written.emplace_back("Maya deformerWeights", a.output_path);
+    return true;
+  }
+  return false;
+}
+
 int run_reskin(const SkinArgs& args) {
   const RigAndMeshArgs& a = args.rig;
   SkinnedFile file = read_skinned_gltf(args.input_path);
@@ -51,10 +73,7 @@ int run_reskin(const SkinArgs& args) {
 
   OutputSet outputs;
   std::vector<std::pair<std::string, std::string>> written;
-  if (has_extension(a.output_path, ".json")) {
-    outputs.add_text(a.output_path, json_text(weights_to_json(file.rig.skeleton, result.weights)));
-    written.emplace_back("weights", a.output_path);
-  } else {
+  if (!add_weights_output(outputs, written, a, file.mesh, file.rig.skeleton, result.weights)) {
     outputs.add(a.output_path,
                 [&](const std::string& path) { write_reskinned_glb(file, result.weights, path); });
     written.emplace_back("re-skinned glTF", a.output_path);
@@ -80,10 +99,7 @@ int skin_rig_and_mesh(const RigAndMeshArgs& a) {
 
   OutputSet outputs;
   std::vector<std::pair<std::string, std::string>> written;
-  if (has_extension(a.output_path, ".json")) {
-    outputs.add_text(a.output_path, json_text(weights_to_json(rig.skeleton, result.weights)));
-    written.emplace_back("weights", a.output_path);
-  } else {
+  if (!add_weights_output(outputs, written, a, mesh, rig.skeleton, result.weights)) {
     outputs.add(a.output_path, [&](const std::string& path) {
       write_skinned_glb(mesh, rig, result.weights, path);
     });
@@ -111,7 +127,7 @@ void add_skin_command(CLI::App& app, Action& action) {
       "  autorig skin IN.glb -o OUT.glb [OPTIONS]\n"
       "      re-skin a skinned glTF against its own skeleton (everything but the weights kept)\n"
       "  autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o "
-      "OUT.glb|OUT.json [OPTIONS]\n"
+      "OUT.glb|OUT.json|OUT.xml [OPTIONS]\n"
       "      skin a mesh to a rig built from a template, or read from a skeleton file\n\n" +
       exit_codes_help());
   CLI::Option* input = sub->add_option(
@@ -126,10 +142,10 @@ void add_skin_command(CLI::App& app, Action& action) {
   CLI::Option* guides = sub->add_option("-g,--guides", args->rig.guides_path,
                                         "Guides file (JSON) for a rig template given with --rig");
   sub->add_option("-o,--output", args->rig.output_path,
-                  "File to write: a skinned .glb, or .json for the weights alone (per joint, "
-                  "vertex -> weight)")
+                  "File to write: a skinned .glb, .json for the weights alone (per joint, "
+                  "vertex -> weight), or .xml for Maya's deformerWeights -import")
       ->required()
-      ->check(output_extension({".glb", ".json"}));
+      ->check(output_extension({".glb", ".json", ".xml"}));
   sub->add_option("--report", args->rig.report_path,
                   "Also write the per-shell report (JSON): joint, confidence, reason, candidates")
       ->check(output_extension({".json"}));
@@ -137,6 +153,7 @@ void add_skin_command(CLI::App& app, Action& action) {
       "--overrides", args->rig.overrides_path,
       "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
   add_strategy_options(sub, args->rig.strategy);
+  add_maya_options(sub, args->rig);
   input->excludes(rig)->excludes(mesh)->excludes(guides);
   rig->needs(mesh);
   mesh->needs(rig);

@@ -13,6 +13,7 @@
 #include "framework/error.h"
 #include "framework/rig_template.h"
 #include "framework/skeleton_json.h"
+#include "skinning/maya_weights.h"
 #include "skinning/mesh_io.h"
 
 namespace autorig::cli {
@@ -58,6 +59,24 @@ CLI::Validator output_extension(const std::vector<std::string>& extensions) {
         return "'" + path + "': expected a file name ending in " + list;
       },
       "", "output file");
+}
+
+void add_maya_options(CLI::App* sub, RigAndMeshArgs& args) {
+  auto maya_name = CLI::Validator(
+      [](std::string& name) -> std::string {
+        if (is_maya_node_name(name)) return "";
+        return "'" + name + "' is not a Maya node name (letters, digits and _, not starting with a "
+               "digit; ':' between namespaces)";
+      },
+      "NAME", "Maya node name");
+  sub->add_option("--maya-shape", args.maya_shape,
+                  "For an .xml output: the mesh shape's name in Maya (default: the mesh file's "
+                  "name + \"Shape\")")
+      ->check(maya_name);
+  sub->add_option("--maya-deformer", args.maya_deformer,
+                  "For an .xml output: the skinCluster's name in Maya")
+      ->check(maya_name)
+      ->capture_default_str();
 }
 
 void add_strategy_options(CLI::App* sub, StrategyArgs& args) {

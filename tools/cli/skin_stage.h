@@ -70,13 +70,18 @@ class OutputSet {
 };
 
 // The one job of `autorig skin --rig ... --mesh ...` and `autorig rig`: a rig (template or skeleton
-// file) and a mesh in, a new skinned .glb (or the weights as .json), the report and the skeleton
+// file) and a mesh in, a new skinned .glb (or the weights as .json, or as Maya's deformerWeights
+// .xml), the report and the skeleton
 // file out. Returns the exit code.
 struct RigAndMeshArgs {
   std::string rig_path, guides_path, mesh_path;
   std::string output_path, report_path, skeleton_path, overrides_path;
   StrategyArgs strategy;
+  // For an .xml output (Maya's deformerWeights): the shape and deformer names written in it.
+  std::string maya_shape, maya_deformer = "skinCluster1";
 };
+// --maya-shape and --maya-deformer, checked as Maya node names.
+void add_maya_options(CLI::App* sub, RigAndMeshArgs& args);
 int skin_rig_and_mesh(const RigAndMeshArgs& args);
 
 // Checks an output option's file name: one of `extensions` (".glb", ".json" ...).
