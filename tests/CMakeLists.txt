@@ -29,3 +29,28 @@ autorig_test_suite(cli autorig_framework autorig::modules)
 if(TARGET test_cli)
   add_dependencies(test_cli autorig)
 endif()
+
+# ---- Maya bridge (bridges/maya) ----------------------------------------------------------------
+# Python unittest suites that need no Maya: the deformerWeights XML read with xml.etree, the
+# bridge's pure-Python parts, and rig_selected() end to end through the CLI against a fake `maya`
+# package (tests/bridges/maya/fake_maya). Real Maya is never run.
+# The system's /usr/bin/python3 (the one a CI machine has), else any Python 3 CMake finds.
+if(EXISTS /usr/bin/python3)
+  set(AUTORIG_MAYA_TEST_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    set(AUTORIG_MAYA_TEST_PYTHON ${Python3_EXECUTABLE})
+  endif()
+endif()
+if(AUTORIG_MAYA_TEST_PYTHON)
+  foreach(suite pure deformer_weights_xml end_to_end)
+    add_test(NAME maya_bridge.${suite}
+             COMMAND ${AUTORIG_MAYA_TEST_PYTHON} -m unittest -v test_${suite}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/bridges/maya)
+    set_tests_properties(maya_bridge.${suite} PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "AUTORIG_CLI=$<TARGET_FILE:autorig>;AUTORIG_SOURCE_DIR=${PROJECT_SOURCE_DIR};AUTORIG_TEST_OUTPUT=${PROJECT_BINARY_DIR}/test_output/maya_bridge;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+else()
+  message(STATUS "tests/bridges/maya: no Python 3 interpreter, the Maya bridge tests are not run")
+endif()

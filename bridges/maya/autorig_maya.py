@@ -1,0 +1,522 @@
+"""autorig for Maya: rigid-skin the selected mesh to a rig template.
+
+In Maya's Script Editor (Python), with bridges/maya on the Python path (see install notes below)::
+
+    import autorig_maya
+    autorig_maya.rig_selected("configs/brachur.json", guides="configs/brachur.guides.json")
+
+What it does, in order:
+
+1. takes the selected mesh (a transform with a mesh shape, or the shape itself) and reads its points
+   (MFnMesh.getPoints, world space) and faces (MFnMesh.getVertices) in Maya's own vertex order;
+2. runs autorig on them: through the ``autorig`` Python module when Maya's Python can import it,
+   otherwise through the ``autorig`` CLI (``autorig rig TEMPLATE --mesh tmp.obj -o tmp.json
+   --skeleton tmp.skeleton.json --report tmp.report.json``), reading the weights and skeleton
+   JSON files the CLI writes; the OBJ keeps Maya's vertex order, so weight i is Maya's vertex i;
+3. creates the skeleton's joints (parents first, at their bind positions, the bind orientation as
+   jointOrient), one skinCluster over all of them, and sets every weight in one
+   ``MFnSkinCluster.setWeights(dagPath, components, influenceIndices, weights, normalize)`` call
+   (a dense array of vertex count x influence count values, in the skinCluster's influence
+   order), not vertex by vertex.
+
+The functions before the "Maya" section import nothing from Maya and are tested without it
+(tests/bridges/maya). Joint names follow the rule autorig's deformerWeights writer uses
+(skinning/maya_weights.h), so ``autorig skin ... -o weights.xml`` loads onto this skinCluster with
+``deformerWeights -import``.
+"""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+
+__all__ = [
+    "AutorigError",
+    "maya_node_name",
+    "maya_node_names",
+    "write_obj",
+    "read_weights_json",
+    "read_skeleton_json",
+    "joint_plan",
+    "quaternion_to_euler_xyz",
+    "dense_weights",
+    "find_autorig_cli",
+    "skin_with_cli",
+    "skin_with_module",
+    "rig_selected",
+]
+
+
+class AutorigError(RuntimeError):
+    """autorig refused the input or failed; the message is autorig's own."""
+
+
+# ---------------------------------------------------------------------------------------------
+# Names
+
+
+def _legal(text):
+    # Byte by byte over UTF-8, as the C++ writer does, so "é" is "__" in both.
+    out = "".join(chr(b) if (chr(b).isascii() and (chr(b).isalnum() or b == 0x5F)) else "_"
+                  for b in text.encode("utf-8"))
+    if not out or not (out[0].isalpha() or out[0] == "_"):
+        out = "_" + out
+    return out
+
+
+def maya_node_name(text):
+    """A Maya-legal node name: letters, digits and '_', not starting with a digit."""
+    return _legal(text)
+
+
+def maya_node_names(ids):
+    """Maya-legal, unique names for joint IDs, in order: the rule of skinning/maya_weights.h
+    (other characters become '_', a leading digit gets '_' in front, a name already taken gets
+    _1, _2 ... appended)."""
+    taken = set()
+    out = []
+    for joint_id in ids:
+        base = _legal(joint_id)
+        name = base
+        n = 1
+        while name in taken:
+            name = "%s_%d" % (base, n)
+            n += 1
+        taken.add(name)
+        out.append(name)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# The mesh as autorig reads it
+
+
+def write_obj(path, points, face_counts, face_connects):
+    """Writes an OBJ whose vertex i is points[i] (Maya's vertex order) and whose faces are
+    face_counts/face_connects as MFnMesh.getVertices() gives them (0-based vertex indices)."""
+    total = 0
+    for count in face_counts:
+        if count < 3:
+            raise AutorigError("a face with %d vertices" % count)
+        total += count
+    if total != len(face_connects):
+        raise AutorigError("face counts add up to %d vertices, the face list has %d"
+                           % (total, len(face_connects)))
+    n = len(points)
+    lines = ["# written by autorig_maya: vertices in Maya's order", "o mesh"]
+    for p in points:
+        lines.append("v %.9g %.9g %.9g" % (p[0], p[1], p[2]))
+    at = 0
+    for count in face_counts:
+        face = face_connects[at:at + count]
+        at += count
+        for v in face:
+            if v < 0 or v >= n:
+                raise AutorigError("face vertex %d outside 0..%d" % (v, n - 1))
+        lines.append("f " + " ".join(str(v + 1) for v in face))
+    with open(path, "w") as out:
+        out.write("\n".join(lines) + "\n")
+
+
+# ---------------------------------------------------------------------------------------------
+# What autorig gives back
+
+
+def read_weights_json(path_or_data):
+    """The weights file (``"format": "autorig-weights"``) as
+    ``{"vertex_count": N, "joints": [(joint_id, {vertex: weight})...]}`` in the file's joint
+    order."""
+    data = _load(path_or_data)
+    if data.get("format") != "autorig-weights":
+        raise AutorigError("not an autorig weights file (format %r)" % data.get("format"))
+    n = int(data["vertex_count"])
+    joints = []
+    for entry in data["joints"]:
+        vertices, values = entry["vertices"], entry["weights"]
+        if len(vertices) != len(values):
+            raise AutorigError("joint %s: %d vertices, %d weights"
+                               % (entry["joint"], len(vertices), len(values)))
+        per_vertex = {}
+        for v, w in zip(vertices, values):
+            if v < 0 or v >= n:
+                raise AutorigError("joint %s: vertex %d outside 0..%d" % (entry["joint"], v, n - 1))
+            per_vertex[int(v)] = float(w)
+        joints.append((entry["joint"], per_vertex))
+    return {"vertex_count": n, "joints": joints}
+
+
+def read_skeleton_json(path_or_data):
+    """The skeleton file (``"format": "autorig-skeleton"``): its joints as dicts with id, parent
+    (None for a root), position [x, y, z] (world) and local rotation [x, y, z, w], in the file's
+    order (parents first)."""
+    data = _load(path_or_data)
+    if data.get("format") != "autorig-skeleton":
+        raise AutorigError("not an autorig skeleton file (format %r)" % data.get("format"))
+    joints = []
+    for j in data["joints"]:
+        local = j.get("local") or {}
+        joints.append({
+            "id": j["id"],
+            "parent": j.get("parent"),
+            "position": [float(c) for c in j["position"]],
+            "rotation": [float(c) for c in local.get("rotation", [0.0, 0.0, 0.0, 1.0])],
+        })
+    return joints
+
+
+def _load(path_or_data):
+    if isinstance(path_or_data, dict):
+        return path_or_data
+    if isinstance(path_or_data, str) and path_or_data.lstrip().startswith("{"):
+        return json.loads(path_or_data)
+    with open(path_or_data) as f:
+        return json.load(f)
+
+
+def quaternion_to_euler_xyz(q):
+    """Degrees (rx, ry, rz) for Maya's xyz rotation order (rotate about X, then Y, then Z; the
+    order jointOrient is applied in) of the unit quaternion q = [x, y, z, w]."""
+    x, y, z, w = q
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    if norm == 0:
+        raise AutorigError("a zero quaternion")
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    # Rotation matrix (column vectors) R = Rz * Ry * Rx.
+    r00 = 1 - 2 * (y * y + z * z)
+    r10 = 2 * (x * y + z * w)
+    r20 = 2 * (x * z - y * w)
+    r21 = 2 * (y * z + x * w)
+    r22 = 1 - 2 * (x * x + y * y)
+    sy = max(-1.0, min(1.0, -r20))
+    ry = math.asin(sy)
+    if abs(sy) < 0.9999999:
+        rx = math.atan2(r21, r22)
+        rz = math.atan2(r10, r00)
+    else:  # gimbal lock: X and Z turn about the same axis; put it all in X
+        r01 = 2 * (x * y - z * w)
+        r11 = 1 - 2 * (x * x + z * z)
+        rx = math.atan2(r01 * sy, r11)
+        rz = 0.0
+    return tuple(math.degrees(a) for a in (rx, ry, rz))
+
+
+def joint_plan(skeleton_joints):
+    """The joints to create, parents before children: a list of dicts with ``id``, ``name`` (the
+    Maya name, see maya_node_names), ``parent`` (the parent's Maya name or None), ``position``
+    (world) and ``orient`` (jointOrient in degrees, from the local rotation). The skeleton file
+    is already parents-first; any order is accepted, and a missing parent or a cycle is an
+    error."""
+    by_id = {}
+    for j in skeleton_joints:
+        if j["id"] in by_id:
+            raise AutorigError("joint %s appears twice" % j["id"])
+        by_id[j["id"]] = j
+    for j in skeleton_joints:
+        if j["parent"] is not None and j["parent"] not in by_id:
+            raise AutorigError("joint %s: parent %s is not in the skeleton" % (j["id"], j["parent"]))
+    ordered, placed, visiting = [], set(), set()
+
+    def place(joint_id):
+        if joint_id in placed:
+            return
+        if joint_id in visiting:
+            raise AutorigError("joint %s is its own ancestor" % joint_id)
+        visiting.add(joint_id)
+        parent = by_id[joint_id]["parent"]
+        if parent is not None:
+            place(parent)
+        visiting.discard(joint_id)
+        placed.add(joint_id)
+        ordered.append(by_id[joint_id])
+
+    for j in skeleton_joints:
+        place(j["id"])
+    # Names from the file's order, so that they equal the deformerWeights writer's.
+    names = dict(zip((j["id"] for j in skeleton_joints), maya_node_names([j["id"] for j in skeleton_joints])))
+    return [{
+        "id": j["id"],
+        "name": names[j["id"]],
+        "parent": names[j["parent"]] if j["parent"] is not None else None,
+        "position": list(j["position"]),
+        "orient": quaternion_to_euler_xyz(j.get("rotation", [0.0, 0.0, 0.0, 1.0])),
+    } for j in ordered]
+
+
+def dense_weights(weights, influence_ids):
+    """The one array setWeights takes: for every vertex in order, the weight of each influence in
+    ``influence_ids`` order (the skinCluster's order), so value [v * J + k] is vertex v's weight on
+    influence k. ``weights`` is read_weights_json's result. Every joint with a weight must be an
+    influence, and every vertex must have weights."""
+    n = weights["vertex_count"]
+    column = {}
+    for k, joint_id in enumerate(influence_ids):
+        if joint_id in column:
+            raise AutorigError("influence %s listed twice" % joint_id)
+        column[joint_id] = k
+    count = len(influence_ids)
+    out = [0.0] * (n * count)
+    covered = [False] * n
+    for joint_id, per_vertex in weights["joints"]:
+        if not per_vertex:
+            continue
+        if joint_id not in column:
+            raise AutorigError("joint %s has weights but is not an influence of the skinCluster" % joint_id)
+        k = column[joint_id]
+        for v, w in per_vertex.items():
+            out[v * count + k] += w
+            covered[v] = True
+    missing = [v for v in range(n) if not covered[v]]
+    if missing:
+        raise AutorigError("%d vertices have no weight (first: %d)" % (len(missing), missing[0]))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Running autorig
+
+
+def find_autorig_cli(explicit=None):
+    """The autorig executable: `explicit`, else $AUTORIG_CLI, else `autorig` on PATH."""
+    for candidate in (explicit, os.environ.get("AUTORIG_CLI")):
+        if candidate:
+            if os.path.isfile(candidate) and os.access(candidate, os.X_OK):
+                return candidate
+            raise AutorigError("autorig CLI not found at %s" % candidate)
+    found = shutil.which("autorig")
+    if not found:
+        raise AutorigError("the autorig CLI is not on PATH; set AUTORIG_CLI or pass autorig_cli=")
+    return found
+
+
+def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy=None,
+                  review_threshold=None, overrides=None, autorig_cli=None, work_dir=None):
+    """Runs ``autorig rig`` on the mesh; returns (weights, skeleton joints, summary text) as
+    read_weights_json and read_skeleton_json give them. Files go to a temporary folder (or
+    `work_dir`, kept for inspection)."""
+    exe = find_autorig_cli(autorig_cli)
+    own_dir = work_dir is None
+    folder = tempfile.mkdtemp(prefix="autorig_maya_") if own_dir else work_dir
+    try:
+        if not own_dir:
+            os.makedirs(folder, exist_ok=True)
+        mesh = os.path.join(folder, "mesh.obj")
+        weights_path = os.path.join(folder, "mesh.weights.json")
+        skeleton_path = os.path.join(folder, "mesh.skeleton.json")
+        report_path = os.path.join(folder, "mesh.report.json")
+        write_obj(mesh, points, face_counts, face_connects)
+        args = [exe, "rig", rig, "--mesh", mesh, "-o", weights_path, "--skeleton", skeleton_path,
+                "--report", report_path]
+        if guides:
+            args += ["--guides", guides]
+        if strategy:
+            args += ["--strategy", strategy]
+        if review_threshold is not None:
+            args += ["--review-threshold", repr(float(review_threshold))]
+        if overrides:
+            args += ["--overrides", overrides]
+        run = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             universal_newlines=True)
+        if run.returncode != 0:
+            raise AutorigError(run.stderr.strip() or "autorig exited with %d" % run.returncode)
+        weights = read_weights_json(weights_path)
+        if weights["vertex_count"] != len(points):
+            raise AutorigError("autorig returned weights for %d vertices, the mesh has %d"
+                               % (weights["vertex_count"], len(points)))
+        return weights, read_skeleton_json(skeleton_path), run.stdout + run.stderr
+    finally:
+        if own_dir:
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def _field(obj, name):
+    if isinstance(obj, dict):
+        return obj[name]
+    return getattr(obj, name)
+
+
+def _as_json(value):
+    """A JSON document from the module: a dict, JSON text, or an object with to_json()."""
+    if isinstance(value, dict):
+        return value
+    if isinstance(value, str):
+        return json.loads(value)
+    if hasattr(value, "to_json"):
+        return _as_json(value.to_json())
+    raise AutorigError("cannot read %r as JSON" % type(value).__name__)
+
+
+def _weights_from_module(value, vertex_count, joint_ids):
+    """The module's weights: the weights JSON document, or one list of (joint, weight) pairs per
+    vertex (joint as skeleton index or ID)."""
+    if isinstance(value, (dict, str)) or hasattr(value, "to_json"):
+        return read_weights_json(_as_json(value))
+    per_joint = {}
+    n = 0
+    for v, influences in enumerate(value):
+        n += 1
+        for joint, weight in influences:
+            joint_id = joint_ids[joint] if isinstance(joint, int) else joint
+            per_joint.setdefault(joint_id, {})[v] = float(weight)
+    if n != vertex_count:
+        raise AutorigError("autorig returned weights for %d vertices, the mesh has %d" % (n, vertex_count))
+    return {"vertex_count": n, "joints": [(j, per_joint.get(j, {})) for j in joint_ids]}
+
+
+def skin_with_module(autorig_module, points, face_counts, face_connects, rig, guides=None,
+                     strategy=None, review_threshold=None):
+    """The same through the ``autorig`` Python module: load_rig(rig, guides), then
+    rigid_skin(positions, faces, rig, strategy=..., review_threshold=...). Its result's
+    ``skeleton`` and ``weights`` are read as the CLI's JSON files (or per-vertex pairs)."""
+    faces, at = [], 0
+    for count in face_counts:
+        faces.append(list(face_connects[at:at + count]))
+        at += count
+    positions = [[float(p[0]), float(p[1]), float(p[2])] for p in points]
+    try:
+        loaded = autorig_module.load_rig(rig, guides) if guides else autorig_module.load_rig(rig)
+        kwargs = {}
+        if strategy:
+            kwargs["strategy"] = strategy
+        if review_threshold is not None:
+            kwargs["review_threshold"] = float(review_threshold)
+        result = autorig_module.rigid_skin(positions, faces, loaded, **kwargs)
+    except AutorigError:
+        raise
+    except Exception as e:  # the module raises its own types, with the CLI's messages
+        raise AutorigError(str(e))
+    skeleton = read_skeleton_json(_as_json(_field(result, "skeleton")))
+    weights = _weights_from_module(_field(result, "weights"), len(points), [j["id"] for j in skeleton])
+    return weights, skeleton, ""
+
+
+def _import_autorig():
+    try:
+        import autorig  # noqa: F401  (the pybind11 module, when built and on the path)
+    except ImportError:
+        return None
+    if not hasattr(autorig, "rigid_skin") or not hasattr(autorig, "load_rig"):
+        return None
+    return autorig
+
+
+# ---------------------------------------------------------------------------------------------
+# Maya
+
+
+def _maya():
+    import maya.cmds as cmds
+    import maya.api.OpenMaya as om
+    import maya.api.OpenMayaAnim as oma
+    return cmds, om, oma
+
+
+def selected_mesh():
+    """The MDagPath of the selected mesh's shape; AutorigError unless exactly one mesh is
+    selected."""
+    cmds, om, _ = _maya()
+    selection = om.MGlobal.getActiveSelectionList()
+    meshes = []
+    for i in range(selection.length()):
+        try:
+            path = selection.getDagPath(i)
+            path.extendToShape()
+        except (RuntimeError, TypeError):  # not a DAG node, or no single shape under it
+            continue
+        if path.hasFn(om.MFn.kMesh):
+            meshes.append(path)
+    if len(meshes) != 1:
+        raise AutorigError("select one mesh (%d selected)" % len(meshes))
+    return meshes[0]
+
+
+def mesh_points_and_faces(shape_path):
+    """World-space points, face counts and face vertex list in Maya's vertex order."""
+    _, om, _ = _maya()
+    fn = om.MFnMesh(shape_path)
+    points = [(p.x, p.y, p.z) for p in fn.getPoints(om.MSpace.kWorld)]
+    counts, connects = fn.getVertices()
+    return points, list(counts), list(connects)
+
+
+def create_joints(plan):
+    """Creates the joints of joint_plan(), parents first, each under its parent at its world
+    position with its jointOrient; returns {joint id: full DAG path} (Maya renames a joint whose
+    name is taken, so the path is what to use afterwards)."""
+    cmds, om, _ = _maya()
+    created = {}
+    by_name = {}
+    for j in plan:
+        cmds.select(clear=True)
+        if j["parent"] is not None:
+            cmds.select(by_name[j["parent"]], replace=True)
+        # autorig works in the mesh's units, which getPoints gives in Maya's internal unit (cm);
+        # cmds.joint takes the scene's UI unit.
+        position = [om.MDistance.internalToUI(c) for c in j["position"]]
+        node = cmds.joint(name=j["name"], position=position, absolute=True, orientation=j["orient"])
+        path = cmds.ls(node, long=True)[0]
+        by_name[j["name"]] = path
+        created[j["id"]] = path
+    cmds.select(clear=True)
+    return created
+
+
+def set_weights_in_one_call(skin_cluster, shape_path, weights, node_to_id):
+    """Sets every vertex's weights on `skin_cluster` with one MFnSkinCluster.setWeights call, in
+    the skinCluster's own influence order. Returns the number of values set."""
+    _, om, oma = _maya()
+    selection = om.MSelectionList()
+    selection.add(skin_cluster)
+    fn = oma.MFnSkinCluster(selection.getDependNode(0))
+    influence_paths = fn.influenceObjects()
+    ids, indices = [], []
+    for path in influence_paths:
+        name = path.fullPathName()
+        if name not in node_to_id:
+            raise AutorigError("influence %s of %s is not an autorig joint" % (name, skin_cluster))
+        ids.append(node_to_id[name])
+        indices.append(fn.indexForInfluenceObject(path))
+    values = dense_weights(weights, ids)
+    component_fn = om.MFnSingleIndexedComponent()
+    components = component_fn.create(om.MFn.kMeshVertComponent)
+    component_fn.addElements(list(range(weights["vertex_count"])))
+    fn.setWeights(shape_path, components, om.MIntArray(indices), om.MDoubleArray(values), False)
+    return len(values)
+
+
+def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrides=None,
+                 deformer="skinCluster1", autorig_cli=None, use_module=None, work_dir=None):
+    """Skins the selected mesh to `rig` (a template, or a skeleton file from ``autorig build``).
+    use_module: True to require the Python module, False for the CLI, None for the module when it
+    imports. Returns a dict with the skinCluster, the joints ({id: node}) and autorig's
+    summary."""
+    cmds, _, _ = _maya()
+    shape = selected_mesh()
+    points, counts, connects = mesh_points_and_faces(shape)
+    module = None if use_module is False else _import_autorig()
+    if use_module and module is None:
+        raise AutorigError("the autorig Python module is not importable in this Python")
+    if module is not None:
+        weights, skeleton, summary = skin_with_module(module, points, counts, connects, rig, guides,
+                                                      strategy, review_threshold)
+    else:
+        weights, skeleton, summary = skin_with_cli(points, counts, connects, rig, guides, strategy,
+                                                   review_threshold, overrides, autorig_cli, work_dir)
+    plan = joint_plan(skeleton)
+    # One undo step removes the joints and the skinCluster (and with it the weights set through
+    # the API, which is not undoable by itself).
+    cmds.undoInfo(openChunk=True, chunkName="autorig_maya.rig_selected")
+    try:
+        joints = create_joints(plan)
+        ordered_nodes = [joints[j["id"]] for j in skeleton]
+        skin = cmds.skinCluster(ordered_nodes + [shape.fullPathName()], name=deformer,
+                                toSelectedBones=True, bindMethod=0, normalizeWeights=1,
+                                obeyMaxInfluences=False, maximumInfluences=len(ordered_nodes))[0]
+        node_to_id = {node: joint_id for joint_id, node in joints.items()}
+        set_weights_in_one_call(skin, shape, weights, node_to_id)
+    finally:
+        cmds.undoInfo(closeChunk=True)
+    if summary:
+        print(summary)
+    return {"skin_cluster": skin, "joints": joints, "summary": summary}

@@ -1,0 +1,225 @@
+"""rig_selected() against a fake `maya` package (tests/bridges/maya/fake_maya, recording every call):
+the CLI path on a real autorig run, and the Python-module path on a stand-in module. It shows what
+the bridge asks of Maya: the mesh read once in Maya's order, the joints created parents first at
+the skeleton's positions, one skinCluster over every joint, and one setWeights call whose
+vertex-count x influence-count values equal the CLI's own weights, in the skinCluster's influence
+order (which the fake makes differ from the skeleton's on purpose). Real Maya is not involved."""
+import json
+import os
+import sys
+import types
+import unittest
+
+import support
+
+support.use_fake_maya()
+import autorig_maya as am  # noqa: E402
+from maya import _scene  # noqa: E402
+
+
+def reversed_order(paths):
+    return list(reversed(paths))
+
+
+def sparse_index(position, count):
+    return 3 * position + 2  # logical indices that are not 0..J-1
+
+
+class CliPath(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        support.need_cli(cls)
+
+    def setUp(self):
+        self.dir = support.fresh_dir(self)
+        self.points, self.counts, self.connects = support.boxes_mesh()
+        _scene.reset(self.points, self.counts, self.connects, influence_order=reversed_order,
+                     index_of=sparse_index)
+        # The reference: the CLI run by the test itself on its own OBJ of the same mesh.
+        obj = os.path.join(self.dir, "reference.obj")
+        support.write_reference_obj(obj, self.points, self.counts, self.connects)
+        support.run_cli(["skin", "--rig", support.TEMPLATE, "--guides", support.GUIDES, "--mesh", obj,
+                         "-o", os.path.join(self.dir, "reference.json")], self.dir)
+        with open(os.path.join(self.dir, "reference.json")) as f:
+            self.reference = json.load(f)
+        self.result = am.rig_selected(support.TEMPLATE, guides=support.GUIDES, use_module=False,
+                                      autorig_cli=support.CLI, work_dir=os.path.join(self.dir, "bridge"))
+        self.calls = _scene.scene.calls
+
+    def calls_named(self, name):
+        return [c for c in self.calls if c[0] == name]
+
+    def test_reads_the_mesh_once_in_world_space(self):
+        self.assertEqual(self.calls_named("MFnMesh.getPoints"), [("MFnMesh.getPoints", "kWorld")])
+        self.assertEqual(len(self.calls_named("MFnMesh.getVertices")), 1)
+
+    def test_the_obj_handed_to_autorig_is_in_mayas_order(self):
+        with open(os.path.join(self.dir, "bridge", "mesh.obj")) as f:
+            vertices = [tuple(float(c) for c in l.split()[1:]) for l in f if l.startswith("v ")]
+        self.assertEqual(vertices, [tuple(p) for p in self.points])
+
+    def test_joints_parents_first_at_the_skeletons_positions(self):
+        skeleton = am.read_skeleton_json(os.path.join(self.dir, "bridge", "mesh.skeleton.json"))
+        joints = [n for n in _scene.scene.nodes if n.kind == "joint"]
+        self.assertEqual(len(joints), len(skeleton))
+        self.assertEqual(len(self.calls_named("cmds.joint")), len(skeleton))
+        created_at = {n.name: i for i, n in enumerate(joints)}
+        names = dict(zip([j["id"] for j in skeleton], am.maya_node_names([j["id"] for j in skeleton])))
+        for j in skeleton:
+            node = _scene.scene.find(names[j["id"]])
+            self.assertEqual(self.result["joints"][j["id"]], node.path)
+            for got, want in zip(node.data["position"], j["position"]):
+                self.assertAlmostEqual(got, want, places=9)
+            if j["parent"] is None:
+                self.assertIsNone(node.parent, j["id"])
+            else:
+                self.assertEqual(node.parent.name, names[j["parent"]], j["id"])
+                self.assertLess(created_at[node.parent.name], created_at[node.name])
+
+    def test_joint_positions_are_in_the_scenes_unit(self):
+        from maya.api import OpenMaya
+        OpenMaya.MDistance.ui_per_cm = 0.01  # a scene in metres
+        self.addCleanup(setattr, OpenMaya.MDistance, "ui_per_cm", 1.0)
+        _scene.reset(self.points, self.counts, self.connects)
+        result = am.rig_selected(support.TEMPLATE, guides=support.GUIDES, use_module=False,
+                                 autorig_cli=support.CLI)
+        skeleton = am.read_skeleton_json(os.path.join(self.dir, "bridge", "mesh.skeleton.json"))
+        for j in skeleton:
+            node = _scene.scene.find(result["joints"][j["id"]])
+            for got, want in zip(node.data["position"], j["position"]):
+                self.assertAlmostEqual(got, want * 0.01, places=9)
+
+    def test_everything_in_one_undo_chunk(self):
+        undo = [i for i, c in enumerate(self.calls) if c[0] == "cmds.undoInfo"]
+        self.assertEqual(len(undo), 2)
+        self.assertEqual(self.calls[undo[0]][1], {"openChunk": True, "chunkName": "autorig_maya.rig_selected"})
+        self.assertEqual(self.calls[undo[1]][1], {"closeChunk": True})
+        inside = [c[0] for c in self.calls[undo[0]:undo[1]]]
+        self.assertIn("cmds.joint", inside)
+        self.assertIn("MFnSkinCluster.setWeights", inside)
+        self.assertEqual(getattr(_scene.scene, "undo_depth", 0), 0)
+
+    def test_one_skin_cluster_over_every_joint(self):
+        skins = self.calls_named("cmds.skinCluster")
+        self.assertEqual(len(skins), 1)
+        objects = skins[0][1][0]
+        joints = [n.path for n in _scene.scene.nodes if n.kind == "joint"]
+        self.assertEqual(sorted(objects[:-1]), sorted(joints))
+        self.assertEqual(objects[-1], "|body|bodyShape")
+        self.assertEqual(self.result["skin_cluster"], "skinCluster1")
+
+    def test_one_set_weights_call_with_the_clis_weights(self):
+        sets = self.calls_named("MFnSkinCluster.setWeights")
+        self.assertEqual(len(sets), 1, "all weights in one call")
+        _, skin, shape, components, influences, values, normalize = sets[0]
+        n, skin_node = len(self.points), _scene.scene.find(skin)
+        influence_nodes = skin_node.data["influences"]
+        count = len(influence_nodes)
+        self.assertEqual(shape, "|body|bodyShape")
+        self.assertEqual(components, list(range(n)))
+        self.assertEqual(influences, [sparse_index(k, count) for k in range(count)])
+        self.assertEqual(len(values), n * count)
+        self.assertFalse(normalize)
+        # Value [v * J + k] is vertex v's weight on influence k, in the skinCluster's order.
+        id_of = {path: joint_id for joint_id, path in self.result["joints"].items()}
+        expected = {}
+        for entry in self.reference["joints"]:
+            for v, w in zip(entry["vertices"], entry["weights"]):
+                expected[(v, entry["joint"])] = w
+        self.assertEqual(len(expected), n, "the CLI puts each vertex on one joint")
+        for v in range(n):
+            for k, node in enumerate(influence_nodes):
+                self.assertEqual(values[v * count + k], expected.get((v, id_of[node.path]), 0.0),
+                                 "vertex %d, influence %s" % (v, node.name))
+            self.assertAlmostEqual(sum(values[v * count:(v + 1) * count]), 1.0, places=12)
+
+
+class FakeAutorigModule(types.ModuleType):
+    """Stands in for the pybind11 module: answers from a real CLI run on the same mesh."""
+
+    def __init__(self, weights, skeleton, as_pairs):
+        types.ModuleType.__init__(self, "autorig")
+        self.weights, self.skeleton, self.as_pairs, self.calls = weights, skeleton, as_pairs, []
+
+    def load_rig(self, path, guides=None):
+        self.calls.append(("load_rig", path, guides))
+        return "rig"
+
+    def rigid_skin(self, positions, faces, rig, **options):
+        self.calls.append(("rigid_skin", positions, faces, rig, options))
+        weights = self.weights
+        if self.as_pairs:  # one list of (skeleton index, weight) per vertex
+            index = {j["joint"]: j["index"] for j in self.weights["joints"]}
+            weights = [[] for _ in range(self.weights["vertex_count"])]
+            for j in self.weights["joints"]:
+                for v, w in zip(j["vertices"], j["weights"]):
+                    weights[v].append((index[j["joint"]], w))
+        return {"weights": weights, "skeleton": json.dumps(self.skeleton)}
+
+
+class ModulePath(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        support.need_cli(cls)
+
+    def setUp(self):
+        self.dir = support.fresh_dir(self)
+        self.points, self.counts, self.connects = support.boxes_mesh()
+        obj = os.path.join(self.dir, "m.obj")
+        support.write_reference_obj(obj, self.points, self.counts, self.connects)
+        support.run_cli(["rig", support.TEMPLATE, "--guides", support.GUIDES, "--mesh", obj, "-o",
+                         os.path.join(self.dir, "w.json"), "--skeleton", os.path.join(self.dir, "s.json")],
+                        self.dir)
+        with open(os.path.join(self.dir, "w.json")) as f:
+            self.weights = json.load(f)
+        with open(os.path.join(self.dir, "s.json")) as f:
+            self.skeleton = json.load(f)
+        self.addCleanup(sys.modules.pop, "autorig", None)
+
+    def run_bridge(self, as_pairs):
+        module = FakeAutorigModule(self.weights, self.skeleton, as_pairs)
+        sys.modules["autorig"] = module
+        _scene.reset(self.points, self.counts, self.connects)
+        # A CLI path that does not exist: the module must be used, not the CLI.
+        am.rig_selected(support.TEMPLATE, guides=support.GUIDES, strategy="u_direction",
+                        autorig_cli=os.path.join(self.dir, "no-such-autorig"))
+        sets = [c for c in _scene.scene.calls if c[0] == "MFnSkinCluster.setWeights"]
+        self.assertEqual(len(sets), 1)
+        return module, sets[0][5]
+
+    def test_uses_the_module_when_it_imports_and_gets_the_same_array_either_way(self):
+        module, from_documents = self.run_bridge(as_pairs=False)
+        self.assertEqual(module.calls[0], ("load_rig", support.TEMPLATE, support.GUIDES))
+        name, positions, faces, rig, options = module.calls[1]
+        self.assertEqual(positions, [list(p) for p in self.points])
+        self.assertEqual([len(f) for f in faces], self.counts)
+        self.assertEqual(options, {"strategy": "u_direction"})
+        _, from_pairs = self.run_bridge(as_pairs=True)
+        self.assertEqual(from_documents, from_pairs)
+        self.assertEqual(len(from_pairs), len(self.points) * len(self.skeleton["joints"]))
+
+    def test_module_errors_become_autorig_errors(self):
+        module = FakeAutorigModule(self.weights, self.skeleton, False)
+
+        def broken(*args, **kwargs):
+            raise ValueError("configs/x.json: at /modules/0: unknown module type")
+        module.load_rig = broken
+        sys.modules["autorig"] = module
+        _scene.reset(self.points, self.counts, self.connects)
+        with self.assertRaises(am.AutorigError) as e:
+            am.rig_selected(support.TEMPLATE)
+        self.assertIn("unknown module type", str(e.exception))
+        self.assertEqual([n for n in _scene.scene.nodes if n.kind == "joint"], [], "nothing created")
+
+
+class Selection(unittest.TestCase):
+    def test_needs_exactly_one_mesh(self):
+        points, counts, connects = support.boxes_mesh()
+        _scene.reset(points, counts, connects)
+        _scene.scene.selection = []
+        with self.assertRaises(am.AutorigError):
+            am.rig_selected(support.TEMPLATE, use_module=False, autorig_cli=support.CLI)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,202 @@
+"""The Maya bridge's parts that need no Maya: names, the OBJ in Maya's vertex order, reading the
+CLI's weights and skeleton files, the joint plan (parents first), jointOrient from a quaternion,
+and the dense weight array in the skinCluster's influence order."""
+import json
+import math
+import os
+import random
+import unittest
+
+import support  # noqa: F401  (puts bridges/maya on the path)
+import autorig_maya as am
+
+
+class Names(unittest.TestCase):
+    def test_the_rule_of_the_deformer_weights_writer(self):
+        # The same cases as tests/skinning/test_maya_weights.cpp.
+        self.assertEqual(am.maya_node_names(["arm.L", "arm_L", "2nd joint", "arm-L", "ok_C_1"]),
+                         ["arm_L", "arm_L_1", "_2nd_joint", "arm_L_2", "ok_C_1"])
+        self.assertEqual(am.maya_node_name("épaule"), "__paule")  # UTF-8 bytes, as in C++
+
+
+class WriteObj(unittest.TestCase):
+    def test_keeps_mayas_vertex_order_and_faces(self):
+        points, counts, connects = support.boxes_mesh()
+        path = os.path.join(support.fresh_dir(self), "m.obj")
+        am.write_obj(path, points, counts, connects)
+        vertices, faces = [], []
+        with open(path) as f:
+            for line in f:
+                parts = line.split()
+                if parts and parts[0] == "v":
+                    vertices.append(tuple(float(c) for c in parts[1:]))
+                elif parts and parts[0] == "f":
+                    faces.append([int(i) - 1 for i in parts[1:]])
+        self.assertEqual(vertices, [tuple(p) for p in points])
+        self.assertEqual([len(f) for f in faces], counts)
+        self.assertEqual([v for f in faces for v in f], connects)
+
+    def test_full_precision_coordinates(self):
+        path = os.path.join(support.fresh_dir(self), "p.obj")
+        am.write_obj(path, [(0.1, -123456.789, 1e-7), (1, 0, 0), (0, 1, 0)], [3], [0, 1, 2])
+        with open(path) as f:
+            v = [l.split()[1:] for l in f if l.startswith("v ")][0]
+        self.assertEqual([float(c) for c in v], [0.1, -123456.789, 1e-7])
+
+    def test_refuses_inconsistent_faces(self):
+        path = os.path.join(support.fresh_dir(self), "bad.obj")
+        with self.assertRaises(am.AutorigError):
+            am.write_obj(path, [(0, 0, 0)] * 3, [3], [0, 1])
+        with self.assertRaises(am.AutorigError):
+            am.write_obj(path, [(0, 0, 0)] * 3, [3], [0, 1, 3])
+        with self.assertRaises(am.AutorigError):
+            am.write_obj(path, [(0, 0, 0)] * 3, [2], [0, 1])
+
+
+WEIGHTS = {"format": "autorig-weights", "version": 1, "vertex_count": 4, "joints": [
+    {"joint": "root_C", "index": 0, "vertices": [], "weights": []},
+    {"joint": "a", "index": 1, "vertices": [0, 2], "weights": [1.0, 0.25]},
+    {"joint": "b", "index": 2, "vertices": [1, 2, 3], "weights": [1.0, 0.75, 1.0]},
+]}
+
+
+class ReadCliOutputs(unittest.TestCase):
+    def test_weights(self):
+        w = am.read_weights_json(json.dumps(WEIGHTS))
+        self.assertEqual(w["vertex_count"], 4)
+        self.assertEqual(w["joints"], [("root_C", {}), ("a", {0: 1.0, 2: 0.25}), ("b", {1: 1.0, 2: 0.75, 3: 1.0})])
+
+    def test_weights_refuses_other_files(self):
+        for bad in ({"format": "autorig-skeleton"},
+                    dict(WEIGHTS, joints=[{"joint": "a", "vertices": [0, 1], "weights": [1.0]}]),
+                    dict(WEIGHTS, joints=[{"joint": "a", "vertices": [4], "weights": [1.0]}])):
+            with self.assertRaises(am.AutorigError):
+                am.read_weights_json(bad)
+
+    def test_skeleton(self):
+        data = {"format": "autorig-skeleton", "joints": [
+            {"id": "root", "parent": None, "position": [0, 1, 2],
+             "local": {"translation": [0, 1, 2], "rotation": [0, 0, 0, 1]}},
+            {"id": "tip", "parent": "root", "position": [0, 5, 2],
+             "local": {"translation": [0, 4, 0], "rotation": [0, 0, 0.7071067811865476, 0.7071067811865476]}}]}
+        joints = am.read_skeleton_json(data)
+        self.assertEqual([j["id"] for j in joints], ["root", "tip"])
+        self.assertIsNone(joints[0]["parent"])
+        self.assertEqual(joints[1]["parent"], "root")
+        self.assertEqual(joints[1]["position"], [0.0, 5.0, 2.0])
+        self.assertEqual(joints[1]["rotation"][2], 0.7071067811865476)
+        with self.assertRaises(am.AutorigError):
+            am.read_skeleton_json(WEIGHTS)
+
+
+def matrix_of_quaternion(q):
+    x, y, z, w = q
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
+def matrix_of_euler_xyz(degrees):
+    a, b, c = (math.radians(d) for d in degrees)
+    rx = [[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]]
+    ry = [[math.cos(b), 0, math.sin(b)], [0, 1, 0], [-math.sin(b), 0, math.cos(b)]]
+    rz = [[math.cos(c), -math.sin(c), 0], [math.sin(c), math.cos(c), 0], [0, 0, 1]]
+
+    def mul(m, n):
+        return [[sum(m[i][k] * n[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    return mul(rz, mul(ry, rx))  # X first, then Y, then Z (Maya's xyz order)
+
+
+class Orientation(unittest.TestCase):
+    def assert_same_rotation(self, q):
+        euler = am.quaternion_to_euler_xyz(q)
+        got, want = matrix_of_euler_xyz(euler), matrix_of_quaternion([c / math.sqrt(sum(d * d for d in q)) for c in q])
+        for i in range(3):
+            for j in range(3):
+                self.assertAlmostEqual(got[i][j], want[i][j], places=9, msg="%r -> %r" % (q, euler))
+
+    def test_random_rotations(self):
+        rng = random.Random(4)
+        for _ in range(200):
+            self.assert_same_rotation([rng.uniform(-1, 1) for _ in range(4)])
+
+    def test_known_angles_and_gimbal_lock(self):
+        s = math.sqrt(0.5)
+        self.assertEqual(tuple(round(a, 9) for a in am.quaternion_to_euler_xyz([0, 0, 0, 1])), (0, 0, 0))
+        self.assertEqual(tuple(round(a, 9) for a in am.quaternion_to_euler_xyz([s, 0, 0, s])), (90, 0, 0))
+        for q in ([0, s, 0, s], [0, -s, 0, s], [0.5, 0.5, 0.5, 0.5], [0.5, -0.5, 0.5, 0.5]):
+            self.assert_same_rotation(q)
+        # Y at +-90 degrees after a turn about X: the turn must survive the lock.
+        for y in (90.0, -90.0):
+            for x in (30.0, -120.0):
+                qx = [math.sin(math.radians(x) / 2), 0, 0, math.cos(math.radians(x) / 2)]
+                qy = [0, math.sin(math.radians(y) / 2), 0, math.cos(math.radians(y) / 2)]
+                # qy * qx: X first, then Y.
+                q = [qy[3] * qx[0] + qy[0] * qx[3] + qy[1] * qx[2] - qy[2] * qx[1],
+                     qy[3] * qx[1] - qy[0] * qx[2] + qy[1] * qx[3] + qy[2] * qx[0],
+                     qy[3] * qx[2] + qy[0] * qx[1] - qy[1] * qx[0] + qy[2] * qx[3],
+                     qy[3] * qx[3] - qy[0] * qx[0] - qy[1] * qx[1] - qy[2] * qx[2]]
+                self.assert_same_rotation(q)
+                self.assertAlmostEqual(am.quaternion_to_euler_xyz(q)[1], y, places=6)
+        with self.assertRaises(am.AutorigError):
+            am.quaternion_to_euler_xyz([0, 0, 0, 0])
+
+
+def joint(id, parent, position=(0, 0, 0)):
+    return {"id": id, "parent": parent, "position": list(position), "rotation": [0, 0, 0, 1]}
+
+
+class JointPlan(unittest.TestCase):
+    def test_parents_first_with_maya_names(self):
+        joints = [joint("hand.L", "arm.L", (3, 0, 0)), joint("arm.L", "root", (1, 0, 0)),
+                  joint("root", None), joint("tail", "root", (0, -1, 0))]
+        plan = am.joint_plan(joints)
+        order = [p["id"] for p in plan]
+        self.assertEqual(sorted(order), sorted(j["id"] for j in joints))
+        for p in plan:
+            if p["parent"] is not None:
+                parent_at = [q["name"] for q in plan].index(p["parent"])
+                self.assertLess(parent_at, order.index(p["id"]), p["id"])
+        by_id = {p["id"]: p for p in plan}
+        self.assertEqual(by_id["hand.L"]["name"], "hand_L")
+        self.assertEqual(by_id["hand.L"]["parent"], "arm_L")
+        self.assertIsNone(by_id["root"]["parent"])
+        self.assertEqual(by_id["hand.L"]["position"], [3, 0, 0])
+        self.assertEqual(by_id["tail"]["orient"], (0.0, 0.0, 0.0))
+
+    def test_names_follow_the_files_order_like_the_xml_writer(self):
+        # "a.b" comes first in the file, so it keeps "a_b" even though "a_b" is placed first.
+        plan = am.joint_plan([joint("a.b", "a_b"), joint("a_b", None)])
+        self.assertEqual([(p["id"], p["name"]) for p in plan], [("a_b", "a_b_1"), ("a.b", "a_b")])
+
+    def test_refuses_missing_parents_cycles_and_duplicates(self):
+        for bad in ([joint("a", "nobody")], [joint("a", "b"), joint("b", "a")], [joint("a", None), joint("a", None)]):
+            with self.assertRaises(am.AutorigError):
+                am.joint_plan(bad)
+
+
+class DenseWeights(unittest.TestCase):
+    def test_vertex_major_in_the_influence_order_given(self):
+        w = am.read_weights_json(WEIGHTS)
+        values = am.dense_weights(w, ["b", "root_C", "a"])
+        self.assertEqual(values, [0.0, 0.0, 1.0,
+                                  1.0, 0.0, 0.0,
+                                  0.75, 0.0, 0.25,
+                                  1.0, 0.0, 0.0])
+
+    def test_every_weighted_joint_must_be_an_influence(self):
+        with self.assertRaises(am.AutorigError):
+            am.dense_weights(am.read_weights_json(WEIGHTS), ["a", "root_C"])
+        # A joint without weights may be missing.
+        self.assertEqual(len(am.dense_weights(am.read_weights_json(WEIGHTS), ["a", "b"])), 8)
+
+    def test_every_vertex_needs_a_weight(self):
+        data = json.loads(json.dumps(WEIGHTS))
+        data["joints"][2] = {"joint": "b", "index": 2, "vertices": [1, 2], "weights": [1.0, 0.75]}
+        with self.assertRaises(am.AutorigError) as e:
+            am.dense_weights(am.read_weights_json(data), ["root_C", "a", "b"])
+        self.assertIn("first: 3", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()
