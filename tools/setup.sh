@@ -7,6 +7,8 @@
 #   tools/setup.sh sanitize   build with AddressSanitizer + UBSan in build-asan/, then run the tests
 #
 # With CI=true in the environment, compiler warnings are errors (-DAUTORIG_WERROR=ON).
+# Where Node.js is present, the Khronos glTF Validator (npm gltf-validator, pinned in
+# tools/validator/package-lock.json) is installed into tools/validator/node_modules for the tests.
 set -euo pipefail
 
 # Everything the project builds against or runs with, as Debian packages. The one list.
@@ -53,6 +55,26 @@ install_packages() {
   "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
+# The Khronos glTF Validator, exactly as tools/validator/package-lock.json pins it, installed with
+# `npm ci` into tools/validator/node_modules (gitignored) when it is missing or another version.
+# Node.js is not one of the Debian packages: without node and npm the validator test skips, saying
+# so.
+install_validator() {
+  local dir=$ROOT/tools/validator
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    say "node or npm not found: the glTF validator is not installed and its test will skip"
+    return 0
+  fi
+  local want have
+  want=$(node -p "require('$dir/package-lock.json').packages['node_modules/gltf-validator'].version")
+  have=$(node -p "try { require('$dir/node_modules/gltf-validator/package.json').version } catch (e) { '' }")
+  if [[ $have == "$want" ]]; then
+    return 0
+  fi
+  say "installing the glTF validator (npm gltf-validator $want) into $dir/node_modules"
+  (cd "$dir" && npm ci --no-audit --no-fund)
+}
+
 # configure_and_build DIR [CMAKE ARGS...]
 configure_and_build() {
   local dir=$1
@@ -78,6 +100,7 @@ main() {
   case $job in
     example)
       install_packages
+      install_validator
       configure_and_build "$ROOT/build"
       mkdir -p "$ROOT/out"
       # The bundled creature (rigid pieces around configs/brachur.json's skeleton) and its true
@@ -93,11 +116,13 @@ main() {
       ;;
     test)
       install_packages
+      install_validator
       configure_and_build "$ROOT/build"
       run_tests "$ROOT/build"
       ;;
     sanitize)
       install_packages
+      install_validator
       # RelWithDebInfo: optimised enough to keep the suite quick, with line numbers in reports.
       configure_and_build "$ROOT/build-asan" -DAUTORIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
       ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
