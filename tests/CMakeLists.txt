@@ -27,5 +27,14 @@ autorig_test_suite(modules autorig_framework autorig::modules)
 autorig_test_suite(skinning autorig_skinning autorig_framework autorig::modules)
 autorig_test_suite(cli autorig_framework autorig::modules)
 if(TARGET test_cli)
-  add_dependencies(test_cli autorig)
+  add_dependencies(test_cli autorig make_example)
+  # The Khronos glTF Validator for test_gltf_validator.cpp: Node.js (not found: the test skips)
+  # and tools/validator/validate.mjs, whose npm package tools/setup.sh installs.
+  find_program(AUTORIG_NODE NAMES node nodejs DOC "Node.js, to run the Khronos glTF Validator")
+  target_compile_definitions(test_cli PRIVATE
+    AUTORIG_NODE="${AUTORIG_NODE}"
+    AUTORIG_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/validator/validate.mjs")
+  # Its tests are the files tests/data/validator/inputs.txt lists, found when the tests are
+  # discovered after linking: an edited list relinks, so the new inputs become tests.
+  set_property(TARGET test_cli APPEND PROPERTY LINK_DEPENDS ${AUTORIG_TEST_DATA}/validator/inputs.txt)
 endif()
