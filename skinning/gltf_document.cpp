@@ -2,6 +2,7 @@
 // binary chunk in place, data URIs decoded, relative .bin files read), and the tables the reader
 // needs, every index and range checked once here so that the rest can trust them.
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,8 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <Eigen/Geometry>
 
 #include "framework/error.h"
 #include "skinning/big_arrays.h"
@@ -126,6 +129,23 @@ class Fields {
     return it->get<std::string>();
   }
 
+  // `count` finite numbers at parent[key], or `fallback` when absent.
+  std::vector<double> numbers(const json& parent, const char* key, const std::string& where,
+                              std::size_t count, std::vector<double> fallback) const {
+    auto it = parent.find(key);
+    if (it == parent.end()) return fallback;
+    const std::string at = where + "/" + key;
+    if (!it->is_array() || it->size() != count)
+      fail(at, "expected an array of " + std::to_string(count) + " numbers");
+    std::vector<double> out;
+    for (const json& v : *it) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        fail(at, "expected an array of " + std::to_string(count) + " finite numbers");
+      out.push_back(v.get<double>());
+    }
+    return out;
+  }
+
   bool boolean(const json& parent, const char* key, const std::string& where) const {
     auto it = parent.find(key);
     if (it == parent.end()) return false;
@@ -147,6 +167,28 @@ class Fields {
   }
   const std::string& path_;
 };
+
+// A node's local transform: its "matrix" (column-major), or translation * rotation * scale. A
+// rotation that is not of unit length is normalised; a zero one is an Error.
+Mat4 local_transform(const Fields& f, const json& node, const std::string& where) {
+  Mat4 out = Mat4::Identity();
+  if (node.contains("matrix")) {
+    std::vector<double> m = f.numbers(node, "matrix", where, 16, {});
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) out(r, c) = m[static_cast<std::size_t>(c * 4 + r)];
+    return out;
+  }
+  std::vector<double> t = f.numbers(node, "translation", where, 3, {0, 0, 0});
+  std::vector<double> q = f.numbers(node, "rotation", where, 4, {0, 0, 0, 1});
+  std::vector<double> s = f.numbers(node, "scale", where, 3, {1, 1, 1});
+  Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);  // glTF stores x, y, z, w
+  if (!(rotation.norm() > 1e-12)) f.fail(where + "/rotation", "the rotation quaternion is zero");
+  rotation.normalize();
+  out.topLeftCorner<3, 3>() =
+      rotation.toRotationMatrix() * Eigen::Vector3d(s[0], s[1], s[2]).asDiagonal();
+  out.block<3, 1>(0, 3) = Eigen::Vector3d(t[0], t[1], t[2]);
+  return out;
+}
 
 int components_of(const std::string& type) {
   if (type == "SCALAR") return 1;
@@ -445,6 +487,7 @@ std::unique_ptr<Document> load_document(const std::string& path) {
                "node " + std::to_string(child) + " does not exist");
       out.children.push_back(child);
     }
+    out.local = local_transform(f, node, where);
     d.nodes.push_back(std::move(out));
   }
   return owner;

@@ -86,6 +86,7 @@ struct Node {
   std::string name;
   int mesh = -1, skin = -1;
   std::vector<int> children;
+  Mat4 local = Mat4::Identity();  // "matrix", or translation * rotation * scale
 };
 
 struct Skin {
@@ -109,6 +110,9 @@ struct Document {
   std::vector<Mat4> to_ref;           // per skin: its mesh (bind) space into the first skin's space
   std::vector<Mat4> joint_bind;       // per skeleton joint: its bind matrix in that reference space
   std::vector<int> skeleton_of_node;  // per node: skeleton index, or -1 for a node that is no joint
+  // Per skin without inverseBindMatrices: the ones the reader took (the inverses of the joints'
+  // world transforms, column-major floats, 16 a joint), for the writer to write; else empty.
+  std::vector<std::vector<float>> repaired_ibm;
 
   std::unique_ptr<FileBytes> file;
   std::vector<std::vector<unsigned char>> loaded;  // decoded data URIs and external buffers

@@ -12,8 +12,24 @@
 //   there is none, k being the joint's place in that union).
 // Our Skeleton needs parents before children, so the joints keep that union order except that a
 // joint listed before its parent is moved after it (for most files nothing moves).
+//
+// Repairs. Real files break the spec in a few ways; each is read, repaired, and reported in
+// SkinnedFile::warnings once per kind, with a count and the places (accessor, primitive, skin):
+// - weights that do not sum to 1 (the Khronos validator's ACCESSOR_WEIGHTS_NON_NORMALIZED: the
+//   positive weights of a vertex summed in float32 in its order, off by more than 2e-7 a weight):
+//   the answer key is renormalised; a joint named twice by one vertex has its weights added up;
+//   negative weights count as 0, and so does a zero weight naming a joint the skin lacks;
+// - joints that carry no weight in the file: kept in the skeleton (a helper or an end joint is
+//   still a joint, and re-skinning never reads the file's weights);
+// - a skin without inverseBindMatrices: the spec's default is the identity, which would put every
+//   joint at the mesh's origin, yet files that omit them (hand-made, or from exporters that skip
+//   them when the rest pose is the bind pose) display correctly only when the joints' world
+//   transforms, as the nodes stand, are the bind pose; so that is what is read: each joint's bind
+//   matrix is its world transform, and the re-skinned file gets the matching inverseBindMatrices
+//   (Document::repaired_ibm), so that every viewer shows the mesh as it is stored.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -42,8 +58,10 @@ namespace {
 static_assert(sizeof(Vec3f) == 3 * sizeof(float),
               "positions are decoded straight into Mesh::positions");
 
-// Weights further than float rounding from summing to 1 are reported (all are renormalised).
-constexpr double weight_sum_tolerance = 1e-6;
+// The Khronos validator's tolerance for a vertex's weights summing to 1: this much a positive
+// weight (its float32 sum, taken in the order it reads them). Further off is reported; every
+// vertex's weights are renormalised in the answer key anyway.
+constexpr double weight_sum_tolerance_per_weight = 2e-7;
 
 Mat4 matrix_from_floats(const float* m) {
   Mat4 out;
@@ -84,8 +102,40 @@ struct TrianglePrimitive {
 std::string list_names(const std::vector<std::string>& names, std::size_t limit = 8) {
   std::string out;
   for (std::size_t i = 0; i < names.size() && i < limit; ++i) out += (i ? ", " : "") + names[i];
-  if (names.size() > limit) out += ", ...";
+  if (names.size() > limit) out += ", ... (" + std::to_string(names.size()) + " in all)";
   return out;
+}
+
+// One kind of repaired problem: how many times, and the distinct places, in the order found.
+struct Repairs {
+  std::size_t count = 0;
+  std::vector<std::string> places;
+  void add(std::size_t n, const std::string& place) {
+    if (n == 0) return;
+    count += n;
+    if (std::find(places.begin(), places.end(), place) == places.end()) places.push_back(place);
+  }
+  std::string where() const { return " in " + list_names(places, 4); }
+};
+
+// "accessor 7 (WEIGHTS_0 of /meshes/0/primitives/0)", and for several sets
+// "accessors 7, 9 (WEIGHTS_0..1 of ...)".
+std::string attribute_place(const gltf_detail::Primitive& prim, const char* name, std::size_t sets,
+                            const std::string& primitive) {
+  std::string accessors;
+  for (std::size_t k = 0; k < sets; ++k)
+    accessors += (k ? ", " : "") + std::to_string(prim.attribute(name + std::to_string(k)));
+  return (sets > 1 ? "accessors " : "accessor ") + accessors + " (" + name +
+         (sets > 1 ? "0.." + std::to_string(sets - 1) : "0") + " of " + primitive + ")";
+}
+
+std::string skin_label(const gltf_detail::Skin& skin, std::size_t s) {
+  return "skin " + std::to_string(s) + (skin.name.empty() ? "" : " '" + skin.name + "'");
+}
+
+void append_floats(std::vector<float>& out, const Mat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) out.push_back(static_cast<float>(m(r, c)));
 }
 
 }  // namespace
@@ -127,6 +177,27 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   std::vector<std::unordered_map<int, std::size_t>> slot_of_node(
       skin_count);  // node -> its (last) place in the skin
   std::vector<float> matrices;
+  std::vector<Mat4> world;  // per node, as the nodes stand; made for the first skin without IBMs
+  auto find_world_transforms = [&] {
+    if (!world.empty()) return;
+    world.assign(node_count, Mat4::Identity());
+    std::vector<char> done(node_count, 0);
+    std::vector<std::size_t> up;
+    for (std::size_t n = 0; n < node_count; ++n) {
+      up.clear();
+      for (int k = static_cast<int>(n); k >= 0 && !done[static_cast<std::size_t>(k)];
+           k = parent_of[static_cast<std::size_t>(k)])
+        up.push_back(static_cast<std::size_t>(k));
+      for (auto it = up.rbegin(); it != up.rend(); ++it) {
+        const int p = parent_of[*it];
+        world[*it] = p >= 0 ? Mat4(world[static_cast<std::size_t>(p)] * doc.nodes[*it].local)
+                            : doc.nodes[*it].local;
+        done[*it] = 1;
+      }
+    }
+  };
+  doc.repaired_ibm.assign(skin_count, {});
+  std::vector<std::string> without_ibm;
   for (std::size_t s = 0; s < skin_count; ++s) {
     const gltf_detail::Skin& skin = doc.skins[s];
     const std::string where = pointer("skins", s);
@@ -134,9 +205,19 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
     for (std::size_t k = 0; k < skin.joints.size(); ++k) slot_of_node[s][skin.joints[k]] = k;
     bind[s].assign(skin.joints.size(), Mat4::Identity());
     if (skin.inverse_bind_matrices < 0) {
-      out.warnings.push_back("skin " + std::to_string(s) +
-                             (skin.name.empty() ? "" : " '" + skin.name + "'") +
-                             " has no inverseBindMatrices: identity used (the glTF default)");
+      // The joints' world transforms are the bind pose (see the top of this file).
+      find_world_transforms();
+      std::vector<float>& ibm = doc.repaired_ibm[s];
+      ibm.reserve(16 * skin.joints.size());
+      for (std::size_t k = 0; k < skin.joints.size(); ++k) {
+        const auto node = static_cast<std::size_t>(skin.joints[k]);
+        bind[s][k] = world[node];
+        append_floats(ibm, inverse_or_throw(world[node], path,
+                                            pointer("nodes", node) + " (joint " +
+                                                std::to_string(k) + " of " + where +
+                                                ", which has no inverseBindMatrices)"));
+      }
+      without_ibm.push_back(skin_label(skin, s));
       continue;
     }
     std::size_t count = gltf_detail::accessor(doc, skin.inverse_bind_matrices).count;
@@ -152,6 +233,13 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
           inverse_or_throw(matrix_from_floats(matrices.data() + 16 * k), path,
                            where + "/inverseBindMatrices (joint " + std::to_string(k) + ")");
   }
+  if (!without_ibm.empty())
+    out.warnings.push_back(
+        std::to_string(without_ibm.size()) + " of " + std::to_string(skin_count) +
+        " skins have no inverseBindMatrices (" + list_names(without_ibm, 4) +
+        "): the joints' world transforms in the file are taken as the bind pose, not the glTF "
+        "default (the identity, every joint at the origin); a re-skinned file gets the matching "
+        "inverseBindMatrices");
   auto bind_of = [&](std::size_t s, int n) -> const Mat4& {
     return bind[s][slot_of_node[s].at(n)];
   };
@@ -334,7 +422,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   std::vector<float> weight_slice(slice * 4 * most_sets), weights_k(slice * 4);
   std::vector<Influence> merged;
   std::vector<char> joint_has_weight(joint_count, 0);
-  std::size_t off_sum = 0, no_weight = 0, negative = 0, without_weights = 0;
+  Repairs off_sum, negative, repeated, zero_on_missing, without_weights, no_weight;
   double worst_sum_error = 0;
   std::size_t vertex_base = 0, corner_base = 0;
   for (const TrianglePrimitive& part : parts) {
@@ -386,10 +474,12 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
     const gltf_detail::Skin& skin = doc.skins[static_cast<std::size_t>(part.skin)];
     const std::size_t sets = part.sets, lanes = 4 * sets;
     if (sets == 0) {
-      ++without_weights;
-      no_weight += n;
+      without_weights.add(1, where);
+      no_weight.add(n, where);
       key.start.insert(key.start.end(), n, static_cast<std::uint32_t>(key.influences.size()));
     }
+    std::size_t off_here = 0, negative_here = 0, repeated_here = 0, missing_here = 0,
+                unweighted_here = 0;
     for (std::size_t first = 0; sets > 0 && first < n; first += slice) {
       const std::size_t count = std::min(slice, n - first);
       for (std::size_t k = 0; k < sets; ++k) {
@@ -407,14 +497,18 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
       for (std::size_t v = 0; v < count; ++v) {
         merged.clear();
         double sum = 0;
+        bool repeats = false;
         for (std::size_t lane = 0; lane < lanes; ++lane) {
           const float w = weight_slice[v * lanes + lane];
+          const std::uint32_t local = joint_slice[v * lanes + lane];
           if (!std::isfinite(w))
             throw Error(path, where,
                         "vertex " + std::to_string(first + v) + " has a weight that is not finite");
-          if (w < 0) ++negative;
-          if (!(w > 0)) continue;
-          const std::uint32_t local = joint_slice[v * lanes + lane];
+          if (w < 0) ++negative_here;
+          if (!(w > 0)) {
+            if (local >= skin.joints.size()) ++missing_here;
+            continue;
+          }
           if (local >= skin.joints.size())
             throw Error(path, where,
                         "vertex " + std::to_string(first + v) + " uses joint " +
@@ -423,18 +517,32 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
           const int joint = doc.skeleton_of_node[static_cast<std::size_t>(skin.joints[local])];
           auto same = std::find_if(merged.begin(), merged.end(),
                                    [&](const Influence& i) { return i.joint == joint; });
-          if (same != merged.end())
+          if (same != merged.end()) {
             same->weight += w;
-          else
+            repeats = true;
+          } else {
             merged.push_back({joint, w});
+          }
           sum += w;
         }
+        if (repeats) ++repeated_here;
         if (merged.empty()) {
-          ++no_weight;
+          ++unweighted_here;
         } else {
-          const double error = std::abs(sum - 1.0);
-          if (error > weight_sum_tolerance) {
-            ++off_sum;
+          // The validator's sum: float32, lane 0 of every set, then lane 1 ...
+          float validator_sum = 0;
+          std::size_t positive = 0;
+          for (std::size_t c = 0; c < 4; ++c)
+            for (std::size_t k = 0; k < sets; ++k) {
+              const float w = weight_slice[v * lanes + k * 4 + c];
+              if (w > 0) {
+                validator_sum += w;
+                ++positive;
+              }
+            }
+          const double error = std::abs(static_cast<double>(validator_sum) - 1.0);
+          if (error > weight_sum_tolerance_per_weight * static_cast<double>(positive)) {
+            ++off_here;
             worst_sum_error = std::max(worst_sum_error, error);
           }
           for (Influence& i : merged) {
@@ -446,25 +554,62 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
         key.start.push_back(static_cast<std::uint32_t>(key.influences.size()));
       }
     }
+    if (sets > 0) {
+      const std::string weights_at = attribute_place(prim, "WEIGHTS_", sets, where);
+      const std::string joints_at = attribute_place(prim, "JOINTS_", sets, where);
+      off_sum.add(off_here, weights_at);
+      negative.add(negative_here, weights_at);
+      repeated.add(repeated_here, joints_at);
+      zero_on_missing.add(missing_here, joints_at);
+      no_weight.add(unweighted_here, weights_at);
+    }
     vertex_base += n;
     corner_base += part.corners;
   }
-  if (off_sum)
-    out.warnings.push_back(std::to_string(off_sum) +
-                           " vertices have weights that do not sum to 1 (off by up to " +
-                           std::to_string(worst_sum_error) + "): renormalised");
-  if (negative) out.warnings.push_back(std::to_string(negative) + " negative weights taken as 0");
-  if (without_weights)
-    out.warnings.push_back(std::to_string(without_weights) +
-                           " skinned primitives have no JOINTS_0/WEIGHTS_0");
-  if (no_weight)
-    out.warnings.push_back(std::to_string(no_weight) + " vertices have no weight in the file");
+  char worst[32];
+  std::snprintf(worst, sizeof worst, "%.3g", worst_sum_error);
+  if (off_sum.count)
+    out.warnings.push_back(std::to_string(off_sum.count) +
+                           " vertices have weights that do not sum to 1 (off by up to " + worst +
+                           ")" + off_sum.where() + ": renormalised");
+  if (repeated.count)
+    out.warnings.push_back(std::to_string(repeated.count) +
+                           " vertices name one joint twice" + repeated.where() +
+                           ": its weights added up");
+  if (negative.count)
+    out.warnings.push_back(std::to_string(negative.count) + " negative weights" +
+                           negative.where() + ": taken as 0");
+  if (zero_on_missing.count)
+    out.warnings.push_back(std::to_string(zero_on_missing.count) +
+                           " zero weights name a joint their skin lacks" +
+                           zero_on_missing.where() + ": ignored");
+  if (without_weights.count)
+    out.warnings.push_back(std::to_string(without_weights.count) +
+                           " skinned primitives have no JOINTS_0/WEIGHTS_0" +
+                           without_weights.where());
+  if (no_weight.count)
+    out.warnings.push_back(std::to_string(no_weight.count) + " vertices have no weight in the file" +
+                           no_weight.where());
   std::vector<std::string> unused;
+  std::vector<std::string> unused_skins;
+  for (std::size_t s = 0; s < skin_count; ++s) {
+    std::size_t in_skin = 0;
+    for (int node : doc.skins[s].joints)
+      in_skin += joint_has_weight[static_cast<std::size_t>(
+                     doc.skeleton_of_node[static_cast<std::size_t>(node)])]
+                     ? 0
+                     : 1;
+    if (in_skin)
+      unused_skins.push_back(skin_label(doc.skins[s], s) + ": " + std::to_string(in_skin) + " of " +
+                             std::to_string(doc.skins[s].joints.size()));
+  }
   for (std::size_t j = 0; j < joint_count; ++j)
     if (!joint_has_weight[j]) unused.push_back(out.rig.skeleton[j].id);
   if (!unused.empty())
     out.warnings.push_back(std::to_string(unused.size()) + " of " + std::to_string(joint_count) +
-                           " joints carry no weight in the file: " + list_names(unused));
+                           " joints carry no weight in the file (" + list_names(unused_skins, 4) +
+                           "): " + list_names(unused) +
+                           "; kept in the skeleton, where re-skinning may give them shells");
 
   out.document = std::shared_ptr<Document>(std::move(doc_owner));
   return out;

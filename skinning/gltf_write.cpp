@@ -8,7 +8,8 @@
 // has more than 4 influences) in new bufferViews; its old JOINTS_n/WEIGHTS_n are dropped from the
 // primitive. A joint that a primitive's skin lacks is appended to that skin, with a new
 // inverseBindMatrices accessor holding the old matrices and one in that skin's mesh space per new
-// joint.
+// joint. A skin the input left without inverseBindMatrices gets the ones the reader took as its
+// bind pose (the joints' world transforms, gltf_read.cpp), so the output displays as skinned.
 //
 // The output never depends on the input's weights (a file whose weights were wiped or scrambled
 // re-skins to the same bytes): the accessors replaced above that nothing else references any more
@@ -651,7 +652,10 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
     const std::size_t total = doc.skins[s].joints.size() + appended[s].size();
     if (total > 65536)
       throw Error(path, gltf_detail::pointer("skins", s), "more than 65536 joints in one skin");
-    if (appended[s].empty()) continue;
+    // A skin without inverseBindMatrices gets the ones the reader took (gltf_read.cpp).
+    static const std::vector<float> none;
+    const std::vector<float>& repaired = s < doc.repaired_ibm.size() ? doc.repaired_ibm[s] : none;
+    if (appended[s].empty() && repaired.empty()) continue;
     std::vector<unsigned char> matrices;
     matrices.reserve(total * 64);
     const gltf_detail::Skin& skin = doc.skins[s];
@@ -661,6 +665,9 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
                                  skin.joints.size());
       const auto* b = reinterpret_cast<const unsigned char*>(old.data());
       matrices.insert(matrices.end(), b, b + skin.joints.size() * 64);
+    } else if (repaired.size() == skin.joints.size() * 16) {
+      const auto* b = reinterpret_cast<const unsigned char*>(repaired.data());
+      matrices.insert(matrices.end(), b, b + repaired.size() * 4);
     } else {
       for (std::size_t k = 0; k < skin.joints.size(); ++k)
         append_matrix(matrices, Mat4::Identity());

@@ -155,7 +155,14 @@ TEST(GltfRead, SkeletonGlbWeightsNotSummingToOneAreRenormalisedWithAWarning) {
   if (!fs::is_directory(models))
     GTEST_SKIP() << models << " is absent: no real models to check against";
   SkinnedFile f = read_skinned_gltf(models + "/Skeleton.glb");
-  EXPECT_TRUE(has_warning(f, "do not sum to 1")) << (f.warnings.empty() ? "" : f.warnings[0]);
+  // The Khronos validator reports 44 ACCESSOR_WEIGHTS_NON_NORMALIZED errors on it, one a vertex.
+  EXPECT_TRUE(has_warning(f, "44 vertices have weights that do not sum to 1"))
+      << (f.warnings.empty() ? "" : f.warnings[0]);
+  EXPECT_TRUE(has_warning(f, "(WEIGHTS_0 of /meshes/0/primitives/0): renormalised"));
+  // And 752 on RobotExpressive.glb, in two primitives.
+  SkinnedFile robot = read_skinned_gltf(models + "/RobotExpressive.glb");
+  EXPECT_TRUE(has_warning(robot, "752 vertices have weights that do not sum to 1"))
+      << (robot.warnings.empty() ? "" : robot.warnings[0]);
 }
 
 TEST(GltfRead, RobotExpressiveTwoSkinsGiveOneSkeletonOfTheirUnion) {
@@ -261,12 +268,106 @@ TEST(GltfRead, SparsePositionsAreSubstituted) {
   EXPECT_EQ(f.mesh.positions[1], Vec3f(1, 0, 0));
 }
 
-TEST(GltfRead, AMissingInverseBindMatrixIsTheIdentityWithAWarning) {
+TEST(GltfRead, AMissingInverseBindMatrixTakesTheJointsWorldTransformsWithAWarning) {
   Builder b = two_bones();
   b.doc["skins"][0].erase("inverseBindMatrices");
   SkinnedFile f = read_skinned_gltf(b.write_glb("no_ibm.glb"));
-  EXPECT_TRUE(has_warning(f, "no inverseBindMatrices"));
-  EXPECT_LT(f.rig.skeleton[1].position.norm(), 1e-12);  // the identity: every joint at the origin
+  EXPECT_TRUE(has_warning(f, "1 of 1 skins have no inverseBindMatrices (skin 0)"));
+  EXPECT_TRUE(has_warning(f, "world transforms in the file are taken as the bind pose"));
+  // Not the identity (both joints at the origin): tip where its node stands.
+  EXPECT_LT(f.rig.skeleton[0].position.norm(), 1e-12);
+  EXPECT_LT((f.rig.skeleton[1].position - Vec3(0, 1, 0)).norm(), 1e-12);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 3, 1), 1.0f);
+}
+
+TEST(GltfRead, WithoutInverseBindMatricesTheWholeNodeHierarchyGivesTheBindPose) {
+  Builder b = two_bones();
+  b.doc["skins"][0].erase("inverseBindMatrices");
+  b.doc["skins"][0]["name"] = "arm";
+  // root under a node that is no joint: moved by (0, 0, 2) and turned 90 degrees about z; tip
+  // (1 up from root) scaled by 2 with a matrix.
+  b.doc["scenes"][0]["nodes"] = {3, 2};
+  b.node({{"name", "armature"},
+          {"children", {0}},
+          {"translation", {0, 0, 2}},
+          {"rotation", {0, 0, std::sqrt(0.5), std::sqrt(0.5)}}});
+  b.doc["nodes"][1].erase("translation");
+  b.doc["nodes"][1]["matrix"] = {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0, 1, 0, 1};
+  SkinnedFile f = read_skinned_gltf(b.write_glb("no_ibm_hierarchy.glb"));
+  EXPECT_TRUE(has_warning(f, "(skin 0 'arm')"));
+  ASSERT_EQ(f.rig.skeleton.size(), 2u);
+  EXPECT_LT((f.rig.skeleton[0].position - Vec3(0, 0, 2)).norm(), 1e-9);
+  EXPECT_LT((f.rig.skeleton[1].position - Vec3(-1, 0, 2)).norm(), 1e-9);  // (0,1,0) turned
+  autorig::Quat turned(Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitZ()));
+  EXPECT_LT(f.rig.skeleton[1].orientation.angularDistance(turned), 1e-6);  // scale left out
+}
+
+TEST(GltfRead, ABrokenNodeTransformIsAnErrorAtItsPointer) {
+  Builder b = two_bones();
+  b.doc["nodes"][1]["translation"] = {0, 1};
+  expect_error(b.write_glb("short_translation.glb"), "/nodes/1/translation");
+  b = two_bones();
+  b.doc["nodes"][1]["rotation"] = {0, 0, 0, 0};
+  expect_error(b.write_glb("zero_rotation.glb"), "the rotation quaternion is zero");
+}
+
+TEST(GltfRead, WeightsOffByMoreThanTheValidatorsToleranceAreCountedWithTheirAccessor) {
+  Builder b = two_bones();
+  const float one_ulp = std::nextafter(1.0f, 2.0f), two_ulps = std::nextafter(one_ulp, 2.0f);
+  // Vertex 0 sums to 0.9995 (as in Skeleton.glb); vertex 1 to 1 exactly; vertex 2 one float
+  // step over 1 (within 2e-7, not reported), vertex 3 two steps (over it, reported).
+  std::vector<float> weights = {0.5f, 0.4995f, 0, 0, 0.75f, 0.25f, 0, 0,
+                                one_ulp, 0, 0, 0, two_ulps, 0, 0, 0};
+  std::vector<std::uint8_t> joints = {0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["WEIGHTS_0"] = b.accessor(weights, kFloat, "VEC4");
+  attributes["JOINTS_0"] = b.accessor(joints, kUnsignedByte, "VEC4");
+  const int accessor = attributes["WEIGHTS_0"].get<int>();
+  SkinnedFile f = read_skinned_gltf(b.write_glb("off_sums.glb"));
+  EXPECT_TRUE(has_warning(f, "2 vertices have weights that do not sum to 1 (off by up to 0.0005) "
+                             "in accessor " + std::to_string(accessor) +
+                             " (WEIGHTS_0 of /meshes/0/primitives/0): renormalised"))
+      << (f.warnings.empty() ? "" : f.warnings[0]);
+  for (std::size_t v = 0; v < 4; ++v) EXPECT_NEAR(sum_of(f.answer_key, v), 1.0, 1e-6) << v;
+  EXPECT_NEAR(weight_of(f.answer_key, 0, 0), 0.5 / 0.9995, 1e-6);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 3, 1), 1.0f);
+}
+
+TEST(GltfRead, JointsThatCarryNoWeightAreKeptWithAWarningNamingTheSkin) {
+  Builder b = two_bones();
+  // A third joint "helper" (child of tip) in the skin, which no vertex uses.
+  b.doc["nodes"][1]["children"] = {3};
+  int helper = b.node({{"name", "helper"}, {"translation", {0, 1, 0}}});
+  b.doc["skins"][0]["joints"] = {0, 1, helper};
+  std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,
+                            1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1,
+                            1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -2, 0, 1};
+  b.doc["skins"][0]["inverseBindMatrices"] = b.accessor(ibm, kFloat, "MAT4");
+  b.doc["skins"][0]["name"] = "body";
+  SkinnedFile f = read_skinned_gltf(b.write_glb("unused_joint.glb"));
+  EXPECT_TRUE(has_warning(f, "1 of 3 joints carry no weight in the file (skin 0 'body': 1 of 3): "
+                             "helper; kept in the skeleton"))
+      << (f.warnings.empty() ? "" : f.warnings[0]);
+  ASSERT_EQ(f.rig.skeleton.size(), 3u);
+  EXPECT_EQ(f.rig.skeleton[2].id, "helper");
+  EXPECT_EQ(f.rig.skeleton[2].parent, 1);
+  EXPECT_LT((f.rig.skeleton[2].position - Vec3(0, 2, 0)).norm(), 1e-9);
+}
+
+TEST(GltfRead, ZeroWeightsOnJointsTheSkinLacksAreIgnoredWithAWarning) {
+  Builder b = two_bones();
+  // Lanes 1..3 of vertex 0 name joints 7, 8, 9 of a two-joint skin, with weight 0.
+  std::vector<std::uint8_t> joints = {0, 7, 8, 9, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["JOINTS_0"] = b.accessor(joints, kUnsignedByte, "VEC4");
+  const int accessor = attributes["JOINTS_0"].get<int>();
+  SkinnedFile f = read_skinned_gltf(b.write_glb("zero_on_missing.glb"));
+  EXPECT_TRUE(has_warning(f, "3 zero weights name a joint their skin lacks in accessor " +
+                                 std::to_string(accessor) +
+                                 " (JOINTS_0 of /meshes/0/primitives/0): ignored"))
+      << (f.warnings.empty() ? "" : f.warnings[0]);
+  EXPECT_EQ(f.answer_key.start[1] - f.answer_key.start[0], 1u);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 0), 1.0f);
 }
 
 TEST(GltfRead, WeightsNotSummingToOneAreRenormalisedAndRepeatedJointsMerged) {
@@ -281,6 +382,7 @@ TEST(GltfRead, WeightsNotSummingToOneAreRenormalisedAndRepeatedJointsMerged) {
   EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 1), 0.5f);
   EXPECT_FLOAT_EQ(weight_of(f.answer_key, 1, 1), 1.0f);  // 2 renormalised
   EXPECT_TRUE(has_warning(f, "1 vertices have weights that do not sum to 1"));
+  EXPECT_TRUE(has_warning(f, "1 vertices name one joint twice in accessor "));
 }
 
 TEST(GltfRead, MoreThanFourInfluencesComeFromJointsAndWeightsOne) {

@@ -499,6 +499,30 @@ TEST(GltfReskin, AJointMissingFromASkinIsAppendedWithItsInverseBindMatrix) {
   EXPECT_TRUE(left.views.empty());
 }
 
+TEST(GltfReskin, ASkinWithoutInverseBindMatricesGetsTheOnesItWasReadWith) {
+  // The reader takes the joints' world transforms as the bind pose; the output says so with
+  // inverseBindMatrices, and reads back with the same skeleton and no warning about them.
+  Builder b = two_bones();
+  b.doc["skins"][0].erase("inverseBindMatrices");
+  b.doc["nodes"][0]["translation"] = {0, 0, 3};
+  SkinnedFile f = read_skinned_gltf(b.write_glb("no_ibm_in.glb"));
+  ASSERT_EQ(f.rig.skeleton.size(), 2u);
+  EXPECT_LT((f.rig.skeleton[1].position - Vec3(0, 1, 3)).norm(), 1e-12);
+  std::string out = output_path("no_ibm_out.glb");
+  write_reskinned_glb(f, Weights::rigid({0, 0, 1, 1}), out);
+  json doc = glb_json(out);
+  ASSERT_TRUE(doc["skins"][0].contains("inverseBindMatrices"));
+  EXPECT_EQ(doc["accessors"][doc["skins"][0]["inverseBindMatrices"].get<std::size_t>()]["count"],
+            2);
+  SkinnedFile back = read_skinned_gltf(out);
+  for (const std::string& w : back.warnings)
+    EXPECT_EQ(w.find("inverseBindMatrices"), std::string::npos) << w;
+  for (std::size_t j = 0; j < 2; ++j)
+    EXPECT_LT((back.rig.skeleton[j].position - f.rig.skeleton[j].position).norm(), 1e-6) << j;
+  EXPECT_EQ(joints_of(back.answer_key), (std::vector<int>{0, 0, 1, 1}));
+  EXPECT_EQ(back.mesh.positions, f.mesh.positions);
+}
+
 TEST(GltfReskin, AMeshSharedByTwoSkinnedNodesIsCopiedSoEachKeepsItsWeights) {
   Builder b = two_bones();
   b.node({{"name", "twin"}, {"mesh", 0}, {"skin", 0}}, true);
