@@ -26,14 +26,19 @@ autorig_test_suite(framework autorig_framework autorig::modules)
 autorig_test_suite(modules autorig_framework autorig::modules)
 autorig_test_suite(skinning autorig_skinning autorig_framework autorig::modules)
 autorig_test_suite(cli autorig_framework autorig::modules)
+# The Khronos glTF Validator, for the tests that check what autorig writes: Node.js (not found:
+# they skip, saying so) and tools/validator/validate.mjs, whose npm package tools/setup.sh installs.
+find_program(AUTORIG_NODE NAMES node nodejs DOC "Node.js, to run the Khronos glTF Validator")
+set(AUTORIG_VALIDATOR_DEFINES
+  AUTORIG_NODE="${AUTORIG_NODE}"
+  AUTORIG_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/validator/validate.mjs")
+if(TARGET test_skinning)
+  set_source_files_properties(skinning/test_gltf_write.cpp PROPERTIES
+    COMPILE_DEFINITIONS "${AUTORIG_VALIDATOR_DEFINES}")
+endif()
 if(TARGET test_cli)
   add_dependencies(test_cli autorig make_example)
-  # The Khronos glTF Validator for test_gltf_validator.cpp: Node.js (not found: the test skips)
-  # and tools/validator/validate.mjs, whose npm package tools/setup.sh installs.
-  find_program(AUTORIG_NODE NAMES node nodejs DOC "Node.js, to run the Khronos glTF Validator")
-  target_compile_definitions(test_cli PRIVATE
-    AUTORIG_NODE="${AUTORIG_NODE}"
-    AUTORIG_VALIDATOR="${PROJECT_SOURCE_DIR}/tools/validator/validate.mjs")
+  target_compile_definitions(test_cli PRIVATE ${AUTORIG_VALIDATOR_DEFINES})
   # Its tests are the files tests/data/validator/inputs.txt lists, found when the tests are
   # discovered after linking: an edited list relinks, so the new inputs become tests.
   set_property(TARGET test_cli APPEND PROPERTY LINK_DEPENDS ${AUTORIG_TEST_DATA}/validator/inputs.txt)

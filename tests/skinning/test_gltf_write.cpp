@@ -8,9 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -324,6 +329,44 @@ std::vector<int> dominant_joints(const SkinnedFile& f) {
   return out;
 }
 
+
+// The Khronos glTF Validator (tools/validator/validate.mjs) on `output`, which autorig wrote from
+// `input` ("" for none): every error it has must be one the input already had (the fixtures here
+// carry some on purpose: a fake image, a texture without TEXCOORD_0), so that what autorig adds
+// is never an error. Without Node or the validator, says so and checks nothing (the CLI's
+// validator tests skip then).
+void expect_validator_adds_no_error(const std::string& input, const std::string& output) {
+  const std::string node = AUTORIG_NODE;
+  if (node.empty() || node.find("NOTFOUND") != std::string::npos ||
+      !fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator")) {
+    std::cout << "glTF validator or node absent: " << output << " not validated\n";
+    return;
+  }
+  auto quote = [](const std::string& s) { return "'" + s + "'"; };
+  const std::string log = output + ".validator.txt";
+  std::string command = quote(node) + " " + quote(AUTORIG_VALIDATOR) + " " + quote(output);
+  if (!input.empty()) command += " " + quote(input);
+  const int status = std::system((command + " >" + quote(log) + " 2>&1").c_str());
+  ASSERT_NE(status, -1) << command;
+  std::map<std::string, std::set<std::string>> codes;  // per file, its error codes
+  std::map<std::string, std::string> counts;
+  std::istringstream lines(read_bytes(log));
+  std::string current;
+  for (std::string line; std::getline(lines, line);) {
+    for (const std::string& file : {output, input})
+      if (!file.empty() && line.rfind(file + ": ", 0) == 0) {
+        current = file;
+        counts[file] = line;
+      }
+    if (line.rfind("  error ", 0) == 0) codes[current].insert(line.substr(8, line.find(' ', 8) - 8));
+  }
+  ASSERT_TRUE(counts.count(output)) << read_bytes(log);
+  std::cout << counts[output] << "\n";
+  for (const std::string& code : codes[output])
+    EXPECT_TRUE(codes[input].count(code)) << output << ": the validator reports " << code
+                                          << ", which the input did not have:\n"
+                                          << read_bytes(log);
+}
 }  // namespace
 
 TEST(GltfReskin, SharedModelsKeepEverythingButTheWeights) {
@@ -408,6 +451,7 @@ TEST(GltfReskin, TwoBonesRoundTripGivesTheWeightsThatWereWritten) {
   w.influences = {{1, 1}, {0, 0.25f}, {1, 0.75f}, {0, 1}, {0, 1}};
   std::string out = output_path("rt_two_bones_out.glb");
   write_reskinned_glb(f, w, out);
+  expect_validator_adds_no_error(output_path("rt_two_bones.glb"), out);
   SkinnedFile back = read_skinned_gltf(out);
   expect_same_weights(back.answer_key, w);
   EXPECT_EQ(back.mesh.positions, f.mesh.positions);
@@ -465,6 +509,7 @@ TEST(GltfReskin, MoreThanFourInfluencesGoToJointsAndWeightsOne) {
                   {5, 0.2f}, {1, 1},    {2, 1},    {3, 1}};
   std::string out = output_path("six_out.glb");
   write_reskinned_glb(f, w, out);
+  expect_validator_adds_no_error(output_path("six.glb"), out);  // JOINTS_1/WEIGHTS_1
   json doc = glb_json(out);
   EXPECT_TRUE(doc["meshes"][0]["primitives"][0]["attributes"].contains("JOINTS_1"));
   SkinnedFile back = read_skinned_gltf(out);
@@ -481,6 +526,7 @@ TEST(GltfReskin, AJointMissingFromASkinIsAppendedWithItsInverseBindMatrix) {
   std::vector<int> rigid = {0, 0, 1, 1, 0, 0, 0};  // "second" entirely on root
   std::string out = output_path("append_out.glb");
   write_reskinned_glb(f, Weights::rigid(rigid), out);
+  expect_validator_adds_no_error(output_path("append.glb"), out);
   json doc = glb_json(out);
   EXPECT_EQ(doc["skins"][1]["joints"], json({1, end, 0}));
   SkinnedFile back = read_skinned_gltf(out);
@@ -510,6 +556,7 @@ TEST(GltfReskin, ASkinWithoutInverseBindMatricesGetsTheOnesItWasReadWith) {
   EXPECT_LT((f.rig.skeleton[1].position - Vec3(0, 1, 3)).norm(), 1e-12);
   std::string out = output_path("no_ibm_out.glb");
   write_reskinned_glb(f, Weights::rigid({0, 0, 1, 1}), out);
+  expect_validator_adds_no_error(output_path("no_ibm_in.glb"), out);
   json doc = glb_json(out);
   ASSERT_TRUE(doc["skins"][0].contains("inverseBindMatrices"));
   EXPECT_EQ(doc["accessors"][doc["skins"][0]["inverseBindMatrices"].get<std::size_t>()]["count"],
@@ -558,6 +605,7 @@ TEST(GltfReskin, MoreThan256JointsAreWrittenAsShorts) {
   std::vector<int> rigid = {0, 1, 299, 150};
   std::string out = output_path("many_joints_out.glb");
   write_reskinned_glb(f, Weights::rigid(rigid), out);
+  expect_validator_adds_no_error(output_path("many_joints.glb"), out);
   json doc = glb_json(out);
   const json& attributes = doc["meshes"][0]["primitives"][0]["attributes"];
   EXPECT_EQ(doc["accessors"][attributes["JOINTS_0"].get<std::size_t>()]["componentType"],
@@ -796,6 +844,7 @@ TEST(GltfReskin, AnimationsMorphTargetsImagesAndExtensionsPointAtTheSameData) {
   SkinnedFile f = read_skinned_gltf(in);
   const std::string out = output_path("kept_out.glb");
   write_reskinned_glb(f, Weights::rigid({1, 1, 0, 0}), out);
+  expect_validator_adds_no_error(in, out);
   Glb before = read_glb(in), after = read_glb(out);
   EXPECT_EQ(without_weights(resolved(before)), without_weights(resolved(after)));
 
@@ -930,6 +979,7 @@ TEST(GltfWrite, ANewSkinnedFileReadsBackAsItsMeshRigAndWeights) {
   w.influences = {{0, 1}, {0, 0.5f}, {1, 0.5f}, {1, 1}, {1, 1}};
   std::string out = output_path("new_two_bones.glb");
   write_skinned_glb(f.mesh, f.rig, w, out);
+  expect_validator_adds_no_error("", out);
   expect_well_formed_glb(out);
   SkinnedFile back = read_skinned_gltf(out);
   EXPECT_EQ(back.mesh.positions, f.mesh.positions);
