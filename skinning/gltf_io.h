@@ -1,5 +1,6 @@
 // Skinned glTF 2.0 (.gltf, .glb), in bind space: the vertices as stored, the
-// joints at their bind positions (the inverse of their inverse bind matrices). Where several skins
+// joints at their bind positions (the inverse of their inverse bind matrices; for a skin without
+// them, the joints' world transforms, see gltf_read.cpp). Where several skins
 // share joints, each skin's meshes are brought into the first skin's space through a shared joint.
 // The skeleton is the union of the skins' joints, with their node hierarchy and names; its chains
 // come from the hierarchy (framework/chain.h). The file's own weights are kept only as an answer
@@ -27,7 +28,7 @@ struct SkinnedFile {
   std::vector<int> joint_node;   // glTF node of each skeleton joint
   Weights answer_key;   // the file's own weights by skeleton joint (for `eval` only)
   std::vector<SkinnedPrimitive> primitives;
-  std::vector<std::string> warnings;  // repaired problems (weights not summing to 1 ...)
+  std::vector<std::string> warnings;  // repaired problems, one per kind, with count and place
   std::shared_ptr<void> document;     // the parsed file, kept for re-writing it
 };
 

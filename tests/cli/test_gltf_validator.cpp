@@ -266,6 +266,47 @@ TEST_P(GltfValidator, EveryGlbWrittenFromTheInputHasNoErrors) {
   expect_valid(outputs, dir);
 }
 
+// Skeleton.glb's 44 validator errors (weights not summing to 1) are one warning with their count
+// and place when autorig reads it, and none is left in the re-skinned file.
+TEST(GltfValidatorRepairs, SkeletonGlbsWeightErrorsAreOneWarningAndGoneFromTheOutput) {
+  const std::string node = AUTORIG_NODE;
+  const fs::path model = fs::path(AUTORIG_SHARED_DIR) / "models" / "Skeleton.glb";
+  if (!fs::exists(model)) GTEST_SKIP() << model << " is absent";
+  if (node.empty() || node.find("NOTFOUND") != std::string::npos ||
+      !fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator"))
+    GTEST_SKIP() << "node or the glTF validator is absent (tools/setup.sh installs it)";
+  const fs::path dir = fresh_test_dir(), out = dir / "Skeleton.reskinned.glb";
+  CliRun run = run_cli({"skin", model.string(), "-o", out.string()}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::size_t weight_warnings = 0;
+  std::istringstream lines(run.err);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("do not sum to 1") != std::string::npos) {
+      ++weight_warnings;
+      EXPECT_EQ(line.rfind("autorig: warning: 44 vertices have weights that do not sum to 1", 0), 0u)
+          << line;
+      EXPECT_NE(line.find("in accessor 4 (WEIGHTS_0 of /meshes/0/primitives/0): renormalised"),
+                std::string::npos)
+          << line;
+    }
+  EXPECT_EQ(weight_warnings, 1u) << run.err;
+  const fs::path log = dir / "validator.out";
+  run_logged(quote(node) + " " + quote(AUTORIG_VALIDATOR) + " " + quote(model.string()) + " " +
+                 quote(out.string()),
+             log);
+  const std::string report = read_file(log);
+  const Counts before = counts_for(report, model.string()), after = counts_for(report, out.string());
+  ASSERT_TRUE(before.found && after.found) << report;
+  EXPECT_EQ(before.errors, 44) << report;
+  std::size_t non_normalized = 0;
+  for (std::size_t at = before.details.find("ACCESSOR_WEIGHTS_NON_NORMALIZED"); at != std::string::npos;
+       at = before.details.find("ACCESSOR_WEIGHTS_NON_NORMALIZED", at + 1))
+    ++non_normalized;
+  EXPECT_EQ(non_normalized, 44u);
+  EXPECT_EQ(after.errors, 0) << after.details;
+  std::cout << before.line << "\n" << after.line << "\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(Inputs, GltfValidator, ::testing::ValuesIn(validator_inputs()),
                          [](const ::testing::TestParamInfo<ValidatorInput>& param) {
                            return param.param.name;
