@@ -33,6 +33,13 @@ struct SkinnedFile {
 
 SkinnedFile read_skinned_gltf(const std::string& path);
 
+// Skinned FBX (.fbx) through Assimp, into the same SkinnedFile in the same bind space (the first
+// skinned mesh's space): every skinned mesh and every unskinned mesh hung under a bone (rigidly bound
+// to that bone in the answer key), the bones with their node hierarchy and names, joints at their
+// bind positions (the inverse of the offset matrices). `document` stays empty: an FBX is never
+// re-written, its re-skinned copy is a new glTF (write_skinned_glb).
+SkinnedFile read_skinned_fbx(const std::string& path);
+
 // Writes `file` back as .glb with new weights (one entry list per vertex of file.mesh) and every
 // other thing as it was: vertices, materials, textures, animations, morph targets, node names and
 // unskinned nodes.

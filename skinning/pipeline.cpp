@@ -21,9 +21,14 @@ bool ends_with_nocase(const std::string& path, const std::string& extension) {
 
 }  // namespace
 
+SkinnedFile read_skinned_file(const std::string& path) {
+  return ends_with_nocase(path, ".fbx") ? read_skinned_fbx(path) : read_skinned_gltf(path);
+}
+
 Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings) {
-  if (ends_with_nocase(path, ".glb") || ends_with_nocase(path, ".gltf")) {
-    SkinnedFile file = read_skinned_gltf(path);
+  if (ends_with_nocase(path, ".glb") || ends_with_nocase(path, ".gltf") ||
+      ends_with_nocase(path, ".fbx")) {
+    SkinnedFile file = read_skinned_file(path);
     warnings.insert(warnings.end(), file.warnings.begin(), file.warnings.end());
     return std::move(file.mesh);
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/builder.h"
+#include "skinning/gltf_io.h"
 #include "skinning/overrides.h"
 #include "skinning/rigid.h"
 #include "skinning/shells.h"
@@ -14,9 +15,12 @@
 
 namespace autorig {
 
-// A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb (their weights unused).
-// The glTF reader's warnings (repaired problems) are added to `warnings`.
+// A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb/.fbx (their weights
+// unused). The skinned readers' warnings (repaired problems) are added to `warnings`.
 Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings);
+
+// A skinned file by its extension: read_skinned_fbx for .fbx, read_skinned_gltf otherwise.
+SkinnedFile read_skinned_file(const std::string& path);
 
 struct RigidSkinOptions {
   std::string strategy;  // empty: default_rigid_strategy()
