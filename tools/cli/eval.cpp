@@ -1,4 +1,4 @@
-// `autorig eval IN.glb [--strategy NAME] [--json]`: how a strategy does on a file rigged elsewhere.
+// `autorig eval IN.glb|IN.fbx [--strategy NAME] [--json]`: how a strategy does on a file rigged elsewhere.
 // It re-skins the file from its own skeleton (never reading its weights), then scores every shell
 // against the file's weights with the referee's definitions (skinning/evaluation.h): a shell's
 // truth is its dominant joint, rigid shells are those at 0.95 or more on it. The first line has the
@@ -114,7 +114,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
 }
 
 int run_eval(const EvalArgs& args) {
-  Scored s{read_skinned_gltf(args.input_path), {}, {}, {}};
+  Scored s{read_skinned_file(args.input_path), {}, {}, {}};
   for (const std::string& w : s.file.warnings) warn(w);
   s.result = skin_mesh(s.file.mesh, s.file.rig, args.strategy, args.overrides_path);
   for (const std::string& w : s.result.unmatched_overrides) warn(w);
@@ -129,10 +129,10 @@ int run_eval(const EvalArgs& args) {
 void add_eval_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* sub = app.add_subcommand("eval",
-                                     "Re-skin a skinned glTF from its own skeleton and score it, "
+                                     "Re-skin a skinned glTF or FBX from its own skeleton and score it, "
                                      "per shell, against its own weights");
   sub->add_option("IN", args->input_path,
-                  "Skinned glTF (.glb/.gltf) whose weights are the answer key")
+                  "Skinned glTF (.glb/.gltf) or FBX (.fbx) whose weights are the answer key")
       ->required();
   sub->add_option("--overrides", args->overrides_path,
                   "Manual fixes (JSON) applied after the strategy");

@@ -1,6 +1,6 @@
 // `autorig shells MESH [--json]`: the shells (connected pieces after welding seam splits) of a
 // mesh, as the skinning commands see them: how many, and how their sizes spread (min / median / max
-// vertices and a histogram in powers of two). Reads OBJ, PLY, OFF, STL and glTF.
+// vertices and a histogram in powers of two). Reads OBJ, PLY, OFF, STL, glTF and FBX.
 #include <algorithm>
 #include <memory>
 #include <set>
@@ -117,7 +117,7 @@ void add_shells_command(CLI::App& app, Action& action) {
   CLI::App* sub = app.add_subcommand(
       "shells", "Count a mesh's shells (rigid pieces) and show how their sizes spread");
   sub->add_option("MESH", args->mesh_path,
-                  "Mesh: OBJ, PLY, OFF, STL, or the skinned meshes of a glTF")
+                  "Mesh: OBJ, PLY, OFF, STL, or the skinned meshes of a glTF or FBX")
       ->required();
   sub->add_flag("--json", args->json, "Print a JSON document instead of text");
   sub->callback([args, &action] { action = [args] { return run_shells(*args); }; });

@@ -1,7 +1,8 @@
 // `autorig skin`: rigid skinning, each shell whole to one joint.
-//   autorig skin IN.glb -o OUT.glb [--strategy NAME] [--overrides F] [--report R.json]
-//       re-skins a skinned glTF against its own skeleton; the file's weights are never read, and
-//       everything but the weights is written back as it was;
+//   autorig skin IN.glb|IN.fbx -o OUT.glb [--strategy NAME] [--overrides F] [--report R.json]
+//       re-skins a skinned glTF or FBX against its own skeleton; the file's weights are never read;
+//       a glTF is written back with everything but the weights as it was, an FBX as a new skinned
+//       .glb of its mesh and skeleton;
 //   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json
 //       skins a mesh (OBJ, PLY, OFF, STL or a glTF's mesh) to a rig built from a template or read
 //       from a skeleton file, writing a new skinned .glb or the weights as JSON.
@@ -44,7 +45,7 @@ std::string written_text(const std::vector<std::pair<std::string, std::string>>&
 
 int run_reskin(const SkinArgs& args) {
   const RigAndMeshArgs& a = args.rig;
-  SkinnedFile file = read_skinned_gltf(args.input_path);
+  SkinnedFile file = read_skinned_file(args.input_path);
   print_warnings(file.warnings);
   SkinResult result = skin_mesh(file.mesh, file.rig, a.strategy, a.overrides_path);
   print_warnings(result.unmatched_overrides);
@@ -54,10 +55,15 @@ int run_reskin(const SkinArgs& args) {
   if (has_extension(a.output_path, ".json")) {
     outputs.add_text(a.output_path, json_text(weights_to_json(file.rig.skeleton, result.weights)));
     written.emplace_back("weights", a.output_path);
-  } else {
+  } else if (file.document) {
     outputs.add(a.output_path,
                 [&](const std::string& path) { write_reskinned_glb(file, result.weights, path); });
     written.emplace_back("re-skinned glTF", a.output_path);
+  } else {  // an FBX: nothing to re-write, a new glTF of its mesh and skeleton
+    outputs.add(a.output_path, [&](const std::string& path) {
+      write_skinned_glb(file.mesh, file.rig, result.weights, path);
+    });
+    written.emplace_back("skinned glTF", a.output_path);
   }
   if (!a.report_path.empty()) {
     outputs.add_text(a.report_path, report_text(file.mesh, file.rig, result));
@@ -108,21 +114,23 @@ void add_skin_command(CLI::App& app, Action& action) {
       "skin", "Rigid-skin a mesh: each shell (connected piece) follows exactly one joint");
   sub->footer(
       "\nTwo forms:\n"
-      "  autorig skin IN.glb -o OUT.glb [OPTIONS]\n"
-      "      re-skin a skinned glTF against its own skeleton (everything but the weights kept)\n"
+      "  autorig skin IN.glb|IN.fbx -o OUT.glb [OPTIONS]\n"
+      "      re-skin a skinned glTF against its own skeleton (everything but the weights kept),\n"
+      "      or a skinned FBX (written as a new skinned glTF)\n"
       "  autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o "
       "OUT.glb|OUT.json [OPTIONS]\n"
       "      skin a mesh to a rig built from a template, or read from a skeleton file\n\n" +
       exit_codes_help());
   CLI::Option* input = sub->add_option(
       "IN", args->input_path,
-      "Skinned glTF (.glb/.gltf) to re-skin against its own skeleton; its weights are never read");
+      "Skinned glTF (.glb/.gltf) or FBX (.fbx) to re-skin against its own skeleton; its weights "
+      "are never read");
   CLI::Option* rig =
       sub->add_option("-r,--rig", args->rig.rig_path,
                       "Rig template (JSON) or skeleton file (\"format\": \"autorig-skeleton\")");
   CLI::Option* mesh =
       sub->add_option("-m,--mesh", args->rig.mesh_path,
-                      "Mesh to skin with --rig: OBJ, PLY, OFF, STL, or the meshes of a glTF");
+                      "Mesh to skin with --rig: OBJ, PLY, OFF, STL, or the meshes of a glTF or FBX");
   CLI::Option* guides = sub->add_option("-g,--guides", args->rig.guides_path,
                                         "Guides file (JSON) for a rig template given with --rig");
   sub->add_option("-o,--output", args->rig.output_path,
@@ -144,7 +152,7 @@ void add_skin_command(CLI::App& app, Action& action) {
   sub->callback([args, &action, sub] {
     if (args->input_path.empty() && args->rig.rig_path.empty())
       throw CLI::RequiredError(sub->get_name() +
-                               ": give a skinned glTF to re-skin (IN.glb), or --rig and --mesh");
+                               ": give a skinned glTF or FBX to re-skin (IN.glb, IN.fbx), or --rig and --mesh");
     if (!args->input_path.empty())
       action = [args] { return run_reskin(*args); };
     else
