@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -40,6 +41,24 @@
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_io.h"
 #include "skinning/mesh_readers.h"
+
+// Debian's Assimp is built with its assertions on (ASSIMP_BUILD_DEBUG), and a failed one aborts
+// the process: a corrupt FBX whose skin cluster names a control point the mesh lacks would kill
+// autorig in FBXConverter. This definition takes the place of the library's own (the executable's
+// symbol wins at dynamic link time) and turns the failed check into the exception Assimp's
+// importers already catch, so the file is refused with an error like any other broken one.
+namespace autorig::fbx_detail {
+thread_local std::string failed_check;  // the last failed check's text, for the error message
+}  // namespace autorig::fbx_detail
+
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  autorig::fbx_detail::failed_check = std::string("Assimp's check '") + expression + "' failed (" +
+                                      file + ":" + std::to_string(line) + ")";
+  throw std::runtime_error(autorig::fbx_detail::failed_check);
+}
+}  // namespace Assimp
 
 namespace autorig {
 
@@ -174,6 +193,7 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
   const unsigned flags =
       aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
+  fbx_detail::failed_check.clear();
   try {
     scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, "fbx");
   } catch (const std::exception& e) {
@@ -183,7 +203,8 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
   if (scene && scene->mRootNode && scene->mNumMeshes == 0)
     throw Error(path, "", "the FBX has no mesh: expected a skinned mesh");
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-    std::string why = importer.GetErrorString();
+    std::string why =
+        fbx_detail::failed_check.empty() ? importer.GetErrorString() : fbx_detail::failed_check;
     throw Error(path, "",
                 "the FBX cannot be read (truncated or corrupt?)" + (why.empty() ? "" : ": " + why));
   }

@@ -144,6 +144,7 @@ TEST(FbxCli, ABrokenFbxExitsTwoWithOneErrorAndNoOutput) {
       {"obj_named.fbx", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "not an FBX file"},
       {"no_mesh.fbx", fbx_test::leg_fbx({.meshes = false}), "has no mesh"},
       {"no_bones.fbx", fbx_test::leg_fbx({.skin = false}), "has no bones"},
+      {"bad_cluster.fbx", fbx_test::leg_fbx({.bad_index = true}), "cannot be read"},
   };
   for (const Broken& b : files) {
     const fs::path in = dir / b.name;

@@ -1,7 +1,7 @@
 // FBX files the tests write themselves, as ASCII FBX 7.4 text: a leg of two bones (hip at the
 // origin, knee 2 up) skinning a body of two triangles (vertices 0-2 on the hip, 3-5 on the knee),
 // and an unskinned cap of one triangle hung under the knee, 1 above it. Options drop the skin
-// (a mesh without bones), every mesh (bones alone) or the cap.
+// (a mesh without bones), every mesh (bones alone) or the cap, or break a skin cluster.
 #pragma once
 
 #include <filesystem>
@@ -11,9 +11,10 @@
 namespace fbx_test {
 
 struct LegOptions {
-  bool meshes = true;  // the body (and the cap)
-  bool skin = true;    // the body's skin deformer and its two clusters
-  bool cap = true;     // the unskinned cap under the knee
+  bool meshes = true;      // the body (and the cap)
+  bool skin = true;        // the body's skin deformer and its two clusters
+  bool cap = true;         // the unskinned cap under the knee
+  bool bad_index = false;  // the hip cluster names control point 8 of the body's 6
 };
 
 inline std::string leg_fbx(const LegOptions& o = {}) {
@@ -71,7 +72,8 @@ inline std::string leg_fbx(const LegOptions& o = {}) {
 	Deformer: 500, "SubDeformer::hip", "Cluster" {
 		Version: 100
 		Indexes: *3 {
-			a: 0,1,2
+			a: 0,)" +
+               std::string(o.bad_index ? "8" : "1") + R"(,2
 		}
 		Weights: *3 {
 			a: 1,1,1

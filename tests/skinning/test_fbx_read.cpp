@@ -228,3 +228,13 @@ TEST(FbxRead, AFileWithoutAMeshOrWithoutBonesSaysWhatIsMissing) {
   fbx_test::write_file(dir / "unskinned.fbx", fbx_test::leg_fbx({.skin = false}));
   EXPECT_NE(error_of((dir / "unskinned.fbx").string()).find("has no bones"), std::string::npos);
 }
+
+TEST(FbxRead, ASkinClusterNamingAMissingVertexIsAnErrorNotAnAbort) {
+  // Assimp's own check (an assertion that aborts in Debian's build) catches it first.
+  const fs::path path = fbx_test::fbx_test_dir("bad_index") / "leg.fbx";
+  fbx_test::write_file(path, fbx_test::leg_fbx({.bad_index = true}));
+  EXPECT_NE(error_of(path.string()).find("cannot be read"), std::string::npos);
+  // and the next file reads as usual
+  fbx_test::write_file(path, fbx_test::leg_fbx());
+  EXPECT_EQ(autorig::read_skinned_fbx(path.string()).mesh.vertex_count(), 9u);
+}
