@@ -3,9 +3,10 @@
 //       re-skins a skinned glTF or FBX against its own skeleton; the file's weights are never read;
 //       a glTF is written back with everything but the weights as it was, an FBX as a new skinned
 //       .glb of its mesh and skeleton;
-//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json
+//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json|OUT.xml
 //       skins a mesh (OBJ, PLY, OFF, STL or a glTF's mesh) to a rig built from a template or read
-//       from a skeleton file, writing a new skinned .glb or the weights as JSON.
+//       from a skeleton file, writing a new skinned .glb, the weights as JSON, or the weights as
+//       Maya's deformerWeights XML (skinning/maya_weights.h; either form takes .json and .xml).
 // Everything is computed before any file is touched, and all outputs appear together or not at all.
 #include <memory>
 
@@ -14,6 +15,7 @@
 #include "cli/command.h"
 #include "cli/skin_stage.h"
 #include "framework/skeleton_json.h"
+#include "skinning/maya_weights.h"
 #include "skinning/skin_report.h"
 
 namespace autorig::cli {
@@ -43,6 +45,26 @@ std::string written_text(const std::vector<std::pair<std::string, std::string>>&
   return out;
 }
 
+// The .json (weights alone) or .xml (Maya's deformerWeights) output, when `path` asks for one.
+bool add_weights_output(OutputSet& outputs, std::vector<std::pair<std::string, std::string>>& written,
+                        const RigAndMeshArgs& a, const Mesh& mesh, const Skeleton& skeleton,
+                        const Weights& weights) {
+  if (has_extension(a.output_path, ".json")) {
+    outputs.add_text(a.output_path, json_text(weights_to_json(skeleton, weights)));
+    written.emplace_back("weights", a.output_path);
+    return true;
+  }
+  if (has_extension(a.output_path, ".xml")) {
+    MayaWeightsOptions maya;
+    maya.shape = a.maya_shape;
+    maya.deformer = a.maya_deformer;
+    outputs.add_text(a.output_path, maya_weights_xml(mesh, skeleton, weights, maya));
+    written.emplace_back("Maya deformerWeights", a.output_path);
+    return true;
+  }
+  return false;
+}
+
 int run_reskin(const SkinArgs& args) {
   const RigAndMeshArgs& a = args.rig;
   SkinnedFile file = read_skinned_file(args.input_path);
@@ -52,18 +74,18 @@ int run_reskin(const SkinArgs& args) {
 
   OutputSet outputs;
   std::vector<std::pair<std::string, std::string>> written;
-  if (has_extension(a.output_path, ".json")) {
-    outputs.add_text(a.output_path, json_text(weights_to_json(file.rig.skeleton, result.weights)));
-    written.emplace_back("weights", a.output_path);
-  } else if (file.document) {
-    outputs.add(a.output_path,
-                [&](const std::string& path) { write_reskinned_glb(file, result.weights, path); });
-    written.emplace_back("re-skinned glTF", a.output_path);
-  } else {  // an FBX: nothing to re-write, a new glTF of its mesh and skeleton
-    outputs.add(a.output_path, [&](const std::string& path) {
-      write_skinned_glb(file.mesh, file.rig, result.weights, path);
-    });
-    written.emplace_back("skinned glTF", a.output_path);
+  if (!add_weights_output(outputs, written, a, file.mesh, file.rig.skeleton, result.weights)) {
+    if (file.document) {
+      outputs.add(a.output_path, [&](const std::string& path) {
+        write_reskinned_glb(file, result.weights, path);
+      });
+      written.emplace_back("re-skinned glTF", a.output_path);
+    } else {  // an FBX: nothing to re-write, a new glTF of its mesh and skeleton
+      outputs.add(a.output_path, [&](const std::string& path) {
+        write_skinned_glb(file.mesh, file.rig, result.weights, path);
+      });
+      written.emplace_back("skinned glTF", a.output_path);
+    }
   }
   if (!a.report_path.empty()) {
     outputs.add_text(a.report_path, report_text(file.mesh, file.rig, result));
@@ -86,10 +108,7 @@ int skin_rig_and_mesh(const RigAndMeshArgs& a) {
 
   OutputSet outputs;
   std::vector<std::pair<std::string, std::string>> written;
-  if (has_extension(a.output_path, ".json")) {
-    outputs.add_text(a.output_path, json_text(weights_to_json(rig.skeleton, result.weights)));
-    written.emplace_back("weights", a.output_path);
-  } else {
+  if (!add_weights_output(outputs, written, a, mesh, rig.skeleton, result.weights)) {
     outputs.add(a.output_path, [&](const std::string& path) {
       write_skinned_glb(mesh, rig, result.weights, path);
     });
@@ -118,7 +137,7 @@ void add_skin_command(CLI::App& app, Action& action) {
       "      re-skin a skinned glTF against its own skeleton (everything but the weights kept),\n"
       "      or a skinned FBX (written as a new skinned glTF)\n"
       "  autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o "
-      "OUT.glb|OUT.json [OPTIONS]\n"
+      "OUT.glb|OUT.json|OUT.xml [OPTIONS]\n"
       "      skin a mesh to a rig built from a template, or read from a skeleton file\n\n" +
       exit_codes_help());
   CLI::Option* input = sub->add_option(
@@ -128,16 +147,16 @@ void add_skin_command(CLI::App& app, Action& action) {
   CLI::Option* rig =
       sub->add_option("-r,--rig", args->rig.rig_path,
                       "Rig template (JSON) or skeleton file (\"format\": \"autorig-skeleton\")");
-  CLI::Option* mesh =
-      sub->add_option("-m,--mesh", args->rig.mesh_path,
-                      "Mesh to skin with --rig: OBJ, PLY, OFF, STL, or the meshes of a glTF or FBX");
+  CLI::Option* mesh = sub->add_option(
+      "-m,--mesh", args->rig.mesh_path,
+      "Mesh to skin with --rig: OBJ, PLY, OFF, STL, or the meshes of a glTF or FBX");
   CLI::Option* guides = sub->add_option("-g,--guides", args->rig.guides_path,
                                         "Guides file (JSON) for a rig template given with --rig");
   sub->add_option("-o,--output", args->rig.output_path,
-                  "File to write: a skinned .glb, or .json for the weights alone (per joint, "
-                  "vertex -> weight)")
+                  "File to write: a skinned .glb, .json for the weights alone (per joint, "
+                  "vertex -> weight), or .xml for Maya's deformerWeights -import")
       ->required()
-      ->check(output_extension({".glb", ".json"}));
+      ->check(output_extension({".glb", ".json", ".xml"}));
   sub->add_option("--report", args->rig.report_path,
                   "Also write the per-shell report (JSON): joint, confidence, reason, candidates")
       ->check(output_extension({".json"}));
@@ -145,14 +164,16 @@ void add_skin_command(CLI::App& app, Action& action) {
       "--overrides", args->rig.overrides_path,
       "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
   add_strategy_options(sub, args->rig.strategy);
+  add_maya_options(sub, args->rig);
   input->excludes(rig)->excludes(mesh)->excludes(guides);
   rig->needs(mesh);
   mesh->needs(rig);
   guides->needs(rig);
   sub->callback([args, &action, sub] {
     if (args->input_path.empty() && args->rig.rig_path.empty())
-      throw CLI::RequiredError(sub->get_name() +
-                               ": give a skinned glTF or FBX to re-skin (IN.glb, IN.fbx), or --rig and --mesh");
+      throw CLI::RequiredError(
+          sub->get_name() +
+          ": give a skinned glTF or FBX to re-skin (IN.glb, IN.fbx), or --rig and --mesh");
     if (!args->input_path.empty())
       action = [args] { return run_reskin(*args); };
     else
