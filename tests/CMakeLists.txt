@@ -39,10 +39,22 @@ endif()
 
 # ---- Maya bridge (bridges/maya) ----------------------------------------------------------------
 # Python unittest suites that need no Maya: the deformerWeights XML read with xml.etree, the
-# bridge's pure-Python parts, and rig_selected() end to end through the CLI against a fake `maya`
-# package (tests/bridges/maya/fake_maya). Real Maya is never run.
-# The system's /usr/bin/python3 (the one a CI machine has), else any Python 3 CMake finds.
-if(EXISTS /usr/bin/python3)
+# bridge's pure-Python parts, rig_selected() end to end through the CLI against a fake `maya`
+# package (tests/bridges/maya/fake_maya), and the same through the real `autorig` module
+# (test_module, skipped unless the module is built). Real Maya is never run.
+# With the module built: the Python it is built for, told where the module is. Else the system's
+# /usr/bin/python3 (the one a CI machine has), else any Python 3 CMake finds.
+set(maya_test_environment
+  "AUTORIG_CLI=$<TARGET_FILE:autorig>"
+  "AUTORIG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "AUTORIG_TEST_OUTPUT=${PROJECT_BINARY_DIR}/test_output/maya_bridge"
+  "PYTHONDONTWRITEBYTECODE=1")
+if(TARGET autorig_python AND AUTORIG_PYTHON_EXECUTABLE)
+  set(AUTORIG_MAYA_TEST_PYTHON ${AUTORIG_PYTHON_EXECUTABLE})
+  list(APPEND maya_test_environment
+    "AUTORIG_PYTHON_MODULE_DIR=${AUTORIG_PYTHON_MODULE_DIR}"
+    "AUTORIG_EXAMPLE_DIR=${AUTORIG_BRIDGES_EXAMPLE_DIR}")
+elseif(EXISTS /usr/bin/python3)
   set(AUTORIG_MAYA_TEST_PYTHON /usr/bin/python3)
 else()
   find_package(Python3 COMPONENTS Interpreter)
@@ -51,13 +63,17 @@ else()
   endif()
 endif()
 if(AUTORIG_MAYA_TEST_PYTHON)
-  foreach(suite pure deformer_weights_xml end_to_end)
+  foreach(suite pure deformer_weights_xml end_to_end module)
     add_test(NAME maya_bridge.${suite}
              COMMAND ${AUTORIG_MAYA_TEST_PYTHON} -m unittest -v test_${suite}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/bridges/maya)
-    set_tests_properties(maya_bridge.${suite} PROPERTIES TIMEOUT 300 ENVIRONMENT
-      "AUTORIG_CLI=$<TARGET_FILE:autorig>;AUTORIG_SOURCE_DIR=${PROJECT_SOURCE_DIR};AUTORIG_TEST_OUTPUT=${PROJECT_BINARY_DIR}/test_output/maya_bridge;PYTHONDONTWRITEBYTECODE=1")
+    set_tests_properties(maya_bridge.${suite} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "${maya_test_environment}")
   endforeach()
+  if(TARGET autorig_python)
+    # The example creature (its OBJ) comes from the fixture tests/bridges/python defines.
+    set_tests_properties(maya_bridge.module PROPERTIES FIXTURES_REQUIRED autorig_example_creature)
+  endif()
 else()
   message(STATUS "tests/bridges/maya: no Python 3 interpreter, the Maya bridge tests are not run")
 endif()

@@ -9,10 +9,13 @@ What it does, in order:
 
 1. takes the selected mesh (a transform with a mesh shape, or the shape itself) and reads its points
    (MFnMesh.getPoints, world space) and faces (MFnMesh.getVertices) in Maya's own vertex order;
-2. runs autorig on them: through the ``autorig`` Python module when Maya's Python can import it,
-   otherwise through the ``autorig`` CLI (``autorig rig TEMPLATE --mesh tmp.obj -o tmp.json
-   --skeleton tmp.skeleton.json --report tmp.report.json``), reading the weights and skeleton
-   JSON files the CLI writes; the OBJ keeps Maya's vertex order, so weight i is Maya's vertex i;
+2. runs autorig on them: through the ``autorig`` Python module (bridges/python) when Maya's
+   Python can import it (``load_rig``, then ``rigid_skin`` on the points and faces, whose
+   ``weights()``, ``skeleton()`` and ``report()`` are the CLI's JSON documents), otherwise through
+   the ``autorig`` CLI (``autorig rig TEMPLATE --mesh tmp.obj -o tmp.json --skeleton
+   tmp.skeleton.json --report tmp.report.json``), reading the files it writes. Either way the mesh
+   keeps Maya's vertex order, so weight i is Maya's vertex i, and autorig's summary (with the
+   shells flagged for review) is printed;
 3. creates the skeleton's joints (parents first, at their bind positions, the bind orientation as
    jointOrient), one skinCluster over all of them, and sets every weight in one
    ``MFnSkinCluster.setWeights(dagPath, components, influenceIndices, weights, normalize)`` call
@@ -45,6 +48,7 @@ __all__ = [
     "find_autorig_cli",
     "skin_with_cli",
     "skin_with_module",
+    "skin_summary",
     "rig_selected",
 ]
 
@@ -292,9 +296,11 @@ def find_autorig_cli(explicit=None):
 
 def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy=None,
                   review_threshold=None, overrides=None, autorig_cli=None, work_dir=None):
-    """Runs ``autorig rig`` on the mesh; returns (weights, skeleton joints, summary text) as
-    read_weights_json and read_skeleton_json give them. Files go to a temporary folder (or
-    `work_dir`, kept for inspection)."""
+    """Runs ``autorig rig`` on the mesh; returns (weights, skeleton joints, summary text, report):
+    the weights and skeleton as read_weights_json and read_skeleton_json give them, what autorig
+    printed, and the report file's content. Files go to a temporary folder (or `work_dir`, kept
+    for inspection). A failure raises AutorigError with the CLI's message (without its
+    "autorig: error: " prefix, so that it reads as the module's)."""
     exe = find_autorig_cli(autorig_cli)
     own_dir = work_dir is None
     folder = tempfile.mkdtemp(prefix="autorig_maya_") if own_dir else work_dir
@@ -319,84 +325,90 @@ def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy
         run = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              universal_newlines=True)
         if run.returncode != 0:
-            raise AutorigError(run.stderr.strip() or "autorig exited with %d" % run.returncode)
+            prefix = "autorig: error: "
+            errors = [l[len(prefix):] for l in run.stderr.splitlines() if l.startswith(prefix)]
+            raise AutorigError("\n".join(errors) or run.stderr.strip()
+                               or "autorig exited with %d" % run.returncode)
         weights = read_weights_json(weights_path)
         if weights["vertex_count"] != len(points):
             raise AutorigError("autorig returned weights for %d vertices, the mesh has %d"
                                % (weights["vertex_count"], len(points)))
-        return weights, read_skeleton_json(skeleton_path), run.stdout + run.stderr
+        return weights, read_skeleton_json(skeleton_path), run.stdout + run.stderr, _load(report_path)
     finally:
         if own_dir:
             shutil.rmtree(folder, ignore_errors=True)
 
 
-def _field(obj, name):
-    if isinstance(obj, dict):
-        return obj[name]
-    return getattr(obj, name)
-
-
-def _as_json(value):
-    """A JSON document from the module: a dict, JSON text, or an object with to_json()."""
-    if isinstance(value, dict):
-        return value
-    if isinstance(value, str):
-        return json.loads(value)
-    if hasattr(value, "to_json"):
-        return _as_json(value.to_json())
-    raise AutorigError("cannot read %r as JSON" % type(value).__name__)
-
-
-def _weights_from_module(value, vertex_count, joint_ids):
-    """The module's weights: the weights JSON document, or one list of (joint, weight) pairs per
-    vertex (joint as skeleton index or ID)."""
-    if isinstance(value, (dict, str)) or hasattr(value, "to_json"):
-        return read_weights_json(_as_json(value))
-    per_joint = {}
-    n = 0
-    for v, influences in enumerate(value):
-        n += 1
-        for joint, weight in influences:
-            joint_id = joint_ids[joint] if isinstance(joint, int) else joint
-            per_joint.setdefault(joint_id, {})[v] = float(weight)
-    if n != vertex_count:
-        raise AutorigError("autorig returned weights for %d vertices, the mesh has %d" % (n, vertex_count))
-    return {"vertex_count": n, "joints": [(j, per_joint.get(j, {})) for j in joint_ids]}
-
-
 def skin_with_module(autorig_module, points, face_counts, face_connects, rig, guides=None,
-                     strategy=None, review_threshold=None):
-    """The same through the ``autorig`` Python module: load_rig(rig, guides), then
-    rigid_skin(positions, faces, rig, strategy=..., review_threshold=...). Its result's
-    ``skeleton`` and ``weights`` are read as the CLI's JSON files (or per-vertex pairs)."""
-    faces, at = [], 0
-    for count in face_counts:
-        faces.append(list(face_connects[at:at + count]))
-        at += count
-    positions = [[float(p[0]), float(p[1]), float(p[2])] for p in points]
+                     strategy=None, review_threshold=None, overrides=None, name=None):
+    """The same through the ``autorig`` Python module: ``load_rig(rig, guides)``, then
+    ``rigid_skin(points, face_connects, rig, face_sizes=face_counts, ...)`` in Maya's vertex order.
+    Returns (weights, skeleton joints, summary text, report): the result's weights(), skeleton()
+    and report() are the CLI's JSON documents; the summary is skin_summary() of the report with the
+    CLI's warnings for overrides that matched no shell. ``name`` names the mesh in messages and
+    the report."""
+    options = {"face_sizes": list(face_counts)}
+    if strategy:
+        options["strategy"] = strategy
+    if review_threshold is not None:
+        options["review_threshold"] = float(review_threshold)
+    if overrides:
+        options["overrides"] = overrides
+    if name:
+        options["name"] = name
     try:
-        loaded = autorig_module.load_rig(rig, guides) if guides else autorig_module.load_rig(rig)
-        kwargs = {}
-        if strategy:
-            kwargs["strategy"] = strategy
-        if review_threshold is not None:
-            kwargs["review_threshold"] = float(review_threshold)
-        result = autorig_module.rigid_skin(positions, faces, loaded, **kwargs)
-    except AutorigError:
-        raise
-    except Exception as e:  # the module raises its own types, with the CLI's messages
-        raise AutorigError(str(e))
-    skeleton = read_skeleton_json(_as_json(_field(result, "skeleton")))
-    weights = _weights_from_module(_field(result, "weights"), len(points), [j["id"] for j in skeleton])
-    return weights, skeleton, ""
+        loaded = autorig_module.load_rig(rig, guides or "")
+        result = autorig_module.rigid_skin(points, list(face_connects), loaded, **options)
+    except autorig_module.Error as e:  # str(e) is the CLI's message
+        raise AutorigError(str(e)) from e
+    skeleton = result.skeleton()
+    report = result.report()
+    summary = skin_summary(report, skeleton.get("name", ""))
+    summary += "".join("autorig: warning: %s\n" % m for m in result.unmatched_overrides)
+    return read_weights_json(result.weights()), read_skeleton_json(skeleton), summary, report
+
+
+FLAGGED_LISTED = 40  # the flagged shells the summary lists (tools/cli/skin_stage.cpp's flagged_listed)
+
+
+def skin_summary(report, rig_name=""):
+    """autorig's summary of a run, as ``autorig rig`` prints it before the files it wrote, from the
+    report (``"format": "autorig-shell-report"``): the counts, the strategy, and the shells flagged
+    for review (the first FLAGGED_LISTED) with their joint, confidence, two best candidates and reason."""
+    s = report["summary"]
+
+    def plural(n):
+        return "" if n == 1 else "s"
+
+    lines = ["skinned %s: %d vertices, %d shells, %d joints%s, strategy %s"
+             % (report["mesh"], s["vertices"], s["shells"], s["joints"],
+                " (%s)" % rig_name if rig_name else "", report["strategy"])]
+    if s["overridden"]:
+        lines.append("%d shell%s set by overrides" % (s["overridden"], plural(s["overridden"])))
+    flagged = report["flagged"]
+    if not flagged:
+        lines.append("no shell flagged for review")
+    else:
+        lines.append("%d shell%s flagged for review:" % (len(flagged), plural(len(flagged))))
+        for listed, f in enumerate(flagged):
+            if listed == FLAGGED_LISTED:
+                lines.append("  ... and %d more (the report lists every shell)"
+                             % (len(flagged) - FLAGGED_LISTED))
+                break
+            candidates = ", ".join(c or "(none)" for c in f["candidates"]) or "none"
+            lines.append("  shell %d (%d welded vertices, centre [%.6g, %.6g, %.6g]): %s (confidence %.2f);"
+                         " candidates %s%s"
+                         % (f["id"], f["welded_vertices"], f["center"][0], f["center"][1], f["center"][2],
+                            f["joint"] or "(none)", f["confidence"], candidates,
+                            ": " + f["reason"] if f["reason"] else ""))
+    return "\n".join(lines) + "\n"
 
 
 def _import_autorig():
+    """The ``autorig`` Python module (bridges/python) when this Python can import it, else None."""
     try:
-        import autorig  # noqa: F401  (the pybind11 module, when built and on the path)
+        import autorig
     except ImportError:
-        return None
-    if not hasattr(autorig, "rigid_skin") or not hasattr(autorig, "load_rig"):
         return None
     return autorig
 
@@ -489,8 +501,9 @@ def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrid
                  deformer="skinCluster1", autorig_cli=None, use_module=None, work_dir=None):
     """Skins the selected mesh to `rig` (a template, or a skeleton file from ``autorig build``).
     use_module: True to require the Python module, False for the CLI, None for the module when it
-    imports. Returns a dict with the skinCluster, the joints ({id: node}) and autorig's
-    summary."""
+    imports. Prints autorig's summary (counts, strategy, the shells flagged for review) and
+    returns a dict with the skinCluster, the joints ({id: node}), that summary and the report
+    (``report["flagged"]`` lists the flagged shells, ``report["shells"]`` every shell)."""
     cmds, _, _ = _maya()
     shape = selected_mesh()
     points, counts, connects = mesh_points_and_faces(shape)
@@ -498,11 +511,13 @@ def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrid
     if use_module and module is None:
         raise AutorigError("the autorig Python module is not importable in this Python")
     if module is not None:
-        weights, skeleton, summary = skin_with_module(module, points, counts, connects, rig, guides,
-                                                      strategy, review_threshold)
+        weights, skeleton, summary, report = skin_with_module(
+            module, points, counts, connects, rig, guides, strategy, review_threshold, overrides,
+            name=shape.fullPathName())
     else:
-        weights, skeleton, summary = skin_with_cli(points, counts, connects, rig, guides, strategy,
-                                                   review_threshold, overrides, autorig_cli, work_dir)
+        weights, skeleton, summary, report = skin_with_cli(
+            points, counts, connects, rig, guides, strategy, review_threshold, overrides, autorig_cli,
+            work_dir)
     plan = joint_plan(skeleton)
     # One undo step removes the joints and the skinCluster (and with it the weights set through
     # the API, which is not undoable by itself).
@@ -518,5 +533,5 @@ def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrid
     finally:
         cmds.undoInfo(closeChunk=True)
     if summary:
-        print(summary)
-    return {"skin_cluster": skin, "joints": joints, "summary": summary}
+        print(summary.rstrip("\n"))
+    return {"skin_cluster": skin, "joints": joints, "summary": summary, "report": report}

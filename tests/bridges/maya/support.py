@@ -78,3 +78,21 @@ def write_reference_obj(path, points, counts, connects):
         for c in counts:
             f.write("f %s\n" % " ".join(str(v + 1) for v in connects[at:at + c]))
             at += c
+
+
+def read_obj(path):
+    """An OBJ's vertices and faces as MFnMesh gives a mesh: (points, face_counts, face_connects),
+    0-based, in the file's vertex order (texture and normal indices dropped)."""
+    points, counts, connects = [], [], []
+    with open(path) as f:
+        for line in f:
+            fields = line.split()
+            if not fields:
+                continue
+            if fields[0] == "v":
+                points.append(tuple(float(c) for c in fields[1:4]))
+            elif fields[0] == "f":
+                face = [int(t.split("/")[0]) for t in fields[1:]]
+                counts.append(len(face))
+                connects += [i - 1 if i > 0 else len(points) + i for i in face]
+    return points, counts, connects

@@ -1,13 +1,13 @@
-"""rig_selected() against a fake `maya` package (tests/bridges/maya/fake_maya, recording every call):
-the CLI path on a real autorig run, and the Python-module path on a stand-in module. It shows what
-the bridge asks of Maya: the mesh read once in Maya's order, the joints created parents first at
-the skeleton's positions, one skinCluster over every joint, and one setWeights call whose
-vertex-count x influence-count values equal the CLI's own weights, in the skinCluster's influence
-order (which the fake makes differ from the skeleton's on purpose). Real Maya is not involved."""
+"""rig_selected() through the CLI against a fake `maya` package (tests/bridges/maya/fake_maya,
+recording every call), on a real autorig run. It shows what the bridge asks of Maya: the mesh read
+once in Maya's order, the joints created parents first at the skeleton's positions, one
+skinCluster over every joint, and one setWeights call whose vertex-count x influence-count values
+equal the CLI's own weights, in the skinCluster's influence order (which the fake makes differ
+from the skeleton's on purpose). The path through the `autorig` Python module is
+test_module.py's. Real Maya is not involved."""
 import json
 import os
 import sys
-import types
 import unittest
 
 import support
@@ -134,84 +134,6 @@ class CliPath(unittest.TestCase):
             self.assertAlmostEqual(sum(values[v * count:(v + 1) * count]), 1.0, places=12)
 
 
-class FakeAutorigModule(types.ModuleType):
-    """Stands in for the pybind11 module: answers from a real CLI run on the same mesh."""
-
-    def __init__(self, weights, skeleton, as_pairs):
-        types.ModuleType.__init__(self, "autorig")
-        self.weights, self.skeleton, self.as_pairs, self.calls = weights, skeleton, as_pairs, []
-
-    def load_rig(self, path, guides=None):
-        self.calls.append(("load_rig", path, guides))
-        return "rig"
-
-    def rigid_skin(self, positions, faces, rig, **options):
-        self.calls.append(("rigid_skin", positions, faces, rig, options))
-        weights = self.weights
-        if self.as_pairs:  # one list of (skeleton index, weight) per vertex
-            index = {j["joint"]: j["index"] for j in self.weights["joints"]}
-            weights = [[] for _ in range(self.weights["vertex_count"])]
-            for j in self.weights["joints"]:
-                for v, w in zip(j["vertices"], j["weights"]):
-                    weights[v].append((index[j["joint"]], w))
-        return {"weights": weights, "skeleton": json.dumps(self.skeleton)}
-
-
-class ModulePath(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        support.need_cli(cls)
-
-    def setUp(self):
-        self.dir = support.fresh_dir(self)
-        self.points, self.counts, self.connects = support.boxes_mesh()
-        obj = os.path.join(self.dir, "m.obj")
-        support.write_reference_obj(obj, self.points, self.counts, self.connects)
-        support.run_cli(["rig", support.TEMPLATE, "--guides", support.GUIDES, "--mesh", obj, "-o",
-                         os.path.join(self.dir, "w.json"), "--skeleton", os.path.join(self.dir, "s.json")],
-                        self.dir)
-        with open(os.path.join(self.dir, "w.json")) as f:
-            self.weights = json.load(f)
-        with open(os.path.join(self.dir, "s.json")) as f:
-            self.skeleton = json.load(f)
-        self.addCleanup(sys.modules.pop, "autorig", None)
-
-    def run_bridge(self, as_pairs):
-        module = FakeAutorigModule(self.weights, self.skeleton, as_pairs)
-        sys.modules["autorig"] = module
-        _scene.reset(self.points, self.counts, self.connects)
-        # A CLI path that does not exist: the module must be used, not the CLI.
-        am.rig_selected(support.TEMPLATE, guides=support.GUIDES, strategy="u_direction",
-                        autorig_cli=os.path.join(self.dir, "no-such-autorig"))
-        sets = [c for c in _scene.scene.calls if c[0] == "MFnSkinCluster.setWeights"]
-        self.assertEqual(len(sets), 1)
-        return module, sets[0][5]
-
-    def test_uses_the_module_when_it_imports_and_gets_the_same_array_either_way(self):
-        module, from_documents = self.run_bridge(as_pairs=False)
-        self.assertEqual(module.calls[0], ("load_rig", support.TEMPLATE, support.GUIDES))
-        name, positions, faces, rig, options = module.calls[1]
-        self.assertEqual(positions, [list(p) for p in self.points])
-        self.assertEqual([len(f) for f in faces], self.counts)
-        self.assertEqual(options, {"strategy": "u_direction"})
-        _, from_pairs = self.run_bridge(as_pairs=True)
-        self.assertEqual(from_documents, from_pairs)
-        self.assertEqual(len(from_pairs), len(self.points) * len(self.skeleton["joints"]))
-
-    def test_module_errors_become_autorig_errors(self):
-        module = FakeAutorigModule(self.weights, self.skeleton, False)
-
-        def broken(*args, **kwargs):
-            raise ValueError("configs/x.json: at /modules/0: unknown module type")
-        module.load_rig = broken
-        sys.modules["autorig"] = module
-        _scene.reset(self.points, self.counts, self.connects)
-        with self.assertRaises(am.AutorigError) as e:
-            am.rig_selected(support.TEMPLATE)
-        self.assertIn("unknown module type", str(e.exception))
-        self.assertEqual([n for n in _scene.scene.nodes if n.kind == "joint"], [], "nothing created")
-
-
 class Selection(unittest.TestCase):
     def test_needs_exactly_one_mesh(self):
         points, counts, connects = support.boxes_mesh()
@@ -219,6 +141,19 @@ class Selection(unittest.TestCase):
         _scene.scene.selection = []
         with self.assertRaises(am.AutorigError):
             am.rig_selected(support.TEMPLATE, use_module=False, autorig_cli=support.CLI)
+
+    def test_use_module_needs_the_module(self):
+        points, counts, connects = support.boxes_mesh()
+        _scene.reset(points, counts, connects)
+        saved = sys.modules.get("autorig")
+        sys.modules["autorig"] = None  # `import autorig` raises ImportError
+        self.addCleanup(sys.modules.pop, "autorig", None)
+        if saved is not None:
+            self.addCleanup(sys.modules.__setitem__, "autorig", saved)
+        with self.assertRaises(am.AutorigError) as e:
+            am.rig_selected(support.TEMPLATE, use_module=True)
+        self.assertIn("not importable", str(e.exception))
+        self.assertEqual(_scene.scene.calls[-1][0], "MFnMesh.getVertices", "nothing done after")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """The Maya bridge's parts that need no Maya: names, the OBJ in Maya's vertex order, reading the
 CLI's weights and skeleton files, the joint plan (parents first), jointOrient from a quaternion,
-and the dense weight array in the skinCluster's influence order."""
+the dense weight array in the skinCluster's influence order, and the summary's cases that
+test_module.py's runs against the CLI do not reach."""
 import json
 import math
 import os
@@ -196,6 +197,39 @@ class DenseWeights(unittest.TestCase):
         with self.assertRaises(am.AutorigError) as e:
             am.dense_weights(am.read_weights_json(data), ["root_C", "a", "b"])
         self.assertIn("first: 3", str(e.exception))
+
+
+class Summary(unittest.TestCase):
+    """skin_summary() where no test mesh takes the CLI (tools/cli/skin_stage.cpp's skin_summary):
+    more than 40 flagged shells, a shell without a joint or candidates, one override."""
+
+    def report(self, flagged):
+        return {"format": "autorig-shell-report", "mesh": "|m|mShape", "strategy": "bone_fit",
+                "summary": {"vertices": 400, "vertices_in_no_shell": 0, "shells": 50, "flagged": len(flagged),
+                            "overridden": 1, "joints": 3},
+                "flagged": flagged, "shells": []}
+
+    def test_lists_the_first_40_flagged_shells(self):
+        flagged = [{"id": k, "joint": "a", "candidates": ["a", "b"], "confidence": 0.125, "welded_vertices": 8,
+                    "center": [0.5, 1e-7, 1234567.0], "reason": "near tie"} for k in range(42)]
+        flagged[1].update(joint=None, candidates=[], reason="")
+        lines = am.skin_summary(self.report(flagged), "brachur").splitlines()
+        self.assertEqual(lines[:5], [
+            "skinned |m|mShape: 400 vertices, 50 shells, 3 joints (brachur), strategy bone_fit",
+            "1 shell set by overrides",
+            "42 shells flagged for review:",
+            "  shell 0 (8 welded vertices, centre [0.5, 1e-07, 1.23457e+06]): a (confidence 0.12); candidates a, b: near tie",
+            "  shell 1 (8 welded vertices, centre [0.5, 1e-07, 1.23457e+06]): (none) (confidence 0.12); candidates none",
+        ])
+        self.assertEqual(len(lines), 3 + 40 + 1)
+        self.assertEqual(lines[-1], "  ... and 2 more (the report lists every shell)")
+
+    def test_no_rig_name_and_nothing_flagged(self):
+        report = self.report([])
+        report["summary"]["overridden"] = 0
+        self.assertEqual(am.skin_summary(report),
+                         "skinned |m|mShape: 400 vertices, 50 shells, 3 joints, strategy bone_fit\n"
+                         "no shell flagged for review\n")
 
 
 if __name__ == "__main__":
