@@ -623,7 +623,7 @@ as `autorig skin` does.)";
       rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
-  py::class_<PyGltf>(m, "SkinnedGltf", "A skinned .gltf/.glb: its mesh and its own skeleton (chains from the hierarchy).")
+  py::class_<PyGltf>(m, "SkinnedGltf", "A skinned .gltf/.glb/.fbx: its mesh and its own skeleton (chains from the hierarchy).")
       .def_property_readonly("mesh", [](const PyGltf& g) {
         return PyMesh{std::shared_ptr<const Mesh>(g.file, &g.file->mesh), g.warnings};
       })
@@ -632,12 +632,27 @@ as `autorig skin` does.)";
       .def(
           "write_reskinned",
           [](const PyGltf& g, const PySkin& s, const std::string& path) {
+            if (!g.file->document)
+              throw Error(path, "",
+                          "only a glTF is re-written with new weights; this file is not one: write the result "
+                          "as a new .glb with write_glb");
             if (s.mesh.get() != &g.file->mesh || s.rig.get() != &g.file->rig)
               throw Error(path, "", "the skin result was not made from this file's mesh and rig");
             write_reskinned_glb(*g.file, s.result->weights, path);
           },
           py::arg("result"), py::arg("path"),
           "Writes the file back as .glb with the result's weights and everything else as it was.");
+  m.def(
+      "read_skinned_file",
+      [](const std::string& path) {
+        auto file = std::make_shared<SkinnedFile>(read_skinned_file(path));
+        std::vector<std::string> warnings = file->warnings;
+        return PyGltf{std::move(file), std::move(warnings)};
+      },
+      py::arg("path"),
+      "A skinned .gltf, .glb or .fbx to re-skin against its own skeleton (as `autorig skin IN`). A glTF "
+      "can be written back with write_reskinned; an FBX is never re-written: write the result with "
+      "write_glb, as `autorig skin IN.fbx -o OUT.glb` does.");
   m.def(
       "read_skinned_gltf",
       [](const std::string& path) {

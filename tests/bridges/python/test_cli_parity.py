@@ -110,6 +110,35 @@ class TestGltfParity(ParityCase):
                   f"for {len(names)} strategies")
 
 
+class TestFbxParity(ParityCase):
+    def test_shared_fbx_models(self):
+        models = support.shared_models(".fbx")
+        if not models:
+            self.skipTest("no shared .fbx models in " + support.SHARED_DIR)
+        for model in models:
+            skinned = autorig.read_skinned_file(model)
+            mesh = skinned.mesh
+            cli_w, cli_r, _, stderr = support.cli_skin([model])
+            result = autorig.rigid_skin(mesh.positions, mesh.face_vertices, skinned.rig,
+                                        face_sizes=mesh.face_sizes, objects=mesh.objects, name=model)
+            self.assert_same_weights(result, cli_w, mesh.vertex_count)
+            self.assertEqual(result.report(), cli_r)
+            self.assertEqual(sorted(skinned.warnings), sorted(support.cli_warnings(stderr)))
+            with tempfile.TemporaryDirectory() as tmp:
+                ours, theirs = os.path.join(tmp, "py.glb"), os.path.join(tmp, "cli.glb")
+                # An FBX is never re-written; the new .glb is the CLI's, byte for byte.
+                with self.assertRaises(autorig.Error) as refused:
+                    skinned.write_reskinned(result, ours)
+                self.assertIn("write_glb", str(refused.exception))
+                self.assertFalse(os.path.exists(ours))
+                result.write_glb(ours)
+                run = support.run_cli("skin", model, "-o", theirs)
+                self.assertEqual(run.returncode, 0, run.stderr)
+                self.assert_same_bytes(ours, theirs)
+            print(f"{os.path.basename(model)}: {mesh.vertex_count} vertices, {len(result.shells)} shells, "
+                  f"{len(skinned.rig)} joints: weights, report and .glb equal to the CLI's")
+
+
 class TestWrittenGlb(unittest.TestCase):
     def test_write_glb_is_the_clis_file(self):
         obj = support.example_obj() or support.PIECES_OBJ
