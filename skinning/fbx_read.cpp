@@ -41,6 +41,7 @@
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_io.h"
 #include "skinning/mesh_readers.h"
+#include "skinning/skinned_read_detail.h"
 
 // Debian's Assimp is built with its assertions on (ASSIMP_BUILD_DEBUG), and a failed one aborts
 // the process: a corrupt FBX whose skin cluster names a control point the mesh lacks would kill
@@ -63,6 +64,10 @@ void aiAssertViolation(const char* expression, const char* file, int line) {
 namespace autorig {
 
 namespace {
+
+using skinned_read_detail::inverse_or_throw;
+using skinned_read_detail::list_names;
+using skinned_read_detail::rotation_of;
 
 using Mat4 = Eigen::Matrix4d;
 
@@ -91,32 +96,8 @@ Mat4 to_eigen(const aiMatrix4x4& m) {
   return out;
 }
 
-Mat4 inverse_or_throw(const Mat4& m, const std::string& path, const std::string& where) {
-  Mat4 inverse;
-  bool invertible = false;
-  m.computeInverseWithCheck(inverse, invertible, 1e-300);
-  if (!invertible || !inverse.allFinite() || !m.allFinite())
-    throw Error(path, where, "the matrix is not invertible (or not finite)");
-  return inverse;
-}
 
-Quat rotation_of(const Mat4& m) {
-  Eigen::Matrix3d linear = m.topLeftCorner<3, 3>();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d u = svd.matrixU(), v = svd.matrixV();
-  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-  if ((u * v.transpose()).determinant() < 0) fix(2, 2) = -1;  // a mirrored bind
-  Quat q(u * fix * v.transpose());
-  q.normalize();
-  return q.coeffs().allFinite() ? q : Quat::Identity();
-}
 
-std::string list_names(const std::vector<std::string>& names, std::size_t limit = 8) {
-  std::string out;
-  for (std::size_t i = 0; i < names.size() && i < limit; ++i) out += (i ? ", " : "") + names[i];
-  if (names.size() > limit) out += ", ...";
-  return out;
-}
 
 std::string name_of(const aiString& s) {
   return std::string(s.data, s.length);

@@ -46,6 +46,7 @@
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
 #include "skinning/gltf_io.h"
+#include "skinning/skinned_read_detail.h"
 
 namespace autorig {
 
@@ -54,6 +55,10 @@ using gltf_detail::Mat4;
 using gltf_detail::pointer;
 
 namespace {
+
+using skinned_read_detail::inverse_or_throw;
+using skinned_read_detail::list_names;
+using skinned_read_detail::rotation_of;
 
 static_assert(sizeof(Vec3f) == 3 * sizeof(float),
               "positions are decoded straight into Mesh::positions");
@@ -71,26 +76,7 @@ Mat4 matrix_from_floats(const float* m) {
   return out;
 }
 
-Mat4 inverse_or_throw(const Mat4& m, const std::string& path, const std::string& where) {
-  Mat4 inverse;
-  bool invertible = false;
-  m.computeInverseWithCheck(inverse, invertible, 1e-300);
-  if (!invertible || !inverse.allFinite() || !m.allFinite())
-    throw Error(path, where, "the matrix is not invertible (or not finite)");
-  return inverse;
-}
 
-Quat rotation_of(const Mat4& m) {
-  Eigen::Matrix3d linear = m.topLeftCorner<3, 3>();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d u = svd.matrixU(), v = svd.matrixV();
-  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-  if ((u * v.transpose()).determinant() < 0)
-    fix(2, 2) = -1;  // a mirrored bind: keep a proper rotation
-  Quat q(u * fix * v.transpose());
-  q.normalize();
-  return q.coeffs().allFinite() ? q : Quat::Identity();
-}
 
 struct TrianglePrimitive {
   int node, mesh, primitive, skin;
@@ -99,12 +85,6 @@ struct TrianglePrimitive {
   std::size_t sets;  // JOINTS_k / WEIGHTS_k pairs
 };
 
-std::string list_names(const std::vector<std::string>& names, std::size_t limit = 8) {
-  std::string out;
-  for (std::size_t i = 0; i < names.size() && i < limit; ++i) out += (i ? ", " : "") + names[i];
-  if (names.size() > limit) out += ", ... (" + std::to_string(names.size()) + " in all)";
-  return out;
-}
 
 // One kind of repaired problem: how many times, and the distinct places, in the order found.
 struct Repairs {
