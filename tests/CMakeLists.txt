@@ -19,7 +19,12 @@ function(autorig_test_suite area)
     AUTORIG_SHARED_DIR="${AUTORIG_SHARED_DIR}"
     AUTORIG_BINARY_DIR="${PROJECT_BINARY_DIR}"
     AUTORIG_CLI="$<TARGET_FILE:autorig>")
-  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(environment "")
+  if(AUTORIG_SANITIZE)
+    # Leaks inside third-party libraries (Assimp's failed imports) are suppressed; see the file.
+    set(environment ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0")
+  endif()
+  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${environment})
 endfunction()
 
 autorig_test_suite(framework autorig_framework autorig::modules)
