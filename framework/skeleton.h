@@ -55,4 +55,14 @@ class Skeleton {
   std::unordered_map<std::string, int> by_id_;
 };
 
+// Joints given in any order with their parents (`parent[j]`, -1 for a root) put parents first:
+// the given order, except that a joint listed before its parent moves to just after it. `order`
+// lists the given indices in the new order and `place[j]` is joint j's new index. Where the
+// parents form a cycle, `cycle` holds its joints (each the parent of the one before it) and
+// `order` and `place` are empty.
+struct ParentsFirst {
+  std::vector<int> order, place, cycle;
+};
+ParentsFirst parents_first(const std::vector<int>& parent);
+
 }  // namespace autorig

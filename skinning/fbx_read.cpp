@@ -285,18 +285,11 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
     union_parent[j] = p >= 0 ? union_of_node[static_cast<std::size_t>(p)] : -1;
   }
 
-  // Parents first: the union order, a joint listed before its parent moved after it.
-  std::vector<int> skeleton_of_union(joint_count, -1), order;
-  for (std::size_t j = 0; j < joint_count; ++j) {
-    std::vector<int> chain;
-    for (int k = static_cast<int>(j); k >= 0 && skeleton_of_union[static_cast<std::size_t>(k)] < 0;
-         k = union_parent[static_cast<std::size_t>(k)])
-      chain.push_back(k);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      skeleton_of_union[static_cast<std::size_t>(*it)] = static_cast<int>(order.size());
-      order.push_back(*it);
-    }
-  }
+  // Parents first: the union order, a joint listed before its parent moved after it (a node
+  // tree has no cycle).
+  const ParentsFirst sorted = parents_first(union_parent);
+  const std::vector<int>& order = sorted.order;
+  const std::vector<int>& skeleton_of_union = sorted.place;
   std::unordered_set<std::string> taken, used_ids;
   for (int n : union_nodes) taken.insert(name_of(nodes.node[static_cast<std::size_t>(n)]->mName));
   std::vector<std::string> renamed;

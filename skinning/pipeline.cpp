@@ -8,9 +8,7 @@
 
 namespace autorig {
 
-namespace {
-
-bool ends_with_nocase(const std::string& path, const std::string& extension) {
+bool has_extension(const std::string& path, const std::string& extension) {
   if (path.size() < extension.size()) return false;
   return std::equal(extension.begin(), extension.end(),
                     path.end() - static_cast<std::ptrdiff_t>(extension.size()), [](char a, char b) {
@@ -19,15 +17,13 @@ bool ends_with_nocase(const std::string& path, const std::string& extension) {
                     });
 }
 
-}  // namespace
-
 SkinnedFile read_skinned_file(const std::string& path) {
-  return ends_with_nocase(path, ".fbx") ? read_skinned_fbx(path) : read_skinned_gltf(path);
+  return has_extension(path, ".fbx") ? read_skinned_fbx(path) : read_skinned_gltf(path);
 }
 
 Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings) {
-  if (ends_with_nocase(path, ".glb") || ends_with_nocase(path, ".gltf") ||
-      ends_with_nocase(path, ".fbx")) {
+  if (has_extension(path, ".glb") || has_extension(path, ".gltf") ||
+      has_extension(path, ".fbx")) {
     SkinnedFile file = read_skinned_file(path);
     warnings.insert(warnings.end(), file.warnings.begin(), file.warnings.end());
     return std::move(file.mesh);

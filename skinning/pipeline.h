@@ -15,6 +15,9 @@
 
 namespace autorig {
 
+// "out/a.glb" ends with ".glb" (ASCII case-insensitive): how the readers and the CLI pick a format.
+bool has_extension(const std::string& path, const std::string& extension);
+
 // A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb/.fbx (their weights
 // unused). The skinned readers' warnings (repaired problems) are added to `warnings`.
 Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings);

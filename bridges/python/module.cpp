@@ -190,28 +190,15 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
   }
 
   // Parents first.
-  std::vector<int> placed(n, -1), order;
-  order.reserve(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    std::vector<int> walk;
-    std::vector<char> on_walk(n, 0);
-    for (int k = static_cast<int>(j); k >= 0 && placed[static_cast<std::size_t>(k)] < 0;
-         k = parent[static_cast<std::size_t>(k)]) {
-      if (on_walk[static_cast<std::size_t>(k)]) {
-        std::string cycle = names[static_cast<std::size_t>(k)];
-        for (int c = parent[static_cast<std::size_t>(k)]; c != k; c = parent[static_cast<std::size_t>(c)])
-          cycle += " -> " + names[static_cast<std::size_t>(c)];
-        throw Error(joints_input, "parents",
-                    "the parents form a cycle: " + cycle + " -> " + names[static_cast<std::size_t>(k)]);
-      }
-      on_walk[static_cast<std::size_t>(k)] = 1;
-      walk.push_back(k);
-    }
-    for (auto it = walk.rbegin(); it != walk.rend(); ++it) {
-      placed[static_cast<std::size_t>(*it)] = static_cast<int>(order.size());
-      order.push_back(*it);
-    }
+  const ParentsFirst sorted = parents_first(parent);
+  if (!sorted.cycle.empty()) {
+    std::string cycle;
+    for (int c : sorted.cycle) cycle += names[static_cast<std::size_t>(c)] + " -> ";
+    throw Error(joints_input, "parents",
+                "the parents form a cycle: " + cycle + names[static_cast<std::size_t>(sorted.cycle.front())]);
   }
+  const std::vector<int>& order = sorted.order;
+  const std::vector<int>& placed = sorted.place;
 
   Rig rig;
   rig.name = name;

@@ -94,3 +94,23 @@ TEST(ChainsFromHierarchy, OneChildContinuesABranchStartsNewChains) {
   EXPECT_EQ(set.next(2), 2);  // a branching joint ends its chain
   EXPECT_EQ(set.previous(5), 2);
 }
+
+namespace {
+
+TEST(ParentsFirst, KeepsTheOrderAndMovesAJointListedBeforeItsParentAfterIt) {
+  // 0's parent is 2, 2's is 3, 1 and 3 are roots.
+  const autorig::ParentsFirst sorted = autorig::parents_first({2, -1, 3, -1});
+  EXPECT_EQ(sorted.order, (std::vector<int>{3, 2, 0, 1}));
+  EXPECT_EQ(sorted.place, (std::vector<int>{2, 3, 1, 0}));
+  EXPECT_TRUE(sorted.cycle.empty());
+}
+
+TEST(ParentsFirst, ACycleIsReportedWithItsJoints) {
+  // 0 is a root; 1 -> 3 -> 2 -> 1 is a cycle.
+  const autorig::ParentsFirst sorted = autorig::parents_first({-1, 3, 1, 2});
+  EXPECT_EQ(sorted.cycle, (std::vector<int>{1, 3, 2}));
+  EXPECT_TRUE(sorted.order.empty());
+  EXPECT_TRUE(sorted.place.empty());
+}
+
+}  // namespace

@@ -41,15 +41,6 @@ std::string strategy_help() {
 
 }  // namespace
 
-bool has_extension(const std::string& path, const std::string& extension) {
-  if (path.size() < extension.size()) return false;
-  return std::equal(extension.begin(), extension.end(),
-                    path.end() - static_cast<std::ptrdiff_t>(extension.size()), [](char a, char b) {
-                      return std::tolower(static_cast<unsigned char>(a)) ==
-                             std::tolower(static_cast<unsigned char>(b));
-                    });
-}
-
 CLI::Validator output_extension(const std::vector<std::string>& extensions) {
   std::string list = fmt::format("{}", fmt::join(extensions, " or "));
   return CLI::Validator(

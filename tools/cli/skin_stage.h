@@ -87,7 +87,6 @@ int skin_rig_and_mesh(const RigAndMeshArgs& args);
 // Checks an output option's file name: one of `extensions` (".glb", ".json" ...).
 CLI::Validator output_extension(const std::vector<std::string>& extensions);
 
-// "out/a.glb" ends with ".glb" (ASCII case-insensitive).
-bool has_extension(const std::string& path, const std::string& extension);
+// has_extension ("out/a.glb" ends with ".glb") is skinning/pipeline.h's.
 
 }  // namespace autorig::cli

@@ -30,6 +30,18 @@ class ParityCase(unittest.TestCase):
         self.assertEqual(result.weights(), cli_weights)
 
 
+    def check_skinned_file(self, model, skinned, strategy=None):
+        """rigid_skin on a skinned file's positions and faces (arrays, its objects kept apart as the
+        reader does) against `autorig skin FILE`: weights, report and the reader's warnings."""
+        mesh = skinned.mesh
+        cli_w, cli_r, _, stderr = support.cli_skin([model], strategy=strategy)
+        result = autorig.rigid_skin(mesh.positions, mesh.face_vertices, skinned.rig, strategy=strategy,
+                                    face_sizes=mesh.face_sizes, objects=mesh.objects, name=model)
+        self.assert_same_weights(result, cli_w, mesh.vertex_count)
+        self.assertEqual(result.report(), cli_r)
+        self.assertEqual(sorted(skinned.warnings), sorted(support.cli_warnings(stderr)))
+        return result
+
     def assert_same_bytes(self, a, b):
         with open(a, "rb") as fa, open(b, "rb") as fb:
             self.assertEqual(fa.read(), fb.read(), f"{a} and {b} differ")
@@ -91,13 +103,7 @@ class TestGltfParity(ParityCase):
             self.assertEqual(positions.shape, (mesh.vertex_count, 3))
             for strategy in names:
                 with self.subTest(model=os.path.basename(model), strategy=strategy):
-                    cli_w, cli_r, _, stderr = support.cli_skin([model], strategy=strategy)
-                    # Positions and faces as arrays, the file's objects kept apart as the reader does.
-                    result = autorig.rigid_skin(positions, mesh.face_vertices, gltf.rig, strategy=strategy,
-                                                face_sizes=mesh.face_sizes, objects=mesh.objects, name=model)
-                    self.assert_same_weights(result, cli_w, mesh.vertex_count)
-                    self.assertEqual(result.report(), cli_r)
-                    self.assertEqual(sorted(gltf.warnings), sorted(support.cli_warnings(stderr)))
+                    self.check_skinned_file(model, gltf, strategy)
             # The re-skinned file: the same bytes as the CLI's.
             with tempfile.TemporaryDirectory() as tmp:
                 ours, theirs = os.path.join(tmp, "py.glb"), os.path.join(tmp, "cli.glb")
@@ -118,12 +124,7 @@ class TestFbxParity(ParityCase):
         for model in models:
             skinned = autorig.read_skinned_file(model)
             mesh = skinned.mesh
-            cli_w, cli_r, _, stderr = support.cli_skin([model])
-            result = autorig.rigid_skin(mesh.positions, mesh.face_vertices, skinned.rig,
-                                        face_sizes=mesh.face_sizes, objects=mesh.objects, name=model)
-            self.assert_same_weights(result, cli_w, mesh.vertex_count)
-            self.assertEqual(result.report(), cli_r)
-            self.assertEqual(sorted(skinned.warnings), sorted(support.cli_warnings(stderr)))
+            result = self.check_skinned_file(model, skinned)
             with tempfile.TemporaryDirectory() as tmp:
                 ours, theirs = os.path.join(tmp, "py.glb"), os.path.join(tmp, "cli.glb")
                 # An FBX is never re-written; the new .glb is the CLI's, byte for byte.
