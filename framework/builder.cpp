@@ -20,8 +20,8 @@ namespace {
 struct Instance {
   std::unique_ptr<ModuleBase> module;
   std::vector<ChainDef> chains;
-  int source = -1;  // for a mirror twin: the instance it mirrors
-  int twin = -1;    // for a mirrored module: its twin
+  int source = -1;             // for a mirror twin: the instance it mirrors
+  int twin = -1;               // for a mirrored module: its twin
   std::string parent;          // the joint it attaches to; a twin's maps onto mirrored modules
   std::string parent_pointer;  // where the parent was written (the source's, for a twin)
 };
@@ -52,18 +52,20 @@ class Builder {
   const GuideFile* guides_;
   bool require_positions_;
   std::vector<Instance> instances_;
-  std::map<std::string, JointRef> joints_;  // by ID
-  std::vector<std::string> order_;          // joint IDs, parents first
+  std::map<std::string, JointRef> joints_;        // by ID
+  std::vector<std::string> order_;                // joint IDs, parents first
   std::map<std::string, std::string> parent_of_;  // joint ID -> parent joint ID ("" for roots)
   std::map<std::string, Vec3> positions_;
   std::map<std::string, Quat> orientations_;
 
   const ChainDef& chain(const JointRef& r) const {
-    return instances_[static_cast<std::size_t>(r.instance)].chains[static_cast<std::size_t>(r.chain)];
+    return instances_[static_cast<std::size_t>(r.instance)]
+        .chains[static_cast<std::size_t>(r.chain)];
   }
 
   void add_instance(ModuleSpec spec, int source) {
-    const ModuleType& type = ModuleRegistry::instance().get(spec.type, spec.file, spec.pointer + "/type");
+    const ModuleType& type =
+        ModuleRegistry::instance().get(spec.type, spec.file, spec.pointer + "/type");
     Instance inst;
     inst.parent_pointer = spec.pointer + "/parent";
     inst.parent = spec.parent;
@@ -74,16 +76,21 @@ class Builder {
     int index = static_cast<int>(instances_.size());
     for (std::size_t c = 0; c < inst.chains.size(); ++c) {
       const ChainDef& ch = inst.chains[c];
-      if (ch.ids.empty()) throw Error(s.file, s.pointer, fmt::format("module type '{}' made an empty chain", s.type));
+      if (ch.ids.empty())
+        throw Error(s.file, s.pointer, fmt::format("module type '{}' made an empty chain", s.type));
       for (std::size_t k = 0; k < ch.ids.size(); ++k) {
         const std::string& id = ch.ids[k];
-        auto [it, fresh] = joints_.emplace(id, JointRef{index, static_cast<int>(c), static_cast<int>(k)});
+        auto [it, fresh] =
+            joints_.emplace(id, JointRef{index, static_cast<int>(c), static_cast<int>(k)});
         if (!fresh) {
-          const ModuleSpec& other = instances_[static_cast<std::size_t>(it->second.instance)].module->spec();
-          throw Error(s.file, s.pointer,
-                      fmt::format("duplicate joint ID '{}': made by {} and again by {}; give the modules "
-                                  "different names or sides, or a naming pattern with {{name}}, {{side}} and {{index}}",
-                                  id, describe(other), describe(s)));
+          const ModuleSpec& other =
+              instances_[static_cast<std::size_t>(it->second.instance)].module->spec();
+          throw Error(
+              s.file, s.pointer,
+              fmt::format("duplicate joint ID '{}': made by {} and again by {}; give the modules "
+                          "different names or sides, or a naming pattern with {{name}}, {{side}} "
+                          "and {{index}}",
+                          id, describe(other), describe(s)));
         }
       }
     }
@@ -97,14 +104,16 @@ class Builder {
     const Instance& owner = instances_[static_cast<std::size_t>(it->second.instance)];
     if (owner.twin < 0) return id;
     const Instance& twin = instances_[static_cast<std::size_t>(owner.twin)];
-    return twin.chains[static_cast<std::size_t>(it->second.chain)].ids[static_cast<std::size_t>(it->second.position)];
+    return twin.chains[static_cast<std::size_t>(it->second.chain)]
+        .ids[static_cast<std::size_t>(it->second.position)];
   }
 
   void instantiate() {
     for (const ModuleSpec& spec : t_.modules) {
       if (spec.mirror && spec.side == Side::center)
         throw Error(spec.file, spec.pointer + "/mirror",
-                    fmt::format("module '{}' is on the center side and cannot be mirrored; give it \"side\": \"left\" "
+                    fmt::format("module '{}' is on the center side and cannot be mirrored; give it "
+                                "\"side\": \"left\" "
                                 "or \"right\", or remove \"mirror\"",
                                 spec.name));
       add_instance(spec, -1);
@@ -129,19 +138,24 @@ class Builder {
         std::vector<std::string> ids;
         for (const auto& [id, ref] : joints_) ids.push_back(id);
         std::string hint = closest(inst.parent, ids);
-        throw Error(s.file, inst.parent_pointer,
-                    fmt::format("parent '{}' of module '{}' is not a joint of this rig{}", inst.parent, s.name,
-                                hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+        throw Error(
+            s.file, inst.parent_pointer,
+            fmt::format("parent '{}' of module '{}' is not a joint of this rig{}", inst.parent,
+                        s.name, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
       }
       for (const ChainDef& ch : inst.chains) {
         std::string attach = ch.attach.empty() ? inst.parent : ch.attach;
         if (!ch.attach.empty()) {
           auto it = joints_.find(ch.attach);
           if (it == joints_.end() || it->second.instance != static_cast<int>(i))
-            throw Error(s.file, s.pointer,
-                        fmt::format("module type '{}' attaches a chain to '{}', which is not one of its joints", s.type, ch.attach));
+            throw Error(
+                s.file, s.pointer,
+                fmt::format(
+                    "module type '{}' attaches a chain to '{}', which is not one of its joints",
+                    s.type, ch.attach));
         }
-        for (std::size_t k = 0; k < ch.ids.size(); ++k) parent_of_[ch.ids[k]] = k == 0 ? attach : ch.ids[k - 1];
+        for (std::size_t k = 0; k < ch.ids.size(); ++k)
+          parent_of_[ch.ids[k]] = k == 0 ? attach : ch.ids[k - 1];
       }
     }
   }
@@ -159,7 +173,8 @@ class Builder {
     for (std::size_t i = 0; i < instances_.size(); ++i) {
       const Instance& inst = instances_[i];
       if (inst.source >= 0) continue;
-      for (const ChainDef& ch : inst.chains) listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
+      for (const ChainDef& ch : inst.chains)
+        listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
       if (inst.twin >= 0)
         for (const ChainDef& ch : instances_[static_cast<std::size_t>(inst.twin)].chains)
           listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
@@ -172,15 +187,17 @@ class Builder {
         auto from = std::find(path.begin(), path.end(), id);
         std::vector<std::string> modules;
         for (auto it = from; it != path.end(); ++it) {
-          const ModuleSpec& s = instances_[static_cast<std::size_t>(joints_.at(*it).instance)].module->spec();
+          const ModuleSpec& s =
+              instances_[static_cast<std::size_t>(joints_.at(*it).instance)].module->spec();
           std::string m = fmt::format("'{}' ({})", s.name, s.pointer);
           if (modules.empty() || modules.back() != m) modules.push_back(m);
         }
         const JointRef& r = joints_.at(id);
         const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
-        throw Error(inst.module->spec().file, inst.parent_pointer,
-                    fmt::format("parent cycle: joint '{}' ends up as its own ancestor through modules {}", id,
-                                fmt::join(modules, " -> ")));
+        throw Error(
+            inst.module->spec().file, inst.parent_pointer,
+            fmt::format("parent cycle: joint '{}' ends up as its own ancestor through modules {}",
+                        id, fmt::join(modules, " -> ")));
       }
       st = visiting;
       path.push_back(id);
@@ -234,17 +251,20 @@ class Builder {
     auto check = [&](const std::string& key, const std::string& pointer) {
       if (key.empty() || std::binary_search(keys.begin(), keys.end(), key)) return;
       std::string hint = closest(key, keys);
-      throw Error(g.file, pointer,
-                  fmt::format("unknown guide '{}' for module type '{}'{}; it reads start/end, points, joints{}{}", key,
-                              inst.module->type(), hint.empty() ? "" : " (did you mean '" + hint + "'?)",
-                              keys.empty() ? "" : ", ", fmt::join(keys, ", ")));
+      throw Error(
+          g.file, pointer,
+          fmt::format(
+              "unknown guide '{}' for module type '{}'{}; it reads start/end, points, joints{}{}",
+              key, inst.module->type(), hint.empty() ? "" : " (did you mean '" + hint + "'?)",
+              keys.empty() ? "" : ", ", fmt::join(keys, ", ")));
     };
     for (const auto& [key, line] : g.lines) check(key, line.pointer);
     for (const auto& [key, point] : g.points) check(key, g.pointer + "/" + key);
   }
 
   // The twin's guides: the source's, mirrored across X = 0, with joint keys renamed.
-  ModuleGuides mirrored_guides(const ModuleGuides& src, const Instance& source, const Instance& twin) const {
+  ModuleGuides mirrored_guides(const ModuleGuides& src, const Instance& source,
+                               const Instance& twin) const {
     ModuleGuides g = src;
     for (auto& [key, line] : g.lines)
       for (Vec3& p : line.points) p = mirror_position(p);
@@ -273,7 +293,8 @@ class Builder {
           for (const auto& [known, ref] : joints_) ids.push_back(known);
           std::string hint = closest(id, ids);
           throw Error(guides_->file, at,
-                      fmt::format("guide for an unknown joint '{}'{}", id, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+                      fmt::format("guide for an unknown joint '{}'{}", id,
+                                  hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
         }
         file_joints[it->second.instance][id] = p;
       }
@@ -289,16 +310,19 @@ class Builder {
           }
           std::string hint = closest(key, names);
           throw Error(guides_->file, "/modules/" + key,
-                      fmt::format("guides for an unknown module '{}'{}", key, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+                      fmt::format("guides for an unknown module '{}'{}", key,
+                                  hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
         }
       }
     }
     std::map<int, ModuleGuides> resolved;
     for (std::size_t i = 0; i < instances_.size(); ++i) {
       const Instance& inst = instances_[i];
-      ModuleGuides g = inst.source >= 0
-                           ? mirrored_guides(resolved.at(inst.source), instances_[static_cast<std::size_t>(inst.source)], inst)
-                           : guides_for(inst);
+      ModuleGuides g =
+          inst.source >= 0
+              ? mirrored_guides(resolved.at(inst.source),
+                                instances_[static_cast<std::size_t>(inst.source)], inst)
+              : guides_for(inst);
       // A twin can be guided on its own by its instance name ("arm_R") in the guides file.
       if (inst.source >= 0 && guides_ && guides_->modules.contains(inst.module->instance_name())) {
         const std::string key = inst.module->instance_name();
@@ -310,11 +334,14 @@ class Builder {
       try {
         placed = inst.module->place(g);
       } catch (const Error& e) {
-        if (!require_positions_) continue;  // validation without guides: positions are the guides file's business
+        if (!require_positions_)
+          continue;  // validation without guides: positions are the guides file's business
         const ModuleSpec& s = inst.module->spec();
         if (!guides_ && s.guides.is_null())
-          throw Error(s.file, s.pointer,
-                      e.message() + "; the module has no \"guides\": give it some, or pass a guides file (--guides)");
+          throw Error(
+              s.file, s.pointer,
+              e.message() +
+                  "; the module has no \"guides\": give it some, or pass a guides file (--guides)");
         throw;
       }
       for (const ChainDef& ch : inst.chains)
@@ -322,9 +349,12 @@ class Builder {
           auto it = placed.find(id);
           if (it == placed.end())
             throw Error(inst.module->spec().file, inst.module->spec().pointer,
-                        fmt::format("module type '{}' placed no position for its joint '{}'", inst.module->type(), id));
+                        fmt::format("module type '{}' placed no position for its joint '{}'",
+                                    inst.module->type(), id));
           if (!it->second.allFinite())
-            throw Error(g.file, g.pointer, fmt::format("the guides give joint '{}' a position that is not finite", id));
+            throw Error(
+                g.file, g.pointer,
+                fmt::format("the guides give joint '{}' a position that is not finite", id));
           positions_[id] = it->second;
         }
     }
@@ -349,8 +379,11 @@ class Builder {
       for (const std::string& j : ch.plane) {
         auto at = std::find(ch.ids.begin(), ch.ids.end(), j);
         if (at == ch.ids.end() || ch.plane.size() != 3)
-          throw Error(inst.module->spec().file, inst.module->spec().pointer,
-                      fmt::format("module type '{}' gives a bend plane that is not three of its chain's joints", inst.module->type()));
+          throw Error(
+              inst.module->spec().file, inst.module->spec().pointer,
+              fmt::format(
+                  "module type '{}' gives a bend plane that is not three of its chain's joints",
+                  inst.module->type()));
         plane.push_back(static_cast<int>(at - ch.ids.begin()));
       }
       std::vector<Quat> q;
@@ -413,18 +446,21 @@ class Builder {
 }  // namespace
 
 Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides) {
-  if (rig_template.modules.empty()) throw Error(rig_template.file, "/modules", "the template has no modules");
+  if (rig_template.modules.empty())
+    throw Error(rig_template.file, "/modules", "the template has no modules");
   return Builder(rig_template, guides, true).run();
 }
 
 void validate_rig(const RigTemplate& rig_template, const GuideFile* guides) {
-  if (rig_template.modules.empty()) throw Error(rig_template.file, "/modules", "the template has no modules");
+  if (rig_template.modules.empty())
+    throw Error(rig_template.file, "/modules", "the template has no modules");
   Builder(rig_template, guides, guides != nullptr).run();
 }
 
 Rig load_rig(const std::string& path, const std::string& guides_path) {
   nlohmann::json document = read_json_file(path);
-  if (document.is_object() && document.contains("format") && document["format"] == "autorig-skeleton") {
+  if (document.is_object() && document.contains("format") &&
+      document["format"] == "autorig-skeleton") {
     if (!guides_path.empty())
       throw Error(guides_path, "",
                   "guides place the joints of a rig template, but " + path +

@@ -10,7 +10,8 @@ ChainSet::ChainSet(const Skeleton& skeleton, std::vector<Chain> chains)
       position_in_chain_(skeleton.size(), -1) {
   for (std::size_t c = 0; c < chains_.size(); ++c) {
     const Chain& chain = chains_[c];
-    if (chain.joints.empty()) throw Error("", "chain " + chain.name, "a chain needs at least one joint");
+    if (chain.joints.empty())
+      throw Error("", "chain " + chain.name, "a chain needs at least one joint");
     for (std::size_t k = 0; k < chain.joints.size(); ++k) {
       int j = chain.joints[k];
       if (j < 0 || j >= static_cast<int>(skeleton.size()))
@@ -46,7 +47,8 @@ int ChainSet::next(int joint) const {
 std::vector<Chain> chains_from_hierarchy(const Skeleton& skeleton) {
   std::vector<std::vector<int>> children(skeleton.size());
   for (std::size_t j = 0; j < skeleton.size(); ++j)
-    if (skeleton[j].parent >= 0) children[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+    if (skeleton[j].parent >= 0)
+      children[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
   std::vector<Chain> chains;
   for (std::size_t j = 0; j < skeleton.size(); ++j) {
     int parent = skeleton[j].parent;

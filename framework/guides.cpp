@@ -62,12 +62,15 @@ Vec3 read_point(const json& value, const std::string& file, const std::string& p
 
 namespace {
 
-bool is_point(const json& v) { return v.is_array() && v.size() == 3 && !v[0].is_array(); }
+bool is_point(const json& v) {
+  return v.is_array() && v.size() == 3 && !v[0].is_array();
+}
 
 GuideLine read_line(const json& v, const std::string& file, const std::string& pointer) {
   GuideLine line;
   line.pointer = pointer;
-  bool has_points = v.contains("points"), has_start = v.contains("start"), has_end = v.contains("end");
+  bool has_points = v.contains("points"), has_start = v.contains("start"),
+       has_end = v.contains("end");
   if (has_points && (has_start || has_end))
     throw Error(file, pointer, "give either \"points\" or \"start\" and \"end\", not both");
   if (has_points) {
@@ -105,7 +108,8 @@ const GuideLine* ModuleGuides::line(const std::string& key) const {
   return &it->second;
 }
 
-std::vector<Vec3> ModuleGuides::chain(const std::string& key, const std::vector<std::string>& ids) const {
+std::vector<Vec3> ModuleGuides::chain(const std::string& key,
+                                      const std::vector<std::string>& ids) const {
   std::vector<Vec3> out(ids.size(), Vec3::Zero());
   std::vector<Vec3> spread;
   if (const GuideLine* l = line(key)) spread = spread_along(l->points, ids.size());
@@ -115,12 +119,14 @@ std::vector<Vec3> ModuleGuides::chain(const std::string& key, const std::vector<
     } else if (!spread.empty()) {
       out[i] = spread[i];
     } else {
-      std::string where = key.empty() ? std::string("\"start\" and \"end\" (or \"points\")")
-                                      : fmt::format("\"{}\": {{\"start\", \"end\"}} (or \"points\")", key);
-      throw Error(file, pointer,
-                  fmt::format("nothing places joint '{}': expected guides {} or a position for the joint "
-                              "under \"joints\"",
-                              ids[i], where));
+      std::string where = key.empty()
+                              ? std::string("\"start\" and \"end\" (or \"points\")")
+                              : fmt::format("\"{}\": {{\"start\", \"end\"}} (or \"points\")", key);
+      throw Error(
+          file, pointer,
+          fmt::format("nothing places joint '{}': expected guides {} or a position for the joint "
+                      "under \"joints\"",
+                      ids[i], where));
     }
   }
   return out;
@@ -130,7 +136,8 @@ void parse_guides(const json& guides, const std::string& file, const std::string
                   const std::map<std::string, std::string>& label_to_id, ModuleGuides& out) {
   if (guides.is_null()) return;
   if (!guides.is_object())
-    throw Error(file, pointer, "expected a guides object ({\"start\", \"end\"}, \"points\" or \"joints\")");
+    throw Error(file, pointer,
+                "expected a guides object ({\"start\", \"end\"}, \"points\" or \"joints\")");
   if (out.pointer.empty()) {
     out.file = file;
     out.pointer = pointer;
@@ -161,8 +168,9 @@ void parse_guides(const json& guides, const std::string& file, const std::string
           }
           std::string hint = closest(name, keys);
           throw Error(file, jp,
-                      fmt::format("guide for an unknown joint '{}'{}; this module's joints are: {}", name,
-                                  hint.empty() ? "" : " (did you mean '" + hint + "'?)", fmt::join(known, ", ")));
+                      fmt::format("guide for an unknown joint '{}'{}; this module's joints are: {}",
+                                  name, hint.empty() ? "" : " (did you mean '" + hint + "'?)",
+                                  fmt::join(known, ", ")));
         }
         out.joints[id] = p;
         out.joint_pointers[id] = jp;
@@ -174,10 +182,13 @@ void parse_guides(const json& guides, const std::string& file, const std::string
     } else if (value.is_object()) {
       GuideLine l = read_line(value, file, where);
       if (l.points.empty())
-        throw Error(file, where, "expected {\"start\", \"end\"} or {\"points\"} for guide '" + key + "'");
+        throw Error(file, where,
+                    "expected {\"start\", \"end\"} or {\"points\"} for guide '" + key + "'");
       out.lines[key] = l;
     } else {
-      throw Error(file, where, "expected a position [x, y, z] or a line {\"start\", \"end\"} for guide '" + key + "'");
+      throw Error(
+          file, where,
+          "expected a position [x, y, z] or a line {\"start\", \"end\"} for guide '" + key + "'");
     }
   }
 }

@@ -31,11 +31,11 @@ Vec3 read_point(const nlohmann::json& value, const std::string& file, const std:
 
 // The guides of one module instance, gathered from the template and the guides file.
 struct ModuleGuides {
-  std::string file;                              // for errors
-  std::string pointer;                           // the module's "guides", for errors
-  std::map<std::string, GuideLine> lines;        // key "" = the main chain; else a chain or part key
-  std::map<std::string, Vec3> points;            // single-point guides by key ("eye", "cog", ...)
-  std::map<std::string, Vec3> joints;            // per-joint positions by joint ID
+  std::string file;                        // for errors
+  std::string pointer;                     // the module's "guides", for errors
+  std::map<std::string, GuideLine> lines;  // key "" = the main chain; else a chain or part key
+  std::map<std::string, Vec3> points;      // single-point guides by key ("eye", "cog", ...)
+  std::map<std::string, Vec3> joints;      // per-joint positions by joint ID
   std::map<std::string, std::string> joint_pointers;  // where each per-joint position came from
 
   std::optional<Vec3> joint(const std::string& id) const;

@@ -52,6 +52,8 @@ std::vector<std::string> ModuleBasic::numbered_labels(int n) const {
   return labels;
 }
 
-std::vector<ChainDef> ModuleBasic::chains() const { return {make_chain("", numbered_labels(length()))}; }
+std::vector<ChainDef> ModuleBasic::chains() const {
+  return {make_chain("", numbered_labels(length()))};
+}
 
 }  // namespace autorig

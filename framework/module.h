@@ -37,10 +37,11 @@ struct ModuleSpec {
 // One chain a module makes. Its first joint hangs from `attach` (a joint of this module, or empty
 // for the module's parent); each further joint hangs from the one before it.
 struct ChainDef {
-  std::string key;                  // guide key of the chain: "" for the module's main chain
-  std::vector<std::string> labels;  // index labels in chain order ("1", "2", "end" / "shoulder" ...)
-  std::vector<std::string> ids;     // the joint IDs, from the template's naming
-  std::string attach;               // joint ID it hangs from; empty: the module's parent
+  std::string key;  // guide key of the chain: "" for the module's main chain
+  std::vector<std::string>
+      labels;                    // index labels in chain order ("1", "2", "end" / "shoulder" ...)
+  std::vector<std::string> ids;  // the joint IDs, from the template's naming
+  std::string attach;            // joint ID it hangs from; empty: the module's parent
   // Three of the chain's joint IDs whose triangle is the plane the chain bends in (shoulder,
   // elbow, wrist for an arm). Empty: the plane of all the chain's bends together.
   std::vector<std::string> plane;
@@ -86,7 +87,8 @@ class ModuleBase {
   ChainDef make_chain(const std::string& key, const std::vector<std::string>& labels,
                       const std::string& attach = "", const std::string& name = "") const;
   // The default placement of one chain, used by place().
-  static void place_chain(const ModuleGuides& guides, const ChainDef& chain, std::map<std::string, Vec3>& out);
+  static void place_chain(const ModuleGuides& guides, const ChainDef& chain,
+                          std::map<std::string, Vec3>& out);
 
  private:
   ModuleSpec spec_;

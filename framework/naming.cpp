@@ -4,9 +4,12 @@ namespace autorig {
 
 const char* side_name(Side side) {
   switch (side) {
-    case Side::left: return "left";
-    case Side::right: return "right";
-    case Side::center: return "center";
+    case Side::left:
+      return "left";
+    case Side::right:
+      return "right";
+    case Side::center:
+      return "center";
   }
   return "center";
 }
@@ -26,7 +29,9 @@ std::string Naming::number(int n) const {
 
 namespace {
 
-bool is_separator(char c) { return c == '_' || c == '-' || c == '.' || c == ' '; }
+bool is_separator(char c) {
+  return c == '_' || c == '-' || c == '.' || c == ' ';
+}
 
 void replace_field(std::string& text, const std::string& field, const std::string& value) {
   for (std::size_t at = text.find(field); at != std::string::npos; at = text.find(field, at)) {

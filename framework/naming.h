@@ -16,8 +16,8 @@ Side opposite(Side side);          // left <-> right; center stays
 struct Naming {
   std::string pattern = "{name}_{side}_{index}";
   std::array<std::string, 3> side_labels = {"L", "R", "C"};  // indexed by Side
-  std::string end_label = "end";  // index label of a chain's end joint
-  int padding = 0;                // zero-padding of numeric indices: 2 gives 01, 02 ...
+  std::string end_label = "end";                             // index label of a chain's end joint
+  int padding = 0;  // zero-padding of numeric indices: 2 gives 01, 02 ...
 
   const std::string& label(Side side) const { return side_labels[static_cast<int>(side)]; }
   // Index label of the n-th (1-based) joint of a chain, padded.

@@ -13,12 +13,18 @@ using nlohmann::json;
 
 const char* option_type_name(OptionType type) {
   switch (type) {
-    case OptionType::integer: return "integer";
-    case OptionType::number: return "number";
-    case OptionType::boolean: return "boolean";
-    case OptionType::string: return "string";
-    case OptionType::string_list: return "list of strings";
-    case OptionType::integer_list: return "list of integers";
+    case OptionType::integer:
+      return "integer";
+    case OptionType::number:
+      return "number";
+    case OptionType::boolean:
+      return "boolean";
+    case OptionType::string:
+      return "string";
+    case OptionType::string_list:
+      return "list of strings";
+    case OptionType::integer_list:
+      return "list of integers";
   }
   return "?";
 }
@@ -59,9 +65,9 @@ std::string check_scalar(const OptionSpec& o, OptionType type, const json& v) {
   switch (type) {
     case OptionType::integer:
     case OptionType::integer_list: {
-      bool is_int = v.is_number_integer() ||
-                    (v.is_number_float() && std::isfinite(v.get<double>()) &&
-                     v.get<double>() == std::floor(v.get<double>()));
+      bool is_int =
+          v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
+                                    v.get<double>() == std::floor(v.get<double>()));
       std::string expected = range_text(o, "an integer");
       if (!is_int) return expected;
       if (std::abs(v.get<double>()) > 2147483647.0) return expected;
@@ -76,7 +82,8 @@ std::string check_scalar(const OptionSpec& o, OptionType type, const json& v) {
       if (d < o.minimum || d > o.maximum) return expected;
       return "";
     }
-    case OptionType::boolean: return v.is_boolean() ? "" : "true or false";
+    case OptionType::boolean:
+      return v.is_boolean() ? "" : "true or false";
     case OptionType::string:
     case OptionType::string_list: {
       std::string expected = "a string";
@@ -96,12 +103,24 @@ std::string check_scalar(const OptionSpec& o, OptionType type, const json& v) {
 json OptionSpec::schema() const {
   json s;
   switch (type) {
-    case OptionType::integer: s = item_schema(*this, "integer"); break;
-    case OptionType::number: s = item_schema(*this, "number"); break;
-    case OptionType::boolean: s = {{"type", "boolean"}}; break;
-    case OptionType::string: s = item_schema(*this, "string"); break;
-    case OptionType::string_list: s = {{"type", "array"}, {"items", item_schema(*this, "string")}}; break;
-    case OptionType::integer_list: s = {{"type", "array"}, {"items", item_schema(*this, "integer")}}; break;
+    case OptionType::integer:
+      s = item_schema(*this, "integer");
+      break;
+    case OptionType::number:
+      s = item_schema(*this, "number");
+      break;
+    case OptionType::boolean:
+      s = {{"type", "boolean"}};
+      break;
+    case OptionType::string:
+      s = item_schema(*this, "string");
+      break;
+    case OptionType::string_list:
+      s = {{"type", "array"}, {"items", item_schema(*this, "string")}};
+      break;
+    case OptionType::integer_list:
+      s = {{"type", "array"}, {"items", item_schema(*this, "integer")}};
+      break;
   }
   s["description"] = help;
   if (!default_value.is_null()) s["default"] = default_value;
@@ -154,14 +173,16 @@ OptionSpec string_option(std::string name, json default_value, std::string help,
 
 OptionSpec string_list_option(std::string name, json default_value, std::string help,
                               std::vector<std::string> choices) {
-  OptionSpec o = string_option(std::move(name), std::move(default_value), std::move(help), std::move(choices));
+  OptionSpec o =
+      string_option(std::move(name), std::move(default_value), std::move(help), std::move(choices));
   o.type = OptionType::string_list;
   return o;
 }
 
-OptionSpec integer_list_option(std::string name, json default_value, std::string help, double minimum,
-                               double maximum) {
-  OptionSpec o = integer_option(std::move(name), std::move(default_value), std::move(help), minimum, maximum);
+OptionSpec integer_list_option(std::string name, json default_value, std::string help,
+                               double minimum, double maximum) {
+  OptionSpec o =
+      integer_option(std::move(name), std::move(default_value), std::move(help), minimum, maximum);
   o.type = OptionType::integer_list;
   return o;
 }
@@ -172,10 +193,18 @@ const json& Options::raw(const std::string& name) const {
   return it->second;
 }
 
-int Options::integer(const std::string& name) const { return static_cast<int>(raw(name).get<double>()); }
-double Options::number(const std::string& name) const { return raw(name).get<double>(); }
-bool Options::boolean(const std::string& name) const { return raw(name).get<bool>(); }
-std::string Options::string(const std::string& name) const { return raw(name).get<std::string>(); }
+int Options::integer(const std::string& name) const {
+  return static_cast<int>(raw(name).get<double>());
+}
+double Options::number(const std::string& name) const {
+  return raw(name).get<double>();
+}
+bool Options::boolean(const std::string& name) const {
+  return raw(name).get<bool>();
+}
+std::string Options::string(const std::string& name) const {
+  return raw(name).get<std::string>();
+}
 std::vector<std::string> Options::strings(const std::string& name) const {
   return raw(name).get<std::vector<std::string>>();
 }
@@ -185,7 +214,8 @@ std::vector<int> Options::integers(const std::string& name) const {
   return out;
 }
 
-Options parse_options(const std::vector<OptionSpec>& specs, const std::map<std::string, json>& given,
+Options parse_options(const std::vector<OptionSpec>& specs,
+                      const std::map<std::string, json>& given,
                       const std::map<std::string, std::string>& pointers, const std::string& file,
                       const std::string& module_pointer, const std::string& module_type) {
   std::vector<std::string> names;
@@ -193,10 +223,12 @@ Options parse_options(const std::vector<OptionSpec>& specs, const std::map<std::
   for (const auto& [name, value] : given) {
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
     std::string hint = closest(name, names);
-    std::string known = names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "));
-    throw Error(file, pointers.at(name),
-                fmt::format("'{}' is not an option of module type '{}'{}; its options are: {}", name,
-                            module_type, hint.empty() ? "" : " (did you mean '" + hint + "'?)", known));
+    std::string known =
+        names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "));
+    throw Error(
+        file, pointers.at(name),
+        fmt::format("'{}' is not an option of module type '{}'{}; its options are: {}", name,
+                    module_type, hint.empty() ? "" : " (did you mean '" + hint + "'?)", known));
   }
   std::map<std::string, json> values;
   for (const OptionSpec& spec : specs) {
@@ -204,8 +236,8 @@ Options parse_options(const std::vector<OptionSpec>& specs, const std::map<std::
     if (it == given.end()) {
       if (spec.required())
         throw Error(file, module_pointer,
-                    fmt::format("missing option '{}' ({}): {}; module type '{}' requires it", spec.name,
-                                option_type_name(spec.type), spec.help, module_type));
+                    fmt::format("missing option '{}' ({}): {}; module type '{}' requires it",
+                                spec.name, option_type_name(spec.type), spec.help, module_type));
       values[spec.name] = spec.default_value;
       continue;
     }
@@ -214,13 +246,15 @@ Options parse_options(const std::vector<OptionSpec>& specs, const std::map<std::
     bool is_list = spec.type == OptionType::string_list || spec.type == OptionType::integer_list;
     if (is_list) {
       if (!v.is_array())
-        throw Error(file, where, fmt::format("option '{}' expects a {}, got {}", spec.name,
-                                             option_type_name(spec.type), shown(v)));
+        throw Error(file, where,
+                    fmt::format("option '{}' expects a {}, got {}", spec.name,
+                                option_type_name(spec.type), shown(v)));
       for (std::size_t i = 0; i < v.size(); ++i) {
         std::string expected = check_scalar(spec, spec.type, v[i]);
         if (!expected.empty())
           throw Error(file, where + "/" + std::to_string(i),
-                      fmt::format("each item of '{}' must be {}, got {}", spec.name, expected, shown(v[i])));
+                      fmt::format("each item of '{}' must be {}, got {}", spec.name, expected,
+                                  shown(v[i])));
       }
     } else {
       std::string expected = check_scalar(spec, spec.type, v);
@@ -255,7 +289,8 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
   for (const auto& c : candidates) {
     std::size_t d = distance(word, c);
     // A substring match ("finger" in "basic_finger") is as good as one edit.
-    if (c.find(word) != std::string::npos || word.find(c) != std::string::npos) d = std::min<std::size_t>(d, 1);
+    if (c.find(word) != std::string::npos || word.find(c) != std::string::npos)
+      d = std::min<std::size_t>(d, 1);
     if (d < best_distance) {
       best_distance = d;
       best = c;

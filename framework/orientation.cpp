@@ -11,10 +11,14 @@ bool AxisConvention::parse_axis(const std::string& text, int& axis, bool& negati
     negative = t[0] == '-';
     t = t.substr(1);
   }
-  if (t == "x") axis = 0;
-  else if (t == "y") axis = 1;
-  else if (t == "z") axis = 2;
-  else return false;
+  if (t == "x")
+    axis = 0;
+  else if (t == "y")
+    axis = 1;
+  else if (t == "z")
+    axis = 2;
+  else
+    return false;
   return true;
 }
 
@@ -42,7 +46,8 @@ namespace {
 // A unit vector perpendicular to `aim`, as close as possible to `up` (or a fallback axis when up
 // is parallel to aim).
 Vec3 perpendicular_toward(const Vec3& aim, const Vec3& up) {
-  for (const Vec3& candidate : {up, Vec3(Vec3::UnitZ()), Vec3(Vec3::UnitX()), Vec3(Vec3::UnitY())}) {
+  for (const Vec3& candidate :
+       {up, Vec3(Vec3::UnitZ()), Vec3(Vec3::UnitX()), Vec3(Vec3::UnitY())}) {
     Vec3 v = candidate - candidate.dot(aim) * aim;
     if (v.norm() > 1e-6 * std::max(1.0, candidate.norm())) return v.normalized();
   }
@@ -66,10 +71,12 @@ std::vector<Quat> orient_chain(const std::vector<Vec3>& positions, const AxisCon
     scale += a.norm() * b.norm();
   };
   if (plane.size() == 3) {
-    add_bend(positions.at(static_cast<std::size_t>(plane[0])), positions.at(static_cast<std::size_t>(plane[1])),
+    add_bend(positions.at(static_cast<std::size_t>(plane[0])),
+             positions.at(static_cast<std::size_t>(plane[1])),
              positions.at(static_cast<std::size_t>(plane[2])));
   } else {
-    for (std::size_t i = 1; i + 1 < n; ++i) add_bend(positions[i - 1], positions[i], positions[i + 1]);
+    for (std::size_t i = 1; i + 1 < n; ++i)
+      add_bend(positions[i - 1], positions[i], positions[i + 1]);
   }
   bool planar = scale > 0 && normal.norm() > 1e-3 * scale;
   const Vec3 up = axes.up_vector.normalized();
@@ -80,7 +87,8 @@ std::vector<Quat> orient_chain(const std::vector<Vec3>& positions, const AxisCon
     if (first.norm() > 0) {
       Vec3 x = first.normalized();
       double lean = normal.cross(x).dot(up);
-      if (lean < -1e-9 || (std::abs(lean) <= 1e-9 && normal.dot(x.cross(up)) < -1e-9)) normal = -normal;
+      if (lean < -1e-9 || (std::abs(lean) <= 1e-9 && normal.dot(x.cross(up)) < -1e-9))
+        normal = -normal;
     }
   }
 

@@ -13,7 +13,7 @@
 namespace autorig {
 
 struct AxisConvention {
-  int aim = 0;            // 0 = x, 1 = y, 2 = z
+  int aim = 0;  // 0 = x, 1 = y, 2 = z
   bool aim_negative = false;
   int up = 1;
   bool up_negative = false;
@@ -35,7 +35,9 @@ std::vector<Quat> orient_chain(const std::vector<Vec3>& positions, const AxisCon
 Quat frame_from_axes(const Vec3& aim_dir, const Vec3& up_dir, const AxisConvention& axes);
 
 // Mirroring across the X = 0 plane.
-inline Vec3 mirror_position(const Vec3& p) { return {-p.x(), p.y(), p.z()}; }
+inline Vec3 mirror_position(const Vec3& p) {
+  return {-p.x(), p.y(), p.z()};
+}
 // Behaviour mirroring (Maya's "Behavior"): every axis of the reflected frame is negated, so the
 // same local rotation on both sides gives mirror-image poses. The right side's aim axis therefore
 // points back up the chain.

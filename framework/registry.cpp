@@ -35,14 +35,15 @@ const ModuleType& ModuleRegistry::get(const std::string& name, const std::string
   if (const ModuleType* type = find(name)) return *type;
   std::vector<std::string> known = names();
   std::string hint = closest(name, known);
-  throw Error(file, pointer,
-              fmt::format("unknown module type '{}'{}; known types: {}", name,
-                          hint.empty() ? "" : " (did you mean '" + hint + "'?)", fmt::join(known, ", ")));
+  throw Error(
+      file, pointer,
+      fmt::format("unknown module type '{}'{}; known types: {}", name,
+                  hint.empty() ? "" : " (did you mean '" + hint + "'?)", fmt::join(known, ", ")));
 }
 
-std::unique_ptr<ModuleBase> create_module(const std::string& type, const std::string& name, Side side,
-                                          const nlohmann::json& options, const std::string& parent,
-                                          const Naming& naming) {
+std::unique_ptr<ModuleBase> create_module(const std::string& type, const std::string& name,
+                                          Side side, const nlohmann::json& options,
+                                          const std::string& parent, const Naming& naming) {
   const ModuleType& t = ModuleRegistry::instance().get(type);
   std::map<std::string, nlohmann::json> given;
   std::map<std::string, std::string> pointers;

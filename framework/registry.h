@@ -37,9 +37,11 @@ class ModuleRegistry {
 
 // Creates a module from loose values, the way a template would: `options` (an object) is checked
 // against the type's declaration. For tests, bridges and tools; templates go through the builder.
-std::unique_ptr<ModuleBase> create_module(const std::string& type, const std::string& name, Side side,
+std::unique_ptr<ModuleBase> create_module(const std::string& type, const std::string& name,
+                                          Side side,
                                           const nlohmann::json& options = nlohmann::json::object(),
-                                          const std::string& parent = "", const Naming& naming = {});
+                                          const std::string& parent = "",
+                                          const Naming& naming = {});
 
 // Registers T under `type_name` at static-initialisation time.
 template <class T>
@@ -56,7 +58,8 @@ struct ModuleRegistrar {
 #define AUTORIG_CONCAT_INNER(a, b) a##b
 #define AUTORIG_CONCAT(a, b) AUTORIG_CONCAT_INNER(a, b)
 // The options may be a braced list: `AUTORIG_REGISTER_MODULE(T, "t", "help", {opt_a, opt_b})`.
-#define AUTORIG_REGISTER_MODULE(Class, type_name, help, ...) \
-  static const ::autorig::ModuleRegistrar<Class> AUTORIG_CONCAT(autorig_registrar_, __LINE__)(type_name, help, __VA_ARGS__)
+#define AUTORIG_REGISTER_MODULE(Class, type_name, help, ...)                                   \
+  static const ::autorig::ModuleRegistrar<Class> AUTORIG_CONCAT(autorig_registrar_, __LINE__)( \
+      type_name, help, __VA_ARGS__)
 
 }  // namespace autorig

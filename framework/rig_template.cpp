@@ -30,12 +30,18 @@ json parse_json_text(const std::string& text, const std::string& file) {
       while (open > 0) {
         --open;
         if (text[open] == '"' && (open == 0 || text[open - 1] != '\\')) break;
-        if (text[open] == '\n') { open = offset; break; }
+        if (text[open] == '\n') {
+          open = offset;
+          break;
+        }
       }
       offset = open;
     } else {
-      auto token = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+'; };
-      while (offset > 0 && offset < text.size() && token(text[offset]) && token(text[offset - 1])) --offset;
+      auto token = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+';
+      };
+      while (offset > 0 && offset < text.size() && token(text[offset]) && token(text[offset - 1]))
+        --offset;
     }
     line_column(text, offset, line, column);
     // nlohmann's text: "[json.exception.parse_error.101] parse error at line 4, column 7: syntax
@@ -49,11 +55,14 @@ json parse_json_text(const std::string& text, const std::string& file) {
     // A number too large for a double (1e999): nlohmann gives no position, so find the literal.
     std::string what = e.what();
     std::size_t q1 = what.find('\''), q2 = what.rfind('\'');
-    std::string literal = q1 != std::string::npos && q2 > q1 ? what.substr(q1 + 1, q2 - q1 - 1) : "";
+    std::string literal =
+        q1 != std::string::npos && q2 > q1 ? what.substr(q1 + 1, q2 - q1 - 1) : "";
     int line = 0, column = 0;
     std::size_t at = literal.empty() ? std::string::npos : text.find(literal);
     if (at != std::string::npos) line_column(text, at, line, column);
-    throw Error(file, "", "invalid JSON: the number " + literal + " is too large to be a position or option", line, column);
+    throw Error(file, "",
+                "invalid JSON: the number " + literal + " is too large to be a position or option",
+                line, column);
   }
 }
 
@@ -67,47 +76,59 @@ json read_json_file(const std::string& path) {
 
 namespace {
 
-std::string join_keys(const std::vector<std::string>& keys) { return fmt::format("{}", fmt::join(keys, ", ")); }
+std::string join_keys(const std::vector<std::string>& keys) {
+  return fmt::format("{}", fmt::join(keys, ", "));
+}
 
-void reject_unknown_keys(const json& object, const std::vector<std::string>& known, const std::string& file,
-                         const std::string& pointer, const std::string& what) {
+void reject_unknown_keys(const json& object, const std::vector<std::string>& known,
+                         const std::string& file, const std::string& pointer,
+                         const std::string& what) {
   for (const auto& [key, value] : object.items()) {
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string hint = closest(key, known);
-    throw Error(file, pointer + "/" + key,
-                fmt::format("unknown key '{}' in {}{}; expected one of: {}", key, what,
-                            hint.empty() ? "" : " (did you mean '" + hint + "'?)", join_keys(known)));
+    throw Error(
+        file, pointer + "/" + key,
+        fmt::format("unknown key '{}' in {}{}; expected one of: {}", key, what,
+                    hint.empty() ? "" : " (did you mean '" + hint + "'?)", join_keys(known)));
   }
 }
 
 const std::string& expect_string(const json& v, const std::string& file, const std::string& pointer,
                                  const std::string& what) {
-  if (!v.is_string()) throw Error(file, pointer, fmt::format("expected {} (a string), got {}", what, v.dump()));
+  if (!v.is_string())
+    throw Error(file, pointer, fmt::format("expected {} (a string), got {}", what, v.dump()));
   return v.get_ref<const std::string&>();
 }
 
 void parse_naming(const json& v, const std::string& file, Naming& naming) {
   const std::string at = "/naming";
-  if (!v.is_object()) throw Error(file, at, "expected an object {\"pattern\", \"sides\", \"end\", \"padding\"}");
+  if (!v.is_object())
+    throw Error(file, at, "expected an object {\"pattern\", \"sides\", \"end\", \"padding\"}");
   reject_unknown_keys(v, {"pattern", "sides", "end", "padding"}, file, at, "naming");
   if (v.contains("pattern")) {
     std::string pattern = expect_string(v["pattern"], file, at + "/pattern", "a naming pattern");
     std::regex field("\\{([^}]*)\\}");
-    for (auto it = std::sregex_iterator(pattern.begin(), pattern.end(), field); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(pattern.begin(), pattern.end(), field);
+         it != std::sregex_iterator(); ++it) {
       std::string name = (*it)[1];
       if (name != "name" && name != "side" && name != "index")
         throw Error(file, at + "/pattern",
-                    fmt::format("unknown field '{{{}}}' in the naming pattern; the fields are {{name}}, {{side}} and {{index}}", name));
+                    fmt::format("unknown field '{{{}}}' in the naming pattern; the fields are "
+                                "{{name}}, {{side}} and {{index}}",
+                                name));
     }
     for (const char* needed : {"{name}", "{index}"})
       if (pattern.find(needed) == std::string::npos)
         throw Error(file, at + "/pattern",
-                    fmt::format("the naming pattern '{}' lacks {}: without it joints of one module would share a name", pattern, needed));
+                    fmt::format("the naming pattern '{}' lacks {}: without it joints of one module "
+                                "would share a name",
+                                pattern, needed));
     naming.pattern = pattern;
   }
   if (v.contains("sides")) {
     const json& sides = v["sides"];
-    if (!sides.is_object()) throw Error(file, at + "/sides", "expected {\"left\": ..., \"right\": ..., \"center\": ...}");
+    if (!sides.is_object())
+      throw Error(file, at + "/sides", "expected {\"left\": ..., \"right\": ..., \"center\": ...}");
     reject_unknown_keys(sides, {"left", "right", "center"}, file, at + "/sides", "naming sides");
     const char* names[] = {"left", "right", "center"};
     for (int s = 0; s < 3; ++s)
@@ -115,7 +136,8 @@ void parse_naming(const json& v, const std::string& file, Naming& naming) {
         naming.side_labels[static_cast<std::size_t>(s)] =
             expect_string(sides[names[s]], file, at + "/sides/" + names[s], "a side label");
     if (naming.side_labels[0] == naming.side_labels[1])
-      throw Error(file, at + "/sides", "the left and right labels must differ, or mirrored joints would share names");
+      throw Error(file, at + "/sides",
+                  "the left and right labels must differ, or mirrored joints would share names");
   }
   if (v.contains("end")) {
     naming.end_label = expect_string(v["end"], file, at + "/end", "the end joint's label");
@@ -149,11 +171,13 @@ void parse_orientation(const json& v, const std::string& file, AxisConvention& a
   }
 }
 
-const std::vector<std::string> kModuleKeys = {"type", "name", "side", "parent", "mirror", "guides", "options"};
+const std::vector<std::string> kModuleKeys = {"type",   "name",   "side",   "parent",
+                                              "mirror", "guides", "options"};
 
 ModuleSpec parse_module(const json& m, const std::string& file, const std::string& at) {
   if (!m.is_object()) throw Error(file, at, "expected a module object with \"type\" and \"name\"");
-  if (!m.contains("type")) throw Error(file, at, "a module needs a \"type\" (see `autorig modules`)");
+  if (!m.contains("type"))
+    throw Error(file, at, "a module needs a \"type\" (see `autorig modules`)");
   ModuleSpec spec;
   spec.file = file;
   spec.pointer = at;
@@ -162,18 +186,27 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
   if (!m.contains("name")) throw Error(file, at, "a module needs a \"name\"");
   spec.name = expect_string(m["name"], file, at + "/name", "a module name");
   if (!std::regex_match(spec.name, std::regex("[A-Za-z][A-Za-z0-9_]*")))
-    throw Error(file, at + "/name",
-                "expected a name of letters, digits and underscores starting with a letter, got \"" + spec.name + "\"");
+    throw Error(
+        file, at + "/name",
+        "expected a name of letters, digits and underscores starting with a letter, got \"" +
+            spec.name + "\"");
   if (m.contains("side")) {
     std::string side = expect_string(m["side"], file, at + "/side", "a side");
-    if (side == "left") spec.side = Side::left;
-    else if (side == "right") spec.side = Side::right;
-    else if (side == "center") spec.side = Side::center;
-    else throw Error(file, at + "/side", "expected \"left\", \"right\" or \"center\", got \"" + side + "\"");
+    if (side == "left")
+      spec.side = Side::left;
+    else if (side == "right")
+      spec.side = Side::right;
+    else if (side == "center")
+      spec.side = Side::center;
+    else
+      throw Error(file, at + "/side",
+                  "expected \"left\", \"right\" or \"center\", got \"" + side + "\"");
   }
-  if (m.contains("parent")) spec.parent = expect_string(m["parent"], file, at + "/parent", "a parent joint ID");
+  if (m.contains("parent"))
+    spec.parent = expect_string(m["parent"], file, at + "/parent", "a parent joint ID");
   if (m.contains("mirror")) {
-    if (!m["mirror"].is_boolean()) throw Error(file, at + "/mirror", "expected true or false, got " + m["mirror"].dump());
+    if (!m["mirror"].is_boolean())
+      throw Error(file, at + "/mirror", "expected true or false, got " + m["mirror"].dump());
     spec.mirror = m["mirror"].get<bool>();
   }
   if (m.contains("guides")) {
@@ -186,22 +219,27 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
   for (const auto& o : type.options) known.push_back(o.name);
   for (const auto& [key, value] : m.items()) {
     if (std::find(kModuleKeys.begin(), kModuleKeys.end(), key) != kModuleKeys.end()) continue;
-    bool is_option = std::any_of(type.options.begin(), type.options.end(), [&](const OptionSpec& o) { return o.name == key; });
+    bool is_option = std::any_of(type.options.begin(), type.options.end(),
+                                 [&](const OptionSpec& o) { return o.name == key; });
     if (!is_option) {
       std::string hint = closest(key, known);
       throw Error(file, at + "/" + key,
-                  fmt::format("'{}' is neither a module key nor an option of module type '{}'{}; expected one of: {}",
-                              key, spec.type, hint.empty() ? "" : " (did you mean '" + hint + "'?)", join_keys(known)));
+                  fmt::format("'{}' is neither a module key nor an option of module type '{}'{}; "
+                              "expected one of: {}",
+                              key, spec.type, hint.empty() ? "" : " (did you mean '" + hint + "'?)",
+                              join_keys(known)));
     }
     given[key] = value;
     pointers[key] = at + "/" + key;
   }
   if (m.contains("options")) {
     const json& options = m["options"];
-    if (!options.is_object()) throw Error(file, at + "/options", "expected an object of option values");
+    if (!options.is_object())
+      throw Error(file, at + "/options", "expected an object of option values");
     for (const auto& [key, value] : options.items()) {
       if (given.count(key))
-        throw Error(file, at + "/options/" + key, "option '" + key + "' is given twice, here and at " + pointers[key]);
+        throw Error(file, at + "/options/" + key,
+                    "option '" + key + "' is given twice, here and at " + pointers[key]);
       given[key] = value;
       pointers[key] = at + "/options/" + key;
     }
@@ -210,13 +248,18 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
   return spec;
 }
 
-RigTemplate load_template_impl(const json& j, const std::string& file, std::vector<std::string>& stack) {
-  if (!j.is_object()) throw Error(file, "", "expected a rig template object {\"name\", \"modules\": [...]}");
-  reject_unknown_keys(j, {"$schema", "name", "description", "extends", "remove", "naming", "orientation", "modules"},
-                      file, "", "a rig template");
+RigTemplate load_template_impl(const json& j, const std::string& file,
+                               std::vector<std::string>& stack) {
+  if (!j.is_object())
+    throw Error(file, "", "expected a rig template object {\"name\", \"modules\": [...]}");
+  reject_unknown_keys(
+      j,
+      {"$schema", "name", "description", "extends", "remove", "naming", "orientation", "modules"},
+      file, "", "a rig template");
   RigTemplate t;
   if (j.contains("extends")) {
-    std::string base = expect_string(j["extends"], file, "/extends", "the path of the template to extend");
+    std::string base =
+        expect_string(j["extends"], file, "/extends", "the path of the template to extend");
     fs::path path = fs::path(file).parent_path() / base;
     std::string resolved = path.lexically_normal().string();
     std::error_code ec;
@@ -228,7 +271,9 @@ RigTemplate load_template_impl(const json& j, const std::string& file, std::vect
       throw Error(file, "/extends", fmt::format("extends cycle: {}", fmt::join(names, " -> ")));
     }
     if (!fs::is_regular_file(path))
-      throw Error(file, "/extends", fmt::format("cannot read the extended template '{}' (looked for {})", base, resolved));
+      throw Error(
+          file, "/extends",
+          fmt::format("cannot read the extended template '{}' (looked for {})", base, resolved));
     stack.push_back(canonical);
     t = load_template_impl(read_json_file(resolved), resolved, stack);
     stack.pop_back();
@@ -241,16 +286,21 @@ RigTemplate load_template_impl(const json& j, const std::string& file, std::vect
 
   auto key_of = [](const ModuleSpec& m) { return m.name + "/" + side_name(m.side); };
   if (j.contains("remove")) {
-    if (!j.contains("extends")) throw Error(file, "/remove", "\"remove\" drops modules of an extended template; this template extends none");
+    if (!j.contains("extends"))
+      throw Error(file, "/remove",
+                  "\"remove\" drops modules of an extended template; this template extends none");
     const json& remove = j["remove"];
     if (!remove.is_array()) throw Error(file, "/remove", "expected a list of module names");
     for (std::size_t i = 0; i < remove.size(); ++i) {
-      std::string name = expect_string(remove[i], file, "/remove/" + std::to_string(i), "a module name");
+      std::string name =
+          expect_string(remove[i], file, "/remove/" + std::to_string(i), "a module name");
       auto before = t.modules.size();
-      t.modules.erase(std::remove_if(t.modules.begin(), t.modules.end(), [&](const ModuleSpec& m) { return m.name == name; }),
+      t.modules.erase(std::remove_if(t.modules.begin(), t.modules.end(),
+                                     [&](const ModuleSpec& m) { return m.name == name; }),
                       t.modules.end());
       if (t.modules.size() == before)
-        throw Error(file, "/remove/" + std::to_string(i), "the extended template has no module named '" + name + "'");
+        throw Error(file, "/remove/" + std::to_string(i),
+                    "the extended template has no module named '" + name + "'");
     }
   }
   if (!j.contains("modules")) {
@@ -262,8 +312,9 @@ RigTemplate load_template_impl(const json& j, const std::string& file, std::vect
   std::size_t inherited = t.modules.size();
   for (std::size_t i = 0; i < modules.size(); ++i) {
     ModuleSpec spec = parse_module(modules[i], file, "/modules/" + std::to_string(i));
-    auto same = std::find_if(t.modules.begin(), t.modules.begin() + static_cast<std::ptrdiff_t>(inherited),
-                             [&](const ModuleSpec& m) { return key_of(m) == key_of(spec); });
+    auto same =
+        std::find_if(t.modules.begin(), t.modules.begin() + static_cast<std::ptrdiff_t>(inherited),
+                     [&](const ModuleSpec& m) { return key_of(m) == key_of(spec); });
     if (same != t.modules.begin() + static_cast<std::ptrdiff_t>(inherited)) {
       *same = std::move(spec);  // replaces the extended template's module in place
     } else {
@@ -281,10 +332,13 @@ RigTemplate load_template_json(const json& j, const std::string& file) {
   return load_template_impl(j, file, stack);
 }
 
-RigTemplate load_template(const std::string& path) { return load_template_json(read_json_file(path), path); }
+RigTemplate load_template(const std::string& path) {
+  return load_template_json(read_json_file(path), path);
+}
 
 GuideFile load_guides_json(const json& j, const std::string& file) {
-  if (!j.is_object()) throw Error(file, "", "expected a guides object {\"joints\": {...}, \"modules\": {...}}");
+  if (!j.is_object())
+    throw Error(file, "", "expected a guides object {\"joints\": {...}, \"modules\": {...}}");
   GuideFile g;
   g.file = file;
   bool structured = j.contains("joints") || j.contains("modules");
@@ -295,18 +349,23 @@ GuideFile load_guides_json(const json& j, const std::string& file) {
       if (key != "$schema") g.joints[key] = value;
     return g;
   }
-  reject_unknown_keys(j, {"$schema", "name", "description", "joints", "modules"}, file, "", "a guides file");
+  reject_unknown_keys(j, {"$schema", "name", "description", "joints", "modules"}, file, "",
+                      "a guides file");
   if (j.contains("joints")) {
-    if (!j["joints"].is_object()) throw Error(file, "/joints", "expected an object of joint ID -> [x, y, z]");
+    if (!j["joints"].is_object())
+      throw Error(file, "/joints", "expected an object of joint ID -> [x, y, z]");
     g.joints = j["joints"];
   }
   if (j.contains("modules")) {
-    if (!j["modules"].is_object()) throw Error(file, "/modules", "expected an object of module name -> guides");
+    if (!j["modules"].is_object())
+      throw Error(file, "/modules", "expected an object of module name -> guides");
     g.modules = j["modules"];
   }
   return g;
 }
 
-GuideFile load_guides(const std::string& path) { return load_guides_json(read_json_file(path), path); }
+GuideFile load_guides(const std::string& path) {
+  return load_guides_json(read_json_file(path), path);
+}
 
 }  // namespace autorig

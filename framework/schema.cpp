@@ -9,7 +9,10 @@ using nlohmann::ordered_json;
 namespace {
 
 ordered_json point_schema() {
-  return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3},
+  return {{"type", "array"},
+          {"items", {{"type", "number"}}},
+          {"minItems", 3},
+          {"maxItems", 3},
           {"description", "a position [x, y, z]"}};
 }
 
@@ -19,30 +22,41 @@ ordered_json line_schema() {
           {"properties",
            {{"start", {{"$ref", "#/definitions/point"}}},
             {"end", {{"$ref", "#/definitions/point"}}},
-            {"points", {{"type", "array"}, {"items", {{"$ref", "#/definitions/point"}}}, {"minItems", 2}}}}},
+            {"points",
+             {{"type", "array"}, {"items", {{"$ref", "#/definitions/point"}}}, {"minItems", 2}}}}},
           {"additionalProperties", false}};
 }
 
 ordered_json guides_schema() {
   return {{"type", "object"},
           {"description",
-           "where the module's joints go: start/end or points for its main chain, a position per joint under "
+           "where the module's joints go: start/end or points for its main chain, a position per "
+           "joint under "
            "\"joints\" (by label or ID), and lines or points for its other parts by key"},
           {"properties",
            {{"start", {{"$ref", "#/definitions/point"}}},
             {"end", {{"$ref", "#/definitions/point"}}},
-            {"points", {{"type", "array"}, {"items", {{"$ref", "#/definitions/point"}}}, {"minItems", 2}}},
-            {"joints", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/definitions/point"}}}}}}},
-          {"additionalProperties", {{"anyOf", {{{"$ref", "#/definitions/point"}}, {{"$ref", "#/definitions/line"}}}}}}};
+            {"points",
+             {{"type", "array"}, {"items", {{"$ref", "#/definitions/point"}}}, {"minItems", 2}}},
+            {"joints",
+             {{"type", "object"}, {"additionalProperties", {{"$ref", "#/definitions/point"}}}}}}},
+          {"additionalProperties",
+           {{"anyOf", {{{"$ref", "#/definitions/point"}}, {{"$ref", "#/definitions/line"}}}}}}};
 }
 
 ordered_json module_schema(const ModuleType& type) {
   ordered_json props = {
       {"type", {{"const", type.name}}},
-      {"name", {{"type", "string"}, {"pattern", "^[A-Za-z][A-Za-z0-9_]*$"}, {"description", "the module's name, used in its joints' IDs"}}},
+      {"name",
+       {{"type", "string"},
+        {"pattern", "^[A-Za-z][A-Za-z0-9_]*$"},
+        {"description", "the module's name, used in its joints' IDs"}}},
       {"side", {{"enum", {"left", "right", "center"}}, {"default", "center"}}},
       {"parent", {{"type", "string"}, {"description", "ID of the joint the module attaches to"}}},
-      {"mirror", {{"type", "boolean"}, {"default", false}, {"description", "also build the opposite side's twin, mirrored across X = 0"}}},
+      {"mirror",
+       {{"type", "boolean"},
+        {"default", false},
+        {"description", "also build the opposite side's twin, mirrored across X = 0"}}},
       {"guides", {{"$ref", "#/definitions/guides"}}}};
   ordered_json option_props = ordered_json::object();
   ordered_json required = ordered_json::array();
@@ -54,10 +68,12 @@ ordered_json module_schema(const ModuleType& type) {
       // Options may sit on the module or in its "options" object.
       required.push_back({{"anyOf",
                            {{{"required", {o.name}}},
-                            {{"required", {"options"}}, {"properties", {{"options", {{"required", {o.name}}}}}}}}}});
+                            {{"required", {"options"}},
+                             {"properties", {{"options", {{"required", {o.name}}}}}}}}}});
     }
   }
-  props["options"] = {{"type", "object"}, {"properties", option_props}, {"additionalProperties", false}};
+  props["options"] = {
+      {"type", "object"}, {"properties", option_props}, {"additionalProperties", false}};
   ordered_json s = {{"type", "object"},
                     {"description", type.help},
                     {"properties", props},
@@ -80,35 +96,52 @@ ordered_json rig_template_schema() {
   for (const auto& [name, type] : types) {
     type_names.push_back(name);
     definitions["module_" + name] = module_schema(type);
-    dispatch.push_back({{"if", {{"properties", {{"type", {{"const", name}}}}}, {"required", {"type"}}}},
-                        {"then", {{"$ref", "#/definitions/module_" + name}}}});
+    dispatch.push_back(
+        {{"if", {{"properties", {{"type", {{"const", name}}}}}, {"required", {"type"}}}},
+         {"then", {{"$ref", "#/definitions/module_" + name}}}});
   }
-  ordered_json module = {{"type", "object"},
-                         {"required", {"type", "name"}},
-                         {"properties", {{"type", {{"enum", type_names}, {"description", "the module type (see `autorig modules`)"}}}}},
-                         {"allOf", dispatch}};
+  ordered_json module = {
+      {"type", "object"},
+      {"required", {"type", "name"}},
+      {"properties",
+       {{"type",
+         {{"enum", type_names}, {"description", "the module type (see `autorig modules`)"}}}}},
+      {"allOf", dispatch}};
   ordered_json axis = {{"enum", {"x", "y", "z", "-x", "-y", "-z"}}};
   ordered_json schema;
   schema["$schema"] = "http://json-schema.org/draft-07/schema#";
   schema["$id"] = "https://autorig.dev/rig.schema.json";
   schema["title"] = "autorig rig template";
-  schema["description"] = "A character described once as modules; generated by `autorig schema` from the module declarations.";
+  schema["description"] =
+      "A character described once as modules; generated by `autorig schema` from the module "
+      "declarations.";
   schema["type"] = "object";
   schema["properties"] = {
       {"$schema", {{"type", "string"}}},
       {"name", {{"type", "string"}, {"description", "the rig's name"}}},
       {"description", {{"type", "string"}}},
-      {"extends", {{"type", "string"}, {"description", "a template this one builds on, relative to this file"}}},
-      {"remove", {{"type", "array"}, {"items", {{"type", "string"}}}, {"description", "modules of the extended template to drop, by name"}}},
+      {"extends",
+       {{"type", "string"},
+        {"description", "a template this one builds on, relative to this file"}}},
+      {"remove",
+       {{"type", "array"},
+        {"items", {{"type", "string"}}},
+        {"description", "modules of the extended template to drop, by name"}}},
       {"naming",
        {{"type", "object"},
         {"properties",
          {{"pattern", {{"type", "string"}, {"default", "{name}_{side}_{index}"}}},
           {"sides",
            {{"type", "object"},
-            {"properties", {{"left", {{"type", "string"}, {"default", "L"}}}, {"right", {{"type", "string"}, {"default", "R"}}}, {"center", {{"type", "string"}, {"default", "C"}}}}},
+            {"properties",
+             {{"left", {{"type", "string"}, {"default", "L"}}},
+              {"right", {{"type", "string"}, {"default", "R"}}},
+              {"center", {{"type", "string"}, {"default", "C"}}}}},
             {"additionalProperties", false}}},
-          {"end", {{"type", "string"}, {"default", "end"}, {"description", "index label of a chain's end joint"}}},
+          {"end",
+           {{"type", "string"},
+            {"default", "end"},
+            {"description", "index label of a chain's end joint"}}},
           {"padding", {{"type", "integer"}, {"minimum", 0}, {"maximum", 6}, {"default", 0}}}}},
         {"additionalProperties", false}}},
       {"orientation",

@@ -7,7 +7,8 @@
 namespace autorig {
 
 int Skeleton::add(Joint joint) {
-  if (joint.id.empty()) throw Error("", "joint " + std::to_string(joints_.size()), "a joint needs an ID");
+  if (joint.id.empty())
+    throw Error("", "joint " + std::to_string(joints_.size()), "a joint needs an ID");
   if (by_id_.count(joint.id))
     throw Error("", "joint " + joint.id, "duplicate joint ID '" + joint.id + "'");
   if (joint.parent < -1 || joint.parent >= static_cast<int>(joints_.size()))

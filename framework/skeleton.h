@@ -18,8 +18,8 @@ struct Joint {
   int parent = -1;     // index into the skeleton, always lower than this joint's own index
   std::string module;  // module name (with side) that made it; empty for imported skeletons
   std::string side;    // "left", "right", "center" or empty
-  Vec3 position = Vec3::Zero();          // world-space bind position
-  Quat orientation = Quat::Identity();   // world-space bind orientation
+  Vec3 position = Vec3::Zero();         // world-space bind position
+  Quat orientation = Quat::Identity();  // world-space bind orientation
   // False for a control joint that moves other joints but never the mesh (a rig's placement root on
   // the ground); skinning gives it no shell.
   bool deform = true;

@@ -1,9 +1,9 @@
 #include "framework/skeleton_json.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -23,7 +23,9 @@ double clean(double v) {
   return r == 0.0 ? 0.0 : r;
 }
 
-ordered_json vec(const Vec3& v) { return ordered_json::array({clean(v.x()), clean(v.y()), clean(v.z())}); }
+ordered_json vec(const Vec3& v) {
+  return ordered_json::array({clean(v.x()), clean(v.y()), clean(v.z())});
+}
 
 ordered_json quat(Quat q) {
   q.normalize();
@@ -81,20 +83,24 @@ ordered_json skeleton_to_json(const Rig& rig) {
   return out;
 }
 
-std::string skeleton_to_text(const Rig& rig) { return skeleton_to_json(rig).dump(2) + "\n"; }
+std::string skeleton_to_text(const Rig& rig) {
+  return skeleton_to_json(rig).dump(2) + "\n";
+}
 
 Rig rig_from_skeleton_json(const json& j, const std::string& file) {
   auto fail = [&](const std::string& at, const std::string& what) { throw Error(file, at, what); };
   if (!j.is_object() || j.value("format", "") != "autorig-skeleton")
     fail("/format", "expected an autorig skeleton file (\"format\": \"autorig-skeleton\")");
-  if (!j.contains("joints") || !j["joints"].is_array()) fail("/joints", "expected a list of joints");
+  if (!j.contains("joints") || !j["joints"].is_array())
+    fail("/joints", "expected a list of joints");
   Rig rig;
   rig.name = j.value("name", "");
   auto point = [&](const json& v, const std::string& at, std::size_t n) {
     if (!v.is_array() || v.size() != n) fail(at, fmt::format("expected {} numbers", n));
     std::vector<double> out;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) fail(at, fmt::format("expected {} finite numbers", n));
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        fail(at, fmt::format("expected {} finite numbers", n));
       out.push_back(v[i].get<double>());
     }
     return out;
@@ -107,13 +113,16 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
   for (std::size_t i = 0; i < joints.size(); ++i) {
     std::string at = "/joints/" + std::to_string(i);
     const json& o = joints[i];
-    if (!o.is_object() || !o.contains("id") || !o["id"].is_string()) fail(at, "expected a joint with a string \"id\"");
+    if (!o.is_object() || !o.contains("id") || !o["id"].is_string())
+      fail(at, "expected a joint with a string \"id\"");
     Joint joint;
     joint.id = o["id"].get<std::string>();
     if (o.contains("parent") && !o["parent"].is_null()) {
       if (!o["parent"].is_string()) fail(at + "/parent", "expected a joint ID or null");
       auto parent = rig.skeleton.find(o["parent"].get<std::string>());
-      if (!parent) fail(at + "/parent", "the parent '" + o["parent"].get<std::string>() + "' is not listed before this joint");
+      if (!parent)
+        fail(at + "/parent",
+             "the parent '" + o["parent"].get<std::string>() + "' is not listed before this joint");
       joint.parent = *parent;
     }
     joint.module = o.value("module", "");
@@ -126,7 +135,8 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
     joint.position = Vec3(p[0], p[1], p[2]);
     auto q = point(o.value("orientation", json::array({0, 0, 0, 1})), at + "/orientation", 4);
     joint.orientation = Quat(q[3], q[0], q[1], q[2]);
-    if (joint.orientation.norm() < 1e-9) fail(at + "/orientation", "expected a non-zero quaternion");
+    if (joint.orientation.norm() < 1e-9)
+      fail(at + "/orientation", "expected a non-zero quaternion");
     joint.orientation.normalize();
     try {
       rig.skeleton.add(std::move(joint));
@@ -147,7 +157,8 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
         if (!a) fail(at + "/attach", "unknown joint '" + o["attach"].get<std::string>() + "'");
         chain.attach = *a;
       }
-      if (!o.contains("joints") || !o["joints"].is_array()) fail(at + "/joints", "expected a list of joint IDs");
+      if (!o.contains("joints") || !o["joints"].is_array())
+        fail(at + "/joints", "expected a list of joint IDs");
       for (const json& id : o["joints"]) {
         if (!id.is_string()) fail(at + "/joints", "expected joint IDs");
         auto k = rig.skeleton.find(id.get<std::string>());
@@ -171,7 +182,10 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   fs::path target(path);
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  if (ec) throw OutputError(path, "", "cannot create the folder " + target.parent_path().string() + ": " + ec.message());
+  if (ec)
+    throw OutputError(
+        path, "",
+        "cannot create the folder " + target.parent_path().string() + ": " + ec.message());
   fs::path temp = target;
   temp += fmt::format(".tmp{}", static_cast<long>(::getpid()));
   {

@@ -7,10 +7,12 @@
 
 namespace autorig {
 
-std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_key, std::size_t joint_count) {
+std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_key,
+                                    std::size_t joint_count) {
   if (answer_key.vertex_count() != shells.shell_of.size())
-    throw Error("", "", fmt::format("the answer key has {} vertices, the mesh {}", answer_key.vertex_count(),
-                                    shells.shell_of.size()));
+    throw Error("", "",
+                fmt::format("the answer key has {} vertices, the mesh {}",
+                            answer_key.vertex_count(), shells.shell_of.size()));
   std::vector<ShellTruth> out(shells.count());
   std::vector<double> mass(joint_count, 0.0);
   std::vector<int> touched;
@@ -21,7 +23,8 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
       for (std::uint32_t i = answer_key.start[v]; i < answer_key.start[v + 1]; ++i) {
         const Influence& inf = answer_key.influences[i];
         if (inf.joint < 0 || static_cast<std::size_t>(inf.joint) >= joint_count)
-          throw Error("", "vertex " + std::to_string(v), fmt::format("weight on joint {}, which does not exist", inf.joint));
+          throw Error("", "vertex " + std::to_string(v),
+                      fmt::format("weight on joint {}, which does not exist", inf.joint));
         if (mass[static_cast<std::size_t>(inf.joint)] == 0) touched.push_back(inf.joint);
         mass[static_cast<std::size_t>(inf.joint)] += inf.weight;
         total += inf.weight;
@@ -33,7 +36,8 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
     t.joint = joint_count > 0 ? 0 : -1;
     double best = joint_count > 0 ? mass[0] : 0;
     for (int j : touched)
-      if (mass[static_cast<std::size_t>(j)] > best || (mass[static_cast<std::size_t>(j)] == best && j < t.joint)) {
+      if (mass[static_cast<std::size_t>(j)] > best ||
+          (mass[static_cast<std::size_t>(j)] == best && j < t.joint)) {
         best = mass[static_cast<std::size_t>(j)];
         t.joint = j;
       }
@@ -44,7 +48,8 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
   return out;
 }
 
-EvalSummary evaluate(const std::vector<ShellTruth>& truth, const std::vector<ShellAssignment>& assigned) {
+EvalSummary evaluate(const std::vector<ShellTruth>& truth,
+                     const std::vector<ShellAssignment>& assigned) {
   if (truth.size() != assigned.size())
     throw Error("", "", fmt::format("{} truths for {} assignments", truth.size(), assigned.size()));
   EvalSummary e;

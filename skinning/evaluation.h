@@ -15,12 +15,15 @@ struct ShellTruth {
   double rigidity = 0;
 };
 
-std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_key, std::size_t joint_count);
+std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_key,
+                                    std::size_t joint_count);
 
 struct EvalSummary {
-  std::size_t shells = 0, rigid = 0, correct = 0, rigid_correct = 0, flagged = 0, wrong_unflagged = 0;
+  std::size_t shells = 0, rigid = 0, correct = 0, rigid_correct = 0, flagged = 0,
+              wrong_unflagged = 0;
 };
 
-EvalSummary evaluate(const std::vector<ShellTruth>& truth, const std::vector<ShellAssignment>& assigned);
+EvalSummary evaluate(const std::vector<ShellTruth>& truth,
+                     const std::vector<ShellAssignment>& assigned);
 
 }  // namespace autorig

@@ -96,9 +96,6 @@ Mat4 to_eigen(const aiMatrix4x4& m) {
   return out;
 }
 
-
-
-
 std::string name_of(const aiString& s) {
   return std::string(s.data, s.length);
 }

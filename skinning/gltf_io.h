@@ -23,10 +23,10 @@ struct SkinnedPrimitive {
 };
 
 struct SkinnedFile {
-  Mesh mesh;            // every skinned triangle primitive, node by node, in the file's order
-  Rig rig;              // the skeleton (parents first) and its chains from the hierarchy
-  std::vector<int> joint_node;   // glTF node of each skeleton joint
-  Weights answer_key;   // the file's own weights by skeleton joint (for `eval` only)
+  Mesh mesh;  // every skinned triangle primitive, node by node, in the file's order
+  Rig rig;    // the skeleton (parents first) and its chains from the hierarchy
+  std::vector<int> joint_node;  // glTF node of each skeleton joint
+  Weights answer_key;           // the file's own weights by skeleton joint (for `eval` only)
   std::vector<SkinnedPrimitive> primitives;
   std::vector<std::string> warnings;  // repaired problems, one per kind, with count and place
   std::shared_ptr<void> document;     // the parsed file, kept for re-writing it
@@ -35,10 +35,10 @@ struct SkinnedFile {
 SkinnedFile read_skinned_gltf(const std::string& path);
 
 // Skinned FBX (.fbx) through Assimp, into the same SkinnedFile in the same bind space (the first
-// skinned mesh's space): every skinned mesh and every unskinned mesh hung under a bone (rigidly bound
-// to that bone in the answer key), the bones with their node hierarchy and names, joints at their
-// bind positions (the inverse of the offset matrices). `document` stays empty: an FBX is never
-// re-written, its re-skinned copy is a new glTF (write_skinned_glb).
+// skinned mesh's space): every skinned mesh and every unskinned mesh hung under a bone (rigidly
+// bound to that bone in the answer key), the bones with their node hierarchy and names, joints at
+// their bind positions (the inverse of the offset matrices). `document` stays empty: an FBX is
+// never re-written, its re-skinned copy is a new glTF (write_skinned_glb).
 SkinnedFile read_skinned_fbx(const std::string& path);
 
 // Writes `file` back as .glb with new weights (one entry list per vertex of file.mesh) and every
@@ -48,6 +48,7 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
 
 // Writes a new skinned .glb: the mesh as one skinned node, the rig's skeleton as nodes with
 // inverse bind matrices, JOINTS_0/WEIGHTS_0 from `weights`.
-void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights, const std::string& path);
+void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
+                       const std::string& path);
 
 }  // namespace autorig

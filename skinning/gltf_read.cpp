@@ -76,15 +76,12 @@ Mat4 matrix_from_floats(const float* m) {
   return out;
 }
 
-
-
 struct TrianglePrimitive {
   int node, mesh, primitive, skin;
   int positions, indices;
   std::size_t vertices, corners;
   std::size_t sets;  // JOINTS_k / WEIGHTS_k pairs
 };
-
 
 // One kind of repaired problem: how many times, and the distinct places, in the order found.
 struct Repairs {
@@ -192,10 +189,10 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
       for (std::size_t k = 0; k < skin.joints.size(); ++k) {
         const auto node = static_cast<std::size_t>(skin.joints[k]);
         bind[s][k] = world[node];
-        append_floats(ibm, inverse_or_throw(world[node], path,
-                                            pointer("nodes", node) + " (joint " +
-                                                std::to_string(k) + " of " + where +
-                                                ", which has no inverseBindMatrices)"));
+        append_floats(
+            ibm, inverse_or_throw(world[node], path,
+                                  pointer("nodes", node) + " (joint " + std::to_string(k) + " of " +
+                                      where + ", which has no inverseBindMatrices)"));
       }
       without_ibm.push_back(skin_label(skin, s));
       continue;
@@ -545,23 +542,22 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
                            " vertices have weights that do not sum to 1 (off by up to " + worst +
                            ")" + off_sum.where() + ": renormalised");
   if (repeated.count)
-    out.warnings.push_back(std::to_string(repeated.count) +
-                           " vertices name one joint twice" + repeated.where() +
-                           ": its weights added up");
+    out.warnings.push_back(std::to_string(repeated.count) + " vertices name one joint twice" +
+                           repeated.where() + ": its weights added up");
   if (negative.count)
-    out.warnings.push_back(std::to_string(negative.count) + " negative weights" +
-                           negative.where() + ": taken as 0");
+    out.warnings.push_back(std::to_string(negative.count) + " negative weights" + negative.where() +
+                           ": taken as 0");
   if (zero_on_missing.count)
     out.warnings.push_back(std::to_string(zero_on_missing.count) +
-                           " zero weights name a joint their skin lacks" +
-                           zero_on_missing.where() + ": ignored");
+                           " zero weights name a joint their skin lacks" + zero_on_missing.where() +
+                           ": ignored");
   if (without_weights.count)
     out.warnings.push_back(std::to_string(without_weights.count) +
                            " skinned primitives have no JOINTS_0/WEIGHTS_0" +
                            without_weights.where());
   if (no_weight.count)
-    out.warnings.push_back(std::to_string(no_weight.count) + " vertices have no weight in the file" +
-                           no_weight.where());
+    out.warnings.push_back(std::to_string(no_weight.count) +
+                           " vertices have no weight in the file" + no_weight.where());
   std::vector<std::string> unused;
   std::vector<std::string> unused_skins;
   for (std::size_t s = 0; s < skin_count; ++s) {

@@ -13,8 +13,12 @@
 namespace autorig {
 namespace {
 
-bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
-bool is_name_char(char c) { return is_letter(c) || (c >= '0' && c <= '9'); }
+bool is_letter(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+}
+bool is_name_char(char c) {
+  return is_letter(c) || (c >= '0' && c <= '9');
+}
 
 // One node name without namespace: letters, digits and '_', not starting with a digit.
 std::string legal_name(const std::string& text) {
@@ -31,15 +35,32 @@ std::string escape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      case '\n': out += "&#10;"; break;
-      case '\r': out += "&#13;"; break;
-      case '\t': out += "&#9;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;
+      case '\r':
+        out += "&#13;";
+        break;
+      case '\t':
+        out += "&#9;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -59,7 +80,8 @@ bool is_maya_node_name(const std::string& name) {
   std::size_t begin = 0;
   while (true) {
     std::size_t end = name.find(':', begin);
-    std::string part = name.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    std::string part =
+        name.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
     if (part.empty() || !is_letter(part.front()) ||
         !std::all_of(part.begin(), part.end(), is_name_char))
       return false;
@@ -90,19 +112,22 @@ std::string maya_weights_xml(const Mesh& mesh, const Skeleton& skeleton, const W
                              const MayaWeightsOptions& options) {
   const std::size_t n = mesh.vertex_count();
   if (weights.vertex_count() != n)
-    throw Error(mesh.file, "", fmt::format("the weights cover {} vertices, the mesh has {}",
-                                           weights.vertex_count(), n));
+    throw Error(
+        mesh.file, "",
+        fmt::format("the weights cover {} vertices, the mesh has {}", weights.vertex_count(), n));
   const std::string shape = options.shape.empty() ? maya_shape_name(mesh.file) : options.shape;
   auto check_name = [](const std::string& name, const char* what) {
     if (!is_maya_node_name(name))
-      throw Error("", "", fmt::format("'{}' is not a Maya node name for the {} (letters, digits and _, "
-                                      "not starting with a digit; ':' between namespaces)",
-                                      name, what));
+      throw Error("", "",
+                  fmt::format("'{}' is not a Maya node name for the {} (letters, digits and _, "
+                              "not starting with a digit; ':' between namespaces)",
+                              name, what));
   };
   check_name(shape, "shape");
   check_name(options.deformer, "deformer");
   if (options.weight_precision < 1 || options.weight_precision > 9)
-    throw Error("", "", fmt::format("weight precision {} is outside 1..9", options.weight_precision));
+    throw Error("", "",
+                fmt::format("weight precision {} is outside 1..9", options.weight_precision));
 
   // Per joint, its (vertex, weight) pairs in vertex order.
   std::vector<std::vector<std::pair<std::uint32_t, float>>> per_joint(skeleton.size());
@@ -111,8 +136,8 @@ std::string maya_weights_xml(const Mesh& mesh, const Skeleton& skeleton, const W
       const Influence& inf = weights.influences[i];
       if (inf.joint < 0 || static_cast<std::size_t>(inf.joint) >= skeleton.size())
         throw Error(mesh.file, fmt::format("vertex {}", v),
-                    fmt::format("weight on joint {}, which the skeleton ({} joints) lacks", inf.joint,
-                                skeleton.size()));
+                    fmt::format("weight on joint {}, which the skeleton ({} joints) lacks",
+                                inf.joint, skeleton.size()));
       if (inf.weight != 0.0f)
         per_joint[static_cast<std::size_t>(inf.joint)].emplace_back(static_cast<std::uint32_t>(v),
                                                                     inf.weight);
@@ -124,29 +149,32 @@ std::string maya_weights_xml(const Mesh& mesh, const Skeleton& skeleton, const W
 
   out += "<?xml version=\"1.0\"?>\n<deformerWeight>\n";
   fmt::format_to(to, "  <headerInfo fileName=\"{}\" worldMatrix=\"",
-         escape(options.file_name.empty() ? mesh.file : options.file_name));
+                 escape(options.file_name.empty() ? mesh.file : options.file_name));
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) fmt::format_to(to, "{} ", fixed(r == c ? 1.0 : 0.0, 6));
   out += "\"/>\n";
 
-  fmt::format_to(to, "  <shape name=\"{}\" group=\"{}\" stride=\"3\" size=\"{}\" max=\"{}\">\n", escape(shape),
-         options.group, n, n);
+  fmt::format_to(to, "  <shape name=\"{}\" group=\"{}\" stride=\"3\" size=\"{}\" max=\"{}\">\n",
+                 escape(shape), options.group, n, n);
   for (std::size_t v = 0; v < n; ++v) {
     const Vec3f& p = mesh.positions[v];
-    fmt::format_to(to, "    <point index=\"{}\" value=\"{} {} {}\"/>\n", v, fixed(p.x(), 6), fixed(p.y(), 6),
-           fixed(p.z(), 6));
+    fmt::format_to(to, "    <point index=\"{}\" value=\"{} {} {}\"/>\n", v, fixed(p.x(), 6),
+                   fixed(p.y(), 6), fixed(p.z(), 6));
   }
   out += "  </shape>\n";
 
   const std::vector<std::string> names = maya_node_names(skeleton);
   for (std::size_t j = 0; j < skeleton.size(); ++j) {
     const auto& points = per_joint[j];
-    fmt::format_to(to, "  <weights deformer=\"{}\" source=\"{}\" shape=\"{}\" layer=\"{}\" defaultValue=\"0.000\" "
-           "size=\"{}\" max=\"{}\">\n",
-           escape(options.deformer), escape(names[j]), escape(shape), j, points.size(),
-           points.empty() ? 0u : points.back().first);
+    fmt::format_to(
+        to,
+        "  <weights deformer=\"{}\" source=\"{}\" shape=\"{}\" layer=\"{}\" defaultValue=\"0.000\" "
+        "size=\"{}\" max=\"{}\">\n",
+        escape(options.deformer), escape(names[j]), escape(shape), j, points.size(),
+        points.empty() ? 0u : points.back().first);
     for (const auto& [v, w] : points)
-      fmt::format_to(to, "    <point index=\"{}\" value=\"{}\"/>\n", v, fixed(w, options.weight_precision));
+      fmt::format_to(to, "    <point index=\"{}\" value=\"{}\"/>\n", v,
+                     fixed(w, options.weight_precision));
     out += "  </weights>\n";
   }
   out += "</deformerWeight>\n";

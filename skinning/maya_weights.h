@@ -58,11 +58,11 @@
 namespace autorig {
 
 struct MayaWeightsOptions {
-  std::string shape;                   // <shape name>, <weights shape>; empty: maya_shape_name(mesh.file)
+  std::string shape;  // <shape name>, <weights shape>; empty: maya_shape_name(mesh.file)
   std::string deformer = "skinCluster1";
-  std::string file_name;               // <headerInfo fileName>; empty: mesh.file
-  int group = 0;                       // <shape group>
-  int weight_precision = 6;            // decimals of a weight
+  std::string file_name;     // <headerInfo fileName>; empty: mesh.file
+  int group = 0;             // <shape group>
+  int weight_precision = 6;  // decimals of a weight
 };
 
 // A Maya-legal name for every joint, in skeleton order, unique (see above).

@@ -14,9 +14,10 @@ namespace autorig {
 using Vec3f = Eigen::Vector3f;
 
 struct Mesh {
-  std::string file;                     // where it came from, for messages
-  std::vector<Vec3f> positions;         // one per input vertex, in the input's order
-  std::vector<std::uint32_t> face_start;  // face f uses face_vertices[face_start[f] .. face_start[f+1])
+  std::string file;              // where it came from, for messages
+  std::vector<Vec3f> positions;  // one per input vertex, in the input's order
+  std::vector<std::uint32_t>
+      face_start;  // face f uses face_vertices[face_start[f] .. face_start[f+1])
   std::vector<std::uint32_t> face_vertices;
   // Which object (glTF mesh node, OBJ object) each vertex belongs to: welding never joins two
   // objects. Empty means one object.

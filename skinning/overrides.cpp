@@ -18,8 +18,8 @@ namespace {
 using nlohmann::json;
 
 std::string key_text(const ShellKey& key) {
-  return fmt::format("the shell of {} welded vertices at [{:.6g}, {:.6g}, {:.6g}]", key.welded_vertices, key.center.x(),
-                     key.center.y(), key.center.z());
+  return fmt::format("the shell of {} welded vertices at [{:.6g}, {:.6g}, {:.6g}]",
+                     key.welded_vertices, key.center.x(), key.center.y(), key.center.z());
 }
 
 void check_keys(const json& object, const std::vector<std::string>& known, const std::string& file,
@@ -38,29 +38,38 @@ void check_keys(const json& object, const std::vector<std::string>& known, const
 }
 
 Override parse_override(const json& j, const std::string& file, const std::string& pointer) {
-  if (!j.is_object()) throw Error(file, pointer, "an override must be an object with \"shell\" and \"joint\"");
+  if (!j.is_object())
+    throw Error(file, pointer, "an override must be an object with \"shell\" and \"joint\"");
   check_keys(j, {"shell", "joint", "note"}, file, pointer);
   Override o;
   o.pointer = pointer;
-  if (!j.contains("shell")) throw Error(file, pointer, "missing \"shell\": {\"center\": [x, y, z], \"vertices\": N}");
-  if (!j.contains("joint")) throw Error(file, pointer, "missing \"joint\": the name of the joint the shell goes to");
+  if (!j.contains("shell"))
+    throw Error(file, pointer, "missing \"shell\": {\"center\": [x, y, z], \"vertices\": N}");
+  if (!j.contains("joint"))
+    throw Error(file, pointer, "missing \"joint\": the name of the joint the shell goes to");
   const json& shell = j["shell"];
   const std::string sp = pointer + "/shell";
-  if (!shell.is_object()) throw Error(file, sp, "expected an object {\"center\": [x, y, z], \"vertices\": N}");
+  if (!shell.is_object())
+    throw Error(file, sp, "expected an object {\"center\": [x, y, z], \"vertices\": N}");
   check_keys(shell, {"center", "vertices"}, file, sp);
   if (!shell.contains("center")) throw Error(file, sp, "missing \"center\": [x, y, z]");
-  if (!shell.contains("vertices")) throw Error(file, sp, "missing \"vertices\": the shell's welded vertex count");
+  if (!shell.contains("vertices"))
+    throw Error(file, sp, "missing \"vertices\": the shell's welded vertex count");
   const json& c = shell["center"];
-  if (!c.is_array() || c.size() != 3) throw Error(file, sp + "/center", "expected three numbers [x, y, z]");
+  if (!c.is_array() || c.size() != 3)
+    throw Error(file, sp + "/center", "expected three numbers [x, y, z]");
   for (std::size_t i = 0; i < 3; ++i) {
-    if (!c[i].is_number()) throw Error(file, sp + "/center/" + std::to_string(i), "expected a number");
+    if (!c[i].is_number())
+      throw Error(file, sp + "/center/" + std::to_string(i), "expected a number");
     const double v = c[i].get<double>();
-    if (!std::isfinite(v)) throw Error(file, sp + "/center/" + std::to_string(i), "expected a finite number");
+    if (!std::isfinite(v))
+      throw Error(file, sp + "/center/" + std::to_string(i), "expected a finite number");
     o.shell.center[static_cast<Eigen::Index>(i)] = v;
   }
   const json& n = shell["vertices"];
   if (!n.is_number_integer() || n.get<long long>() <= 0)
-    throw Error(file, sp + "/vertices", "expected a positive whole number (the shell's welded vertex count)");
+    throw Error(file, sp + "/vertices",
+                "expected a positive whole number (the shell's welded vertex count)");
   o.shell.welded_vertices = static_cast<std::size_t>(n.get<long long>());
   const json& joint = j["joint"];
   if (!joint.is_string() || joint.get<std::string>().empty())
@@ -85,14 +94,17 @@ double model_size(const Mesh& mesh) {
 
 }  // namespace
 
-OverrideSet load_overrides(const std::string& path) { return overrides_from_json(read_json_file(path), path); }
+OverrideSet load_overrides(const std::string& path) {
+  return overrides_from_json(read_json_file(path), path);
+}
 
 OverrideSet overrides_from_json(const json& doc, const std::string& path) {
   OverrideSet set;
   set.file = path;
   if (!doc.is_object()) throw Error(path, "", "expected an object {\"overrides\": [...]}");
   check_keys(doc, {"$schema", "description", "overrides"}, path, "");
-  if (!doc.contains("overrides")) throw Error(path, "", "missing \"overrides\": a list of {\"shell\": ..., \"joint\": ...}");
+  if (!doc.contains("overrides"))
+    throw Error(path, "", "missing \"overrides\": a list of {\"shell\": ..., \"joint\": ...}");
   const json& list = doc["overrides"];
   if (!list.is_array()) throw Error(path, "/overrides", "expected a list");
   for (std::size_t i = 0; i < list.size(); ++i)
@@ -133,7 +145,9 @@ std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInpu
     joint_of[i] = *j;
   }
   if (assignments.size() != input.shells.count())
-    throw Error(set.file, "", fmt::format("{} shell assignments for {} shells", assignments.size(), input.shells.count()));
+    throw Error(set.file, "",
+                fmt::format("{} shell assignments for {} shells", assignments.size(),
+                            input.shells.count()));
 
   // Shells by welded vertex count; centres agree within 1e-4 of the model size: a re-export moves
   // vertices by float rounding, and a centre copied from a report or summary has 6 digits.
@@ -157,11 +171,12 @@ std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInpu
         a.confidence = 1.0;
         a.flagged = false;
         a.overridden = true;
-        a.reason = "override (" + set.file + " " + o.pointer + ")" + (o.note.empty() ? "" : ": " + o.note);
+        a.reason =
+            "override (" + set.file + " " + o.pointer + ")" + (o.note.empty() ? "" : ": " + o.note);
       }
     if (!matched)
-      unmatched.push_back(fmt::format("{}: at {}: the override of {} (to {}) matches no shell", set.file, o.pointer,
-                                      key_text(o.shell), o.joint));
+      unmatched.push_back(fmt::format("{}: at {}: the override of {} (to {}) matches no shell",
+                                      set.file, o.pointer, key_text(o.shell), o.joint));
   }
   return unmatched;
 }

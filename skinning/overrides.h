@@ -17,7 +17,7 @@
 namespace autorig {
 
 struct ShellKey {
-  Vec3 center = Vec3::Zero();   // mean of the shell's welded (unique) positions
+  Vec3 center = Vec3::Zero();  // mean of the shell's welded (unique) positions
   std::size_t welded_vertices = 0;
 };
 

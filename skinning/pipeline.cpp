@@ -22,8 +22,7 @@ SkinnedFile read_skinned_file(const std::string& path) {
 }
 
 Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings) {
-  if (has_extension(path, ".glb") || has_extension(path, ".gltf") ||
-      has_extension(path, ".fbx")) {
+  if (has_extension(path, ".glb") || has_extension(path, ".gltf") || has_extension(path, ".fbx")) {
     SkinnedFile file = read_skinned_file(path);
     warnings.insert(warnings.end(), file.warnings.begin(), file.warnings.end());
     return std::move(file.mesh);
@@ -42,7 +41,8 @@ RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOpti
   RigidOptions rigid_options;
   rigid_options.review_threshold = options.review_threshold;
   result.assignments = info.run(input, rigid_options);
-  if (overrides) result.unmatched_overrides = apply_overrides(*overrides, input, result.assignments);
+  if (overrides)
+    result.unmatched_overrides = apply_overrides(*overrides, input, result.assignments);
   result.weights = Weights::rigid(joints_per_vertex(input, result.assignments));
   return result;
 }

@@ -33,9 +33,9 @@ struct RigidSkinOptions {
 struct RigidSkinResult {
   std::string strategy;  // the strategy that ran
   Shells shells;
-  std::vector<ShellAssignment> assignments;        // one per shell
-  std::vector<std::string> unmatched_overrides;    // one message per override that matched no shell
-  Weights weights;                                 // one list per mesh vertex, in the mesh's order
+  std::vector<ShellAssignment> assignments;      // one per shell
+  std::vector<std::string> unmatched_overrides;  // one message per override that matched no shell
+  Weights weights;                               // one list per mesh vertex, in the mesh's order
 };
 
 // find_shells, the strategy, the overrides (when given), then one joint per vertex. Throws Error

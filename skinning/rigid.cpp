@@ -17,7 +17,8 @@ namespace rigid_detail {
 Neighbours::Neighbours(const Skeleton& skeleton, const ChainSet& chains)
     : previous_(skeleton.size()), next_(skeleton.size()), children_(skeleton.size()) {
   for (std::size_t j = 0; j < skeleton.size(); ++j)
-    if (skeleton[j].parent >= 0) children_[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+    if (skeleton[j].parent >= 0)
+      children_[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
   std::size_t covered = 0;
   for (const Chain& chain : chains.chains()) covered += chain.joints.size();
   const bool use_chains = chains.size() > 0 && covered == skeleton.size();
@@ -35,7 +36,8 @@ Neighbours::Neighbours(const Skeleton& skeleton, const ChainSet& chains)
 
 Vec3 shell_mean(const Mesh& mesh, const Shells& shells, std::size_t shell) {
   Vec3 sum = Vec3::Zero();
-  for (std::uint32_t k = shells.start[shell]; k < shells.start[shell + 1]; ++k) sum += position(mesh, shells.members[k]);
+  for (std::uint32_t k = shells.start[shell]; k < shells.start[shell + 1]; ++k)
+    sum += position(mesh, shells.members[k]);
   const std::size_t n = shells.size(shell);
   return n ? Vec3(sum / static_cast<double>(n)) : sum;
 }
@@ -60,7 +62,9 @@ NearestTwo nearest_two(const Skeleton& skeleton, const Vec3& p) {
   return out;
 }
 
-int nearest_joint(const Skeleton& skeleton, const Vec3& p) { return nearest_two(skeleton, p).first; }
+int nearest_joint(const Skeleton& skeleton, const Vec3& p) {
+  return nearest_two(skeleton, p).first;
+}
 
 int nearest_deforming_joint(const Skeleton& skeleton, const Vec3& p) {
   int best = -1;
@@ -82,7 +86,9 @@ double distance_margin(double best, double second) {
   return m < 0 ? 0 : (m > 1 ? 1 : m);
 }
 
-std::string short_number(double value) { return fmt::format("{:.3g}", value); }
+std::string short_number(double value) {
+  return fmt::format("{:.3g}", value);
+}
 
 void apply_threshold(std::vector<ShellAssignment>& shells, const RigidOptions& options) {
   for (ShellAssignment& a : shells) a.flagged = a.confidence < options.review_threshold;
@@ -93,19 +99,24 @@ void apply_threshold(std::vector<ShellAssignment>& shells, const RigidOptions& o
 const std::vector<RigidStrategyInfo>& rigid_strategies() {
   static const std::vector<RigidStrategyInfo> table = {
       {"bone_fit",
-       "the bone that best explains the shell's surface (area-weighted distance to each joint's bone), "
+       "the bone that best explains the shell's surface (area-weighted distance to each joint's "
+       "bone), "
        "with hubs at joints, side joints and chain ends handled; says how sure it is",
        &rigid_bone_fit},
       {"u_direction",
-       "the seed method: nearest joint to the centre, its previous and next joint, the shell's lowest-U "
+       "the seed method: nearest joint to the centre, its previous and next joint, the shell's "
+       "lowest-U "
        "vertex, and the joint closest to it",
        &rigid_u_direction},
-      {"nearest_center", "the joint closest to the shell's centre (the seed's first idea)", &rigid_nearest_center},
+      {"nearest_center", "the joint closest to the shell's centre (the seed's first idea)",
+       &rigid_nearest_center},
   };
   return table;
 }
 
-const std::string& default_rigid_strategy() { return rigid_strategies().front().name; }
+const std::string& default_rigid_strategy() {
+  return rigid_strategies().front().name;
+}
 
 const RigidStrategyInfo& find_rigid_strategy(const std::string& name) {
   std::vector<std::string> names;
@@ -120,15 +131,20 @@ const RigidStrategyInfo& find_rigid_strategy(const std::string& name) {
   throw Error("", "--strategy", message);
 }
 
-std::vector<int> joints_per_vertex(const RigidInput& input, const std::vector<ShellAssignment>& shells) {
+std::vector<int> joints_per_vertex(const RigidInput& input,
+                                   const std::vector<ShellAssignment>& shells) {
   const Mesh& mesh = input.mesh;
   if (shells.size() != input.shells.count())
-    throw Error(mesh.file, "", fmt::format("{} shell assignments for {} shells", shells.size(), input.shells.count()));
+    throw Error(
+        mesh.file, "",
+        fmt::format("{} shell assignments for {} shells", shells.size(), input.shells.count()));
   std::vector<int> out(mesh.vertex_count(), -1);
   for (std::size_t v = 0; v < out.size(); ++v) {
     const std::int32_t s = v < input.shells.shell_of.size() ? input.shells.shell_of[v] : -1;
     if (s >= 0) out[v] = shells[static_cast<std::size_t>(s)].joint;
-    if (out[v] < 0) out[v] = rigid_detail::nearest_deforming_joint(input.skeleton, rigid_detail::position(mesh, static_cast<std::uint32_t>(v)));
+    if (out[v] < 0)
+      out[v] = rigid_detail::nearest_deforming_joint(
+          input.skeleton, rigid_detail::position(mesh, static_cast<std::uint32_t>(v)));
   }
   return out;
 }

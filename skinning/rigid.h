@@ -3,7 +3,8 @@
 // functions. Strategies:
 //   nearest_center - the seed's first idea: the joint closest to the shell's centre;
 //   u_direction    - the seed method (DESIGN.md "Rigid skinning"), exactly;
-//   bone_fit       - the default, the project's own: the bone that best explains the shell's surface,
+//   bone_fit       - the default, the project's own: the bone that best explains the shell's
+//   surface,
 //                    with joint hubs, side joints and chain ends handled, and a confidence
 //                    (docs/rigid-skinning.md explains it).
 #pragma once
@@ -19,16 +20,17 @@
 namespace autorig {
 
 struct ShellAssignment {
-  int joint = -1;            // skeleton index
-  double confidence = 1.0;   // 0 .. 1
-  std::string reason;        // one line a rigger can read
-  std::vector<int> candidates;  // the best joints, best first (at least the best two where there are two)
+  int joint = -1;           // skeleton index
+  double confidence = 1.0;  // 0 .. 1
+  std::string reason;       // one line a rigger can read
+  std::vector<int>
+      candidates;  // the best joints, best first (at least the best two where there are two)
   // One per candidate: its distance to the shell in model units, lower is closer (bone_fit: the
   // area-weighted mean distance from the shell's surface to the joint's bone; the seed rules: the
   // distance from the point they measure from to the joint).
   std::vector<double> candidate_scores;
-  bool flagged = false;      // below the review threshold
-  bool overridden = false;   // set by an override
+  bool flagged = false;     // below the review threshold
+  bool overridden = false;  // set by an override
 };
 
 struct RigidInput {
@@ -51,8 +53,10 @@ struct RigidStrategyInfo {
 };
 
 // The strategies themselves (also reachable through rigid_strategies()).
-std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input, const RigidOptions& options);
-std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input, const RigidOptions& options);
+std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input,
+                                                  const RigidOptions& options);
+std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
+                                               const RigidOptions& options);
 std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const RigidOptions& options);
 
 // Every strategy, the default first.
@@ -64,6 +68,7 @@ const RigidStrategyInfo& find_rigid_strategy(const std::string& name);
 // Per-vertex joints for a set of shell assignments: every vertex of a shell gets its shell's
 // joint; a vertex in no shell (used by no face) gets the joint nearest to it, so every input vertex
 // is covered.
-std::vector<int> joints_per_vertex(const RigidInput& input, const std::vector<ShellAssignment>& shells);
+std::vector<int> joints_per_vertex(const RigidInput& input,
+                                   const std::vector<ShellAssignment>& shells);
 
 }  // namespace autorig

@@ -7,21 +7,21 @@
 //    The aim axis is the local axis of the joints' bind orientations that points at their children
 //    (Blender's +Y, a template's aim axis); it is found from the skeleton itself and used only when
 //    most joints agree, else the direction from the previous joint stands in.
-//    Not every joint may take a shell: a template's chain end (`…_end`) marks where its chain's last
-//    bone stops and adds nothing (fingers or claws often carry on past it); a leaf at the same place
-//    as a joint that carries on (an IK target, a chain end on the next chain's first joint) is left
-//    out; a leaf that is a side branch of its parent (an eye, a pole target) takes only shells that
-//    contain it.
+//    Not every joint may take a shell: a template's chain end (`…_end`) marks where its chain's
+//    last bone stops and adds nothing (fingers or claws often carry on past it); a leaf at the same
+//    place as a joint that carries on (an IK target, a chain end on the next chain's first joint)
+//    is left out; a leaf that is a side branch of its parent (an eye, a pole target) takes only
+//    shells that contain it.
 // 2. Fit. Surface samples (triangles split to ~1% of the model size, each sample weighted by its
 //    area, so vertex density does not vote) measure their distance to every bone; the shell goes to
 //    the joint with the least area-weighted mean distance. Only joints that could be among the best
 //    three are measured (every bone's mean distance is within its distance from the samples'
 //    centroid +- their mean distance from it), so the work is about samples x a few joints.
 // 3. Hubs. A shell centred on a joint C that its bone P -> C ends at (a ball, a housing, a fork) is
-//    split by the surface it has on each side. One clearly on a side goes there. Shells centred on C
-//    go to the other side than a piece that is clearly on one side (mating parts of one hinge); two
-//    or more centred ones are split, the one reaching furthest toward P to P, the rest to C; a lone
-//    centred one is the housing at the end of P's bone and goes to P.
+//    split by the surface it has on each side. One clearly on a side goes there. Shells centred on
+//    C go to the other side than a piece that is clearly on one side (mating parts of one hinge);
+//    two or more centred ones are split, the one reaching furthest toward P to P, the rest to C; a
+//    lone centred one is the housing at the end of P's bone and goes to P.
 // 4. Fastened pieces. A fit that is a near tie between two bones (second distance within 15% of
 //    the first: a jaw between the neck's bone and the head's, an ear beside the top of the head,
 //    a bolt on a plate near the next bone) follows the larger piece whose box holds most of its
@@ -63,17 +63,18 @@ constexpr double kLeafLength = 1.0;       // a leaf's segment, in lengths of its
 constexpr double kCoincident = 1e-6;      // joints this close (x model size) are at one place
 constexpr double kSampleSpacing = 0.01;   // x model size
 constexpr int kMaxSplit = 8;              // a triangle is split into at most 8 x 8 samples
-constexpr double kHubLow = 0.25;          // a hub has at least this share of its surface on each side
-constexpr double kHubCentred = 0.15;      // |share - 0.5| up to this: centred on the joint
-constexpr double kHubSize = 1.0;          // a hub is no longer than the two bones meeting at it
-constexpr double kSideCap = 0.45;         // confidence cap when a nearer side joint was passed over
-constexpr double kRootCap = 0.45;         // confidence cap for a shell given to a branching root
-constexpr double kFastenTie = 1.15;       // a fit this close to a tie (d2/d1) may follow what it is fastened to
-constexpr double kFastenInside = 0.25;    // share of a piece's box inside the larger piece's box
-constexpr double kFastenLarger = 1.5;     // the larger piece's box diagonal, in the piece's
+constexpr double kHubLow = 0.25;      // a hub has at least this share of its surface on each side
+constexpr double kHubCentred = 0.15;  // |share - 0.5| up to this: centred on the joint
+constexpr double kHubSize = 1.0;      // a hub is no longer than the two bones meeting at it
+constexpr double kSideCap = 0.45;     // confidence cap when a nearer side joint was passed over
+constexpr double kRootCap = 0.45;     // confidence cap for a shell given to a branching root
+constexpr double kFastenTie =
+    1.15;  // a fit this close to a tie (d2/d1) may follow what it is fastened to
+constexpr double kFastenInside = 0.25;  // share of a piece's box inside the larger piece's box
+constexpr double kFastenLarger = 1.5;   // the larger piece's box diagonal, in the piece's
 constexpr double kFastenConfidence = 0.6;
 constexpr double kNestedConfidence = 0.55;
-constexpr double kBridgeInside = 0.1;     // share of a piece's box inside each of two larger pieces
+constexpr double kBridgeInside = 0.1;  // share of a piece's box inside each of two larger pieces
 constexpr double kBridgeCap = 0.45;
 constexpr std::size_t kKeptDistances = std::size_t{1} << 22;  // per-sample distances kept (32 MB)
 
@@ -103,7 +104,8 @@ struct BoneModel {
   std::vector<std::vector<std::size_t>> segments_of;  // per joint
   std::vector<std::vector<int>> reaches;              // per joint: the joints its bone goes to
   std::vector<char> candidate, side_leaf;
-  std::vector<char> branching_root;  // a root with several children (a hips or centre-of-gravity joint)
+  std::vector<char>
+      branching_root;  // a root with several children (a hips or centre-of-gravity joint)
   std::vector<double> bone_length;  // the longest segment a joint owns
   int aim = -1;                     // 0..5: +X, -X, +Y, -Y, +Z, -Z of the bind orientation
 };
@@ -117,11 +119,13 @@ Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim) {
 // without one.
 inline double bone_distance(const BoneModel& bones, std::size_t j, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t g : bones.segments_of[j]) best = std::min(best, segment_distance(p, bones.segments[g]));
+  for (std::size_t g : bones.segments_of[j])
+    best = std::min(best, segment_distance(p, bones.segments[g]));
   return best;
 }
 
-BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& chain, double model_size) {
+BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& chain,
+                      double model_size) {
   const std::size_t n = skeleton.size();
   const double eps = 1e-9 * model_size;
   auto pos = [&](int j) -> const Vec3& { return skeleton[static_cast<std::size_t>(j)].position; };
@@ -137,7 +141,8 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
       if (len <= eps) continue;
       ++total;
       for (int k = 0; k < 6; ++k)
-        if (aim_direction(skeleton, static_cast<int>(j), k).dot(d / len) >= kAimTolerance) ++votes[static_cast<std::size_t>(k)];
+        if (aim_direction(skeleton, static_cast<int>(j), k).dot(d / len) >= kAimTolerance)
+          ++votes[static_cast<std::size_t>(k)];
     }
   if (total > 0) {
     const auto best = std::max_element(votes.begin(), votes.end());
@@ -146,7 +151,8 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
 
   std::vector<int> subtree(n, 1);
   for (std::size_t j = n; j-- > 0;)
-    if (skeleton[j].parent >= 0) subtree[static_cast<std::size_t>(skeleton[j].parent)] += subtree[j];
+    if (skeleton[j].parent >= 0)
+      subtree[static_cast<std::size_t>(skeleton[j].parent)] += subtree[j];
 
   // Where each bone reaches.
   m.reaches.resize(n);
@@ -179,7 +185,8 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
       if (skeleton[ju].parent < 0) {
         int pick = kids.front();
         for (int c : kids)
-          if (subtree[static_cast<std::size_t>(c)] > subtree[static_cast<std::size_t>(pick)]) pick = c;
+          if (subtree[static_cast<std::size_t>(c)] > subtree[static_cast<std::size_t>(pick)])
+            pick = c;
         reach.push_back(pick);
       } else {
         reach = kids;
@@ -192,7 +199,8 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
   m.side_leaf.assign(n, 0);
   m.branching_root.assign(n, 0);
   for (std::size_t ju = 0; ju < n; ++ju)
-    m.branching_root[ju] = skeleton[ju].parent < 0 && chain.children(static_cast<int>(ju)).size() >= 2;
+    m.branching_root[ju] =
+        skeleton[ju].parent < 0 && chain.children(static_cast<int>(ju)).size() >= 2;
   std::vector<char> dropped(n, 0);
   for (std::size_t ju = 0; ju < n; ++ju)
     if (!skeleton[ju].deform) {
@@ -226,7 +234,8 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
       // The end of its parent's bone, where other chains carry on (a wrist's `_end` beside the
       // fingers of an imported rig): like a template's end marker, it only ends the bone.
       const std::vector<int>& siblings = chain.children(parent);
-      if (std::any_of(siblings.begin(), siblings.end(), [&](int c) { return c != j && !chain.children(c).empty(); })) {
+      if (std::any_of(siblings.begin(), siblings.end(),
+                      [&](int c) { return c != j && !chain.children(c).empty(); })) {
         dropped[ju] = 1;
         m.candidate[ju] = 0;
       }
@@ -249,8 +258,10 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
     const int prev = chain.previous(j);
     const double len = prev != j ? (pos(j) - pos(prev)).norm() : 0.0;
     Vec3 d = Vec3::Zero();
-    if (m.aim >= 0) d = aim_direction(skeleton, j, m.aim);
-    else if (len > eps) d = (pos(j) - pos(prev)) / len;
+    if (m.aim >= 0)
+      d = aim_direction(skeleton, j, m.aim);
+    else if (len > eps)
+      d = (pos(j) - pos(prev)) / len;
     add(j, pos(j), pos(j) + kLeafLength * len * d);
   }
   return m;
@@ -287,8 +298,8 @@ ShellFaces group_faces(const Mesh& mesh, const Shells& shells) {
 // into k x k similar triangles, k = ceil(longest edge / spacing) capped at kMaxSplit, a sample at
 // each small triangle's centroid weighted by its area. A shell with no area samples its vertices,
 // weight 1 each.
-void collect_samples(const Mesh& mesh, const Shells& shells, const ShellFaces& faces, std::size_t s, double spacing,
-                     std::vector<Vec3>& points, std::vector<double>& weights) {
+void collect_samples(const Mesh& mesh, const Shells& shells, const ShellFaces& faces, std::size_t s,
+                     double spacing, std::vector<Vec3>& points, std::vector<double>& weights) {
   points.clear();
   weights.clear();
   double total = 0;
@@ -302,10 +313,12 @@ void collect_samples(const Mesh& mesh, const Shells& shells, const ShellFaces& f
       const Vec3 ab = pb - pa, ac = pc - pa;
       const double area = 0.5 * ab.cross(ac).norm();
       total += area;
-      const double longest = std::sqrt(std::max({ab.squaredNorm(), (pc - pb).squaredNorm(), ac.squaredNorm()}));
+      const double longest =
+          std::sqrt(std::max({ab.squaredNorm(), (pc - pb).squaredNorm(), ac.squaredNorm()}));
       int k = 1;
       if (spacing > 0 && longest > spacing)
-        k = static_cast<int>(std::clamp(std::ceil(longest / spacing), 1.0, static_cast<double>(kMaxSplit)));
+        k = static_cast<int>(
+            std::clamp(std::ceil(longest / spacing), 1.0, static_cast<double>(kMaxSplit)));
       if (k == 1) {
         points.push_back(pa + ab * (1.0 / 3) + ac * (1.0 / 3));
         weights.push_back(area);
@@ -332,7 +345,17 @@ void collect_samples(const Mesh& mesh, const Shells& shells, const ShellFaces& f
   }
 }
 
-enum class Kind { fit, side, hub_side, hub_pair, hub_mate, hub_housing, fastened, nested, only_joint };
+enum class Kind {
+  fit,
+  side,
+  hub_side,
+  hub_pair,
+  hub_mate,
+  hub_housing,
+  fastened,
+  nested,
+  only_joint
+};
 
 struct Decision {
   int joint = -1, second = -1, passed_over = -1, hub = -1, fastened_to = -1, bridge = -1;
@@ -349,7 +372,9 @@ struct HubCandidate {
   double parent_share;
 };
 
-std::string pct(double share) { return fmt::format("{:.0f}%", 100 * share); }
+std::string pct(double share) {
+  return fmt::format("{:.0f}%", 100 * share);
+}
 
 }  // namespace
 
@@ -411,7 +436,9 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     }
     box_lo[s] = lo;
     box_hi[s] = hi;
-    auto inside = [&](int j) { return (jpos(j).array() >= lo.array()).all() && (jpos(j).array() <= hi.array()).all(); };
+    auto inside = [&](int j) {
+      return (jpos(j).array() >= lo.array()).all() && (jpos(j).array() <= hi.array()).all();
+    };
 
     // The samples, their area centroid and mean distance from it (rho): every bone's mean
     // distance lies within its distance from the centroid +- rho.
@@ -467,7 +494,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
         if (keep) distances[i * nm + q] = best;
       }
     }
-    for (int j : measure) md[static_cast<std::size_t>(j)] = sum[static_cast<std::size_t>(j)] / total_weight;
+    for (int j : measure)
+      md[static_cast<std::size_t>(j)] = sum[static_cast<std::size_t>(j)] / total_weight;
     auto better = [&](int x, int y) {
       const double a = md[static_cast<std::size_t>(x)], b = md[static_cast<std::size_t>(y)];
       return a < b || (a == b && x < y);
@@ -496,7 +524,10 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     int hub = -1, hub_parent = -1;
     double hub_distance = inf;
     const std::size_t top = std::min<std::size_t>(3, d.order.size());
-    auto in_top = [&](int j) { return std::find(d.order.begin(), d.order.begin() + static_cast<long>(top), j) != d.order.begin() + static_cast<long>(top); };
+    auto in_top = [&](int j) {
+      return std::find(d.order.begin(), d.order.begin() + static_cast<long>(top), j) !=
+             d.order.begin() + static_cast<long>(top);
+    };
     for (std::size_t t = 0; t < top; ++t) {
       const int c = d.order[t];
       const int p = chain.previous(c);
@@ -523,19 +554,23 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     // Pass 2: the shares of the surface nearer one bone than another.
     double near_winner = 0, near_parent = 0;
     auto slot = [&](int j) {
-      return static_cast<std::size_t>(std::find(measure.begin(), measure.end(), j) - measure.begin());
+      return static_cast<std::size_t>(std::find(measure.begin(), measure.end(), j) -
+                                      measure.begin());
     };
     const std::size_t qa = slot(d.joint), qb = d.second >= 0 ? slot(d.second) : 0;
     const std::size_t qp = hub >= 0 ? slot(hub_parent) : 0, qc = hub >= 0 ? slot(hub) : 0;
     auto sample_distance = [&](std::size_t i, std::size_t q) {
-      return keep ? distances[i * nm + q] : bone_distance(bones, static_cast<std::size_t>(measure[q]), points[i]);
+      return keep ? distances[i * nm + q]
+                  : bone_distance(bones, static_cast<std::size_t>(measure[q]), points[i]);
     };
     if (d.second >= 0 || hub >= 0)
       for (std::size_t i = 0; i < ns; ++i) {
         if (d.second >= 0) {  // a sample equally near both bones counts half to each
           const double da = sample_distance(i, qa), db = sample_distance(i, qb);
-          if (da < db) near_winner += weights[i];
-          else if (da == db) near_winner += 0.5 * weights[i];
+          if (da < db)
+            near_winner += weights[i];
+          else if (da == db)
+            near_winner += 0.5 * weights[i];
         }
         if (hub >= 0 && sample_distance(i, qp) < sample_distance(i, qc)) near_parent += weights[i];
       }
@@ -544,7 +579,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       d.confidence = 1;
     } else {
       d.share = near_winner / total_weight;
-      const double m1 = md[static_cast<std::size_t>(d.joint)], m2 = md[static_cast<std::size_t>(d.second)];
+      const double m1 = md[static_cast<std::size_t>(d.joint)],
+                   m2 = md[static_cast<std::size_t>(d.second)];
       const double ratio = m2 > 0 ? m1 / m2 : 1.0;
       d.confidence = std::clamp(2 * d.share - 1 + (1 - ratio), 0.0, 1.0);
     }
@@ -564,7 +600,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   for (auto& [c, list] : hubs) {
     const int p = chain.previous(c);
     std::vector<HubCandidate> centred, offset;
-    for (const HubCandidate& h : list) (std::abs(h.parent_share - 0.5) <= kHubCentred ? centred : offset).push_back(h);
+    for (const HubCandidate& h : list)
+      (std::abs(h.parent_share - 0.5) <= kHubCentred ? centred : offset).push_back(h);
     bool parent_side = false, child_side = false;
     auto set = [&](const HubCandidate& h, int joint, double confidence, Kind kind) {
       Decision& d = decisions[h.shell];
@@ -582,16 +619,20 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     }
     if (centred.size() >= 2 && !parent_side && !child_side) {
       std::sort(centred.begin(), centred.end(), [](const HubCandidate& a, const HubCandidate& b) {
-        return a.parent_share > b.parent_share || (a.parent_share == b.parent_share && a.shell < b.shell);
+        return a.parent_share > b.parent_share ||
+               (a.parent_share == b.parent_share && a.shell < b.shell);
       });
       const double gap = centred[0].parent_share - centred[1].parent_share;
       for (std::size_t i = 0; i < centred.size(); ++i)
         set(centred[i], i == 0 ? p : c, 0.55 + std::min(0.35, 2 * gap), Kind::hub_pair);
     } else {
       for (const HubCandidate& h : centred) {
-        if (parent_side && !child_side) set(h, c, 0.65, Kind::hub_mate);
-        else if (child_side && !parent_side) set(h, p, 0.65, Kind::hub_mate);
-        else set(h, p, 0.6, Kind::hub_housing);
+        if (parent_side && !child_side)
+          set(h, c, 0.65, Kind::hub_mate);
+        else if (child_side && !parent_side)
+          set(h, p, 0.65, Kind::hub_mate);
+        else
+          set(h, p, 0.6, Kind::hub_housing);
       }
     }
   }
@@ -603,14 +644,16 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     double share = 1;
     for (int k = 0; k < 3; ++k) {
       const double extent = box_hi[a][k] - box_lo[a][k];
-      const double overlap = std::min(box_hi[a][k], box_hi[b][k]) - std::max(box_lo[a][k], box_lo[b][k]);
+      const double overlap =
+          std::min(box_hi[a][k], box_hi[b][k]) - std::max(box_lo[a][k], box_lo[b][k]);
       if (overlap < -tiny) return 0.0;
       share *= extent > tiny ? std::max(0.0, overlap) / extent : 1.0;
     }
     return share;
   };
   auto box_inside = [&](std::size_t a, std::size_t b) {  // a's box within b's
-    return (box_lo[a].array() >= box_lo[b].array() - tiny).all() && (box_hi[a].array() <= box_hi[b].array() + tiny).all();
+    return (box_lo[a].array() >= box_lo[b].array() - tiny).all() &&
+           (box_hi[a].array() <= box_hi[b].array() + tiny).all();
   };
   // A uniform grid over the shells' boxes, so that finding the boxes that meet one box looks at
   // its neighbourhood only: each box is listed in every cell it covers (cells about as large as
@@ -627,14 +670,17 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   }
   double cell = std::max(model_size, tiny);
   if (shell_count > 0) {
-    std::nth_element(extents.begin(), extents.begin() + static_cast<long>(shell_count / 2), extents.end());
+    std::nth_element(extents.begin(), extents.begin() + static_cast<long>(shell_count / 2),
+                     extents.end());
     const Vec3 span = (grid_hi - grid_lo).cwiseMax(Vec3::Constant(tiny));
     // At least the median box, and no more cells than about eight per shell.
-    cell = std::max({extents[shell_count / 2], std::cbrt(span.prod() / (8.0 * static_cast<double>(shell_count))), tiny});
+    cell = std::max({extents[shell_count / 2],
+                     std::cbrt(span.prod() / (8.0 * static_cast<double>(shell_count))), tiny});
   }
   std::array<long, 3> dims{1, 1, 1};
   for (int k = 0; k < 3 && shell_count > 0; ++k)
-    dims[static_cast<std::size_t>(k)] = std::clamp(static_cast<long>((grid_hi[k] - grid_lo[k]) / cell) + 1, 1L, 1L << 10);
+    dims[static_cast<std::size_t>(k)] =
+        std::clamp(static_cast<long>((grid_hi[k] - grid_lo[k]) / cell) + 1, 1L, 1L << 10);
   auto cell_of = [&](double x, int k) {
     const long c = static_cast<long>(std::floor((x - grid_lo[k]) / cell));
     return std::clamp(c, 0L, dims[static_cast<std::size_t>(k)] - 1);
@@ -657,7 +703,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       const std::array<long, 6> r = cell_range(box_lo[s], box_hi[s]);
       for (long z = r[2]; z <= r[5]; ++z)
         for (long y = r[1]; y <= r[4]; ++y)
-          for (long x = r[0]; x <= r[3]; ++x) f(static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x));
+          for (long x = r[0]; x <= r[3]; ++x)
+            f(static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x));
     };
     std::vector<char> is_large(shell_count, 0);
     for (std::size_t s = 0; s < shell_count; ++s) {
@@ -672,12 +719,14 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     cell_items.resize(cell_start[cell_count]);
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t s = 0; s < shell_count; ++s)
-      if (!is_large[s]) for_cells(s, [&](std::size_t c) { cell_items[fill[c]++] = static_cast<std::uint32_t>(s); });
+      if (!is_large[s])
+        for_cells(s, [&](std::size_t c) { cell_items[fill[c]++] = static_cast<std::uint32_t>(s); });
   }
   std::vector<std::uint32_t> seen(shell_count, 0);
   std::uint32_t query = 0;
   auto boxes_meet = [&](std::size_t a, std::size_t b) {
-    return (box_lo[a].array() <= box_hi[b].array() + tiny).all() && (box_hi[a].array() >= box_lo[b].array() - tiny).all();
+    return (box_lo[a].array() <= box_hi[b].array() + tiny).all() &&
+           (box_hi[a].array() >= box_lo[b].array() - tiny).all();
   };
   // Every other shell whose box meets s's, in increasing shell order.
   std::vector<std::size_t> met_shells;
@@ -721,14 +770,17 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       double best_inside = 0;
       std::size_t best = shells.count();
       overlapping(s, [&](std::size_t t) {
-        if ((joint_before[t] != d.second && joint_before[t] != d.joint) || confidence_before[t] < options.review_threshold) return;
+        if ((joint_before[t] != d.second && joint_before[t] != d.joint) ||
+            confidence_before[t] < options.review_threshold)
+          return;
         if (diagonal(t) < kFastenLarger * diagonal(s)) return;
         const double inside = share_inside(s, t);
         // The larger piece holding most of this one decides; between equal holds, the one on the
         // fit's own joint, then the lower shell.
         const bool own = joint_before[t] == d.joint;
         const bool best_own = best < shells.count() && joint_before[best] == d.joint;
-        if (inside > best_inside || (inside == best_inside && (own > best_own || (own == best_own && t < best)))) {
+        if (inside > best_inside ||
+            (inside == best_inside && (own > best_own || (own == best_own && t < best)))) {
           best_inside = inside;
           best = t;
         }
@@ -742,7 +794,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       d.kind = Kind::fastened;
       d.fastened_to = static_cast<int>(best);
       d.share = best_inside;
-      d.confidence = std::max(joint_before[best] == d.joint ? d.confidence : 0.0, kFastenConfidence);
+      d.confidence =
+          std::max(joint_before[best] == d.joint ? d.confidence : 0.0, kFastenConfidence);
     }
   }
 
@@ -755,7 +808,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   for (const Decision& d : decisions) used[static_cast<std::size_t>(d.joint)] = 1;
   std::vector<int> idle_side;
   for (std::size_t j = 0; j < n; ++j)
-    if (bones.candidate[j] && bones.side_leaf[j] && !used[j] && skeleton[j].parent >= 0) idle_side.push_back(static_cast<int>(j));
+    if (bones.candidate[j] && bones.side_leaf[j] && !used[j] && skeleton[j].parent >= 0)
+      idle_side.push_back(static_cast<int>(j));
   if (!idle_side.empty()) {
     std::vector<int> joint_before(shells.count());
     for (std::size_t s = 0; s < shells.count(); ++s) joint_before[s] = decisions[s].joint;
@@ -763,7 +817,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       Decision& d = decisions[s];
       if (d.kind != Kind::fit && d.kind != Kind::side) continue;
       bool has_idle_child = false;
-      for (int l : idle_side) has_idle_child |= skeleton[static_cast<std::size_t>(l)].parent == d.joint;
+      for (int l : idle_side)
+        has_idle_child |= skeleton[static_cast<std::size_t>(l)].parent == d.joint;
       if (!has_idle_child) continue;
       int container = -1;
       bool innermost = true;
@@ -799,7 +854,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   // A nearer side joint that was passed over and moves nothing may have been meant for this
   // shell: ask.
   for (Decision& d : decisions)
-    if (d.kind == Kind::side && !used[static_cast<std::size_t>(d.passed_over)]) d.confidence = std::min(d.confidence, kSideCap);
+    if (d.kind == Kind::side && !used[static_cast<std::size_t>(d.passed_over)])
+      d.confidence = std::min(d.confidence, kSideCap);
 
   // Step 6: a piece that bridges larger pieces moving with two different joints (a collar between
   // the body and the head, a tube between two housings) may be fastened to either: ask. It bridges
@@ -820,7 +876,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       if (diagonal(t) < diagonal(s)) return;
       const double share = share_inside(s, t);
       if (share < kBridgeInside) return;
-      met.push_back({decisions[t].joint, share, box_lo[s].cwiseMax(box_lo[t]), box_hi[s].cwiseMin(box_hi[t])});
+      met.push_back({decisions[t].joint, share, box_lo[s].cwiseMax(box_lo[t]),
+                     box_hi[s].cwiseMin(box_hi[t])});
     });
     int other = -1;
     double other_share = -1;
@@ -832,7 +889,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
           apart |= met[x].hi[k] < met[y].lo[k] - tiny || met[y].hi[k] < met[x].lo[k] - tiny;
         if (!apart) continue;
         for (const Met* m : {&met[x], &met[y]})
-          if (m->joint != d.joint && (m->share > other_share || (m->share == other_share && m->joint < other))) {
+          if (m->joint != d.joint &&
+              (m->share > other_share || (m->share == other_share && m->joint < other))) {
             other = m->joint;
             other_share = m->share;
           }
@@ -851,9 +909,12 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     a.joint = d.joint;
     a.confidence = d.confidence;
     auto add_candidate = [&](int j) {
-      if (j < 0 || std::find(a.candidates.begin(), a.candidates.end(), j) != a.candidates.end()) return;
+      if (j < 0 || std::find(a.candidates.begin(), a.candidates.end(), j) != a.candidates.end())
+        return;
       a.candidates.push_back(j);
-      double score = j == d.passed_over ? d.passed_over_score : j == d.bridge ? d.bridge_score : inf;
+      double score = j == d.passed_over ? d.passed_over_score
+                     : j == d.bridge    ? d.bridge_score
+                                        : inf;
       for (std::size_t k = 0; k < d.order.size(); ++k)
         if (d.order[k] == j) score = d.scores[k];
       a.candidate_scores.push_back(score);
@@ -868,55 +929,73 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
         a.reason = "the skeleton's only joint";
         break;
       case Kind::fit:
-        if (d.second < 0) a.reason = fmt::format("{}'s bone is the only one near", joint);
+        if (d.second < 0)
+          a.reason = fmt::format("{}'s bone is the only one near", joint);
         else
-          a.reason = fmt::format("{}'s bone fits best: {} of the surface is nearer to it than to {}'s (mean distance {} vs {})",
-                                 joint, pct(d.share), name(d.second), rigid_detail::short_number(d.scores[0]),
-                                 rigid_detail::short_number(d.scores[1]));
+          a.reason = fmt::format(
+              "{}'s bone fits best: {} of the surface is nearer to it than to {}'s (mean distance "
+              "{} vs {})",
+              joint, pct(d.share), name(d.second), rigid_detail::short_number(d.scores[0]),
+              rigid_detail::short_number(d.scores[1]));
         break;
       case Kind::side:
-        a.reason = fmt::format("{} is nearer but is a side joint that does not reach into the shell; {}'s bone fits best",
-                               name(d.passed_over), joint);
+        a.reason = fmt::format(
+            "{} is nearer but is a side joint that does not reach into the shell; {}'s bone fits "
+            "best",
+            name(d.passed_over), joint);
         break;
       case Kind::hub_side:
-        a.reason = fmt::format("straddles joint {} with {} of its surface on {}'s side", name(d.hub),
-                               pct(d.joint == d.hub ? 1 - d.share : d.share), joint);
+        a.reason = fmt::format("straddles joint {} with {} of its surface on {}'s side",
+                               name(d.hub), pct(d.joint == d.hub ? 1 - d.share : d.share), joint);
         break;
       case Kind::hub_pair:
         a.reason = d.joint == d.hub
-                       ? fmt::format("one of the pieces centred on joint {}; another reaches further toward {}, so this one goes with {}",
-                                     name(d.hub), name(d.second), joint)
-                       : fmt::format("of the pieces centred on joint {} this one reaches furthest toward {} ({} of its surface), so it goes with {}",
-                                     name(d.hub), joint, pct(d.share), joint);
+                       ? fmt::format(
+                             "one of the pieces centred on joint {}; another reaches further "
+                             "toward {}, so this one goes with {}",
+                             name(d.hub), name(d.second), joint)
+                       : fmt::format(
+                             "of the pieces centred on joint {} this one reaches furthest toward "
+                             "{} ({} of its surface), so it goes with {}",
+                             name(d.hub), joint, pct(d.share), joint);
         break;
       case Kind::hub_mate:
-        a.reason = fmt::format("centred on joint {}; the piece beside it goes with {}, so this one goes with {}", name(d.hub),
-                               name(d.second), joint);
+        a.reason = fmt::format(
+            "centred on joint {}; the piece beside it goes with {}, so this one goes with {}",
+            name(d.hub), name(d.second), joint);
         break;
       case Kind::fastened:
-        a.reason = fmt::format("sits in the larger piece #{} ({} of its box inside it), which goes with {}; its own fit is a near tie ({}'s bone {} vs {}'s {})",
-                               d.fastened_to, pct(d.share), joint, name(d.second),
-                               rigid_detail::short_number(d.scores[1]), joint,
-                               rigid_detail::short_number(d.scores[0]));
+        a.reason = fmt::format(
+            "sits in the larger piece #{} ({} of its box inside it), which goes with {}; its own "
+            "fit is a near tie ({}'s bone {} vs {}'s {})",
+            d.fastened_to, pct(d.share), joint, name(d.second),
+            rigid_detail::short_number(d.scores[1]), joint,
+            rigid_detail::short_number(d.scores[0]));
         break;
       case Kind::nested:
-        a.reason = fmt::format("nested in the larger piece #{}, which goes with {}; {} moves nothing else and is nearer than {}'s bone",
-                               d.fastened_to, name(d.second), joint, name(d.second));
+        a.reason = fmt::format(
+            "nested in the larger piece #{}, which goes with {}; {} moves nothing else and is "
+            "nearer than {}'s bone",
+            d.fastened_to, name(d.second), joint, name(d.second));
         break;
       case Kind::hub_housing:
-        a.reason = fmt::format("centred on joint {}: the housing at the end of {}'s bone, so it goes with {}", name(d.hub),
-                               joint, joint);
+        a.reason = fmt::format(
+            "centred on joint {}: the housing at the end of {}'s bone, so it goes with {}",
+            name(d.hub), joint, joint);
         break;
     }
   }
   for (std::size_t s = 0; s < shells.count(); ++s) {
     const Decision& d = decisions[s];
-    if (d.root_capped && d.joint == d.order.front() && bones.branching_root[static_cast<std::size_t>(d.joint)])
-      out[s].reason += fmt::format("; {} is a branching root, and whether a root carries a piece is the rig's convention",
-                                   name(d.joint));
+    if (d.root_capped && d.joint == d.order.front() &&
+        bones.branching_root[static_cast<std::size_t>(d.joint)])
+      out[s].reason += fmt::format(
+          "; {} is a branching root, and whether a root carries a piece is the rig's convention",
+          name(d.joint));
     if (d.bridge >= 0)
-      out[s].reason += fmt::format("; it also reaches into a larger piece that goes with {}, so it may be fastened to that",
-                                   name(d.bridge));
+      out[s].reason += fmt::format(
+          "; it also reaches into a larger piece that goes with {}, so it may be fastened to that",
+          name(d.bridge));
   }
   rigid_detail::apply_threshold(out, options);
   return out;

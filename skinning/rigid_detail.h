@@ -19,14 +19,18 @@ class Neighbours {
   Neighbours(const Skeleton& skeleton, const ChainSet& chains);
   int previous(int joint) const { return previous_[static_cast<std::size_t>(joint)]; }
   int next(int joint) const { return next_[static_cast<std::size_t>(joint)]; }
-  const std::vector<int>& children(int joint) const { return children_[static_cast<std::size_t>(joint)]; }
+  const std::vector<int>& children(int joint) const {
+    return children_[static_cast<std::size_t>(joint)];
+  }
 
  private:
   std::vector<int> previous_, next_;
   std::vector<std::vector<int>> children_;
 };
 
-inline Vec3 position(const Mesh& mesh, std::uint32_t v) { return mesh.positions[v].cast<double>(); }
+inline Vec3 position(const Mesh& mesh, std::uint32_t v) {
+  return mesh.positions[v].cast<double>();
+}
 
 // The mean of the shell's vertex positions (every member vertex, seam duplicates included, as the
 // referee's rules take it).

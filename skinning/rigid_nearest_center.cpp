@@ -8,7 +8,8 @@
 
 namespace autorig {
 
-std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input, const RigidOptions& options) {
+std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input,
+                                                  const RigidOptions& options) {
   using namespace rigid_detail;
   std::vector<ShellAssignment> out(input.shells.count());
   for (std::size_t s = 0; s < out.size(); ++s) {
@@ -28,9 +29,11 @@ std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input, const
       a.candidate_scores.push_back(near.second_distance);
       a.confidence = distance_margin(near.first_distance, near.second_distance);
     }
-    a.reason = fmt::format("the joint closest to the shell's centre ({} away", short_number(near.first_distance));
+    a.reason = fmt::format("the joint closest to the shell's centre ({} away",
+                           short_number(near.first_distance));
     if (near.second >= 0)
-      a.reason += fmt::format("; next is {} at {}", input.skeleton[static_cast<std::size_t>(near.second)].id,
+      a.reason += fmt::format("; next is {} at {}",
+                              input.skeleton[static_cast<std::size_t>(near.second)].id,
                               short_number(near.second_distance));
     a.reason += ")";
   }

@@ -18,7 +18,8 @@
 
 namespace autorig {
 
-std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input, const RigidOptions& options) {
+std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
+                                               const RigidOptions& options) {
   using namespace rigid_detail;
   const Skeleton& skeleton = input.skeleton;
   const Neighbours chain(skeleton, input.chains);
@@ -55,7 +56,8 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input, const Ri
         a.candidate_scores.push_back(near.second_distance);
       }
       a.confidence = distance_margin(near.first_distance, near.second_distance);
-      a.reason = fmt::format("{} is the joint closest to the centre and has no chain direction", name);
+      a.reason =
+          fmt::format("{} is the joint closest to the centre and has no chain direction", name);
       continue;
     }
     const Vec3 pa = skeleton[static_cast<std::size_t>(prev)].position;
@@ -80,8 +82,10 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input, const Ri
       a.candidate_scores.push_back(near.second_distance);
     }
     a.confidence = distance_margin(near.first_distance, near.second_distance);
-    a.reason = fmt::format("the joint closest to the shell's lowest vertex along {} -> {} (vertex {})",
-                           skeleton[static_cast<std::size_t>(prev)].id, skeleton[static_cast<std::size_t>(next)].id, low);
+    a.reason =
+        fmt::format("the joint closest to the shell's lowest vertex along {} -> {} (vertex {})",
+                    skeleton[static_cast<std::size_t>(prev)].id,
+                    skeleton[static_cast<std::size_t>(next)].id, low);
   }
   apply_threshold(out, options);
   return out;

@@ -2,10 +2,10 @@
 //
 // Welding follows the referee (../shared/referee/shells.py) exactly: a vertex's cell is
 // round(position / (diagonal x tolerance)) per axis, in double precision, with the diagonal of the
-// bounding box of all positions (1.0 for a mesh of one point); rounding is half to even, as numpy's.
-// Two vertices of one object in the same cell are one welded vertex. The cells are hashed in an
-// open-addressing table per part of the vertices (no sort, no per-vertex allocation); components
-// are a union-find over the welded vertices of every face.
+// bounding box of all positions (1.0 for a mesh of one point); rounding is half to even, as
+// numpy's. Two vertices of one object in the same cell are one welded vertex. The cells are hashed
+// in an open-addressing table per part of the vertices (no sort, no per-vertex allocation);
+// components are a union-find over the welded vertices of every face.
 #include "skinning/shells.h"
 
 #include <algorithm>
@@ -22,7 +22,9 @@ namespace {
 struct Cell {
   std::int64_t x, y, z;
   std::uint32_t object;
-  bool operator==(const Cell& o) const { return x == o.x && y == o.y && z == o.z && object == o.object; }
+  bool operator==(const Cell& o) const {
+    return x == o.x && y == o.y && z == o.z && object == o.object;
+  }
 };
 
 std::uint64_t hash_cell(const Cell& c) {
@@ -58,8 +60,10 @@ bool quantise(double value, double cell, std::int64_t& q) {
   const double x = value / cell;
   constexpr double magic = 6755399441055744.0;
   double r;
-  if (std::abs(x) < 1e15) r = (x + magic) - magic;
-  else r = std::nearbyint(x);
+  if (std::abs(x) < 1e15)
+    r = (x + magic) - magic;
+  else
+    r = std::nearbyint(x);
   constexpr double limit = 9.0e18;
   if (!(r > -limit && r < limit)) return false;
   q = static_cast<std::int64_t>(r);
@@ -83,8 +87,10 @@ class UnionFind {
     a = find(a);
     b = find(b);
     if (a == b) return;
-    if (a < b) parent_[b] = a;
-    else parent_[a] = b;
+    if (a < b)
+      parent_[b] = a;
+    else
+      parent_[a] = b;
   }
 
  private:
@@ -95,7 +101,8 @@ class UnionFind {
 
 Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   const std::size_t n = mesh.vertex_count();
-  if (n >= std::numeric_limits<std::uint32_t>::max()) throw Error(mesh.file, "", "too many vertices");
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw Error(mesh.file, "", "too many vertices");
   if (!mesh.object.empty() && mesh.object.size() != n)
     throw Error(mesh.file, "", "the object list does not have one entry per vertex");
   Shells out;
@@ -126,9 +133,11 @@ Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   auto cell_of = [&](std::size_t v) {
     const Vec3f& p = mesh.positions[v];
     Cell c{0, 0, 0, mesh.object_of(v)};
-    if (!quantise(static_cast<double>(p.x()), cell, c.x) || !quantise(static_cast<double>(p.y()), cell, c.y) ||
+    if (!quantise(static_cast<double>(p.x()), cell, c.x) ||
+        !quantise(static_cast<double>(p.y()), cell, c.y) ||
         !quantise(static_cast<double>(p.z()), cell, c.z))
-      throw Error(mesh.file, "vertex " + std::to_string(v), "the position is not finite or too far out to weld");
+      throw Error(mesh.file, "vertex " + std::to_string(v),
+                  "the position is not finite or too far out to weld");
     return c;
   };
   // Each vertex's cell hash (kept until the scatter); a record is the hash's low half (the slot and
@@ -144,7 +153,9 @@ Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   int part_bits = 0;
   while (part_bits < 20 && (n >> part_bits) > 2048) ++part_bits;
   const std::size_t parts = std::size_t{1} << part_bits;
-  auto part_of = [&](std::uint64_t h) { return part_bits ? static_cast<std::size_t>(h >> (64 - part_bits)) : 0; };
+  auto part_of = [&](std::uint64_t h) {
+    return part_bits ? static_cast<std::size_t>(h >> (64 - part_bits)) : 0;
+  };
   std::vector<std::uint32_t> part_start(parts + 1, 0);
   for (std::size_t v = 0; v < n; ++v) ++part_start[part_of(hash[v]) + 1];
   std::size_t largest = 0;
@@ -190,15 +201,16 @@ Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   table_vertex = {};
 
   // Components over faces, on each welded position's first vertex. A vertex belongs to a shell
-  // only if a face uses it (the input vertex itself, not merely its welded twin), as in the referee;
-  // shell_of marks the used ones with -2 until they are numbered.
+  // only if a face uses it (the input vertex itself, not merely its welded twin), as in the
+  // referee; shell_of marks the used ones with -2 until they are numbered.
   UnionFind sets(scratch.data(), n);
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const std::uint32_t b = mesh.face_start[f], e = mesh.face_start[f + 1];
     if (b == e) continue;
     for (std::uint32_t k = b; k < e; ++k) {
       const std::uint32_t v = mesh.face_vertices[k];
-      if (v >= n) throw Error(mesh.file, "face " + std::to_string(f), "uses a vertex that does not exist");
+      if (v >= n)
+        throw Error(mesh.file, "face " + std::to_string(f), "uses a vertex that does not exist");
       out.shell_of[v] = -2;
       if (k > b) sets.unite(out.weld[mesh.face_vertices[b]], out.weld[v]);
     }
@@ -226,7 +238,9 @@ Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   out.members.resize(out.start.back());
   std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
   for (std::size_t v = 0; v < n; ++v)
-    if (out.shell_of[v] >= 0) out.members[fill[static_cast<std::size_t>(out.shell_of[v])]++] = static_cast<std::uint32_t>(v);
+    if (out.shell_of[v] >= 0)
+      out.members[fill[static_cast<std::size_t>(out.shell_of[v])]++] =
+          static_cast<std::uint32_t>(v);
   return out;
 }
 

@@ -13,10 +13,11 @@
 namespace autorig {
 
 struct Shells {
-  std::vector<std::int32_t> shell_of;    // per input vertex; -1 for a vertex no face uses
-  std::vector<std::uint32_t> weld;       // per input vertex: the first input vertex at its welded position
-  std::vector<std::uint32_t> start;      // shell s has members[start[s] .. start[s+1])
-  std::vector<std::uint32_t> members;    // input vertex indices, ascending within a shell
+  std::vector<std::int32_t> shell_of;  // per input vertex; -1 for a vertex no face uses
+  std::vector<std::uint32_t>
+      weld;  // per input vertex: the first input vertex at its welded position
+  std::vector<std::uint32_t> start;    // shell s has members[start[s] .. start[s+1])
+  std::vector<std::uint32_t> members;  // input vertex indices, ascending within a shell
   // Shells are numbered by their lowest input vertex, so the numbering is stable for a file.
   std::size_t count() const { return start.empty() ? 0 : start.size() - 1; }
   std::size_t size(std::size_t s) const { return start[s + 1] - start[s]; }

@@ -16,9 +16,13 @@ namespace {
 using nlohmann::ordered_json;
 
 // A float weight as the decimal a person wrote (0.3, not 0.30000001192092896).
-double tidy(float value) { return std::stod(fmt::format("{}", value)); }
+double tidy(float value) {
+  return std::stod(fmt::format("{}", value));
+}
 
-ordered_json number_or_null(double value) { return std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr); }
+ordered_json number_or_null(double value) {
+  return std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
+}
 
 }  // namespace
 
@@ -50,7 +54,8 @@ ordered_json weights_to_json(const Skeleton& skeleton, const Weights& weights) {
   return out;
 }
 
-ordered_json shell_report_to_json(const RigidInput& input, const std::vector<ShellAssignment>& shells,
+ordered_json shell_report_to_json(const RigidInput& input,
+                                  const std::vector<ShellAssignment>& shells,
                                   const std::string& strategy) {
   const Skeleton& skeleton = input.skeleton;
   auto name = [&](int j) -> ordered_json {
@@ -75,7 +80,8 @@ ordered_json shell_report_to_json(const RigidInput& input, const std::vector<She
     for (std::size_t c = 0; c < a.candidates.size(); ++c) {
       ordered_json cj;
       cj["joint"] = name(a.candidates[c]);
-      cj["distance"] = c < a.candidate_scores.size() ? number_or_null(a.candidate_scores[c]) : ordered_json(nullptr);
+      cj["distance"] = c < a.candidate_scores.size() ? number_or_null(a.candidate_scores[c])
+                                                     : ordered_json(nullptr);
       candidates.push_back(std::move(cj));
     }
     e["candidates"] = std::move(candidates);
@@ -88,7 +94,8 @@ ordered_json shell_report_to_json(const RigidInput& input, const std::vector<She
       f["id"] = s;
       f["joint"] = name(a.joint);
       f["candidates"] = ordered_json::array();
-      for (std::size_t c = 0; c < a.candidates.size() && c < 2; ++c) f["candidates"].push_back(name(a.candidates[c]));
+      for (std::size_t c = 0; c < a.candidates.size() && c < 2; ++c)
+        f["candidates"].push_back(name(a.candidates[c]));
       f["confidence"] = a.confidence;
       f["welded_vertices"] = key.welded_vertices;
       f["center"] = e["center"];

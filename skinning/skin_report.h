@@ -14,7 +14,8 @@
 namespace autorig {
 
 nlohmann::ordered_json weights_to_json(const Skeleton& skeleton, const Weights& weights);
-nlohmann::ordered_json shell_report_to_json(const RigidInput& input, const std::vector<ShellAssignment>& shells,
+nlohmann::ordered_json shell_report_to_json(const RigidInput& input,
+                                            const std::vector<ShellAssignment>& shells,
                                             const std::string& strategy);
 
 }  // namespace autorig

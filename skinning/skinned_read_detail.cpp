@@ -21,7 +21,8 @@ Quat rotation_of(const Mat4& m) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d u = svd.matrixU(), v = svd.matrixV();
   Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-  if ((u * v.transpose()).determinant() < 0) fix(2, 2) = -1;  // a mirrored bind: keep a proper rotation
+  if ((u * v.transpose()).determinant() < 0)
+    fix(2, 2) = -1;  // a mirrored bind: keep a proper rotation
   Quat q(u * fix * v.transpose());
   q.normalize();
   return q.coeffs().allFinite() ? q : Quat::Identity();

@@ -1,5 +1,6 @@
-// autorig: build rigs from JSON templates and rigid-skin meshes to them on the command line. main only wires the subcommands
-// (each in tools/cli/) and turns failures into the documented exit codes and one-line errors.
+// autorig: build rigs from JSON templates and rigid-skin meshes to them on the command line. main
+// only wires the subcommands (each in tools/cli/) and turns failures into the documented exit codes
+// and one-line errors.
 #include <exception>
 #include <iostream>
 
@@ -14,14 +15,8 @@ using namespace autorig::cli;
 
 // The subcommands, in the order --help lists them.
 constexpr AddCommand commands[] = {
-    add_build_command,
-    add_validate_command,
-    add_modules_command,
-    add_schema_command,
-    add_rig_command,
-    add_skin_command,
-    add_eval_command,
-    add_shells_command,
+    add_build_command, add_validate_command, add_modules_command, add_schema_command,
+    add_rig_command,   add_skin_command,     add_eval_command,    add_shells_command,
 };
 
 int fail(const std::string& message, int code) {
@@ -50,7 +45,9 @@ int run(const Action& action) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("autorig: build skeletons from modular rig templates (JSON) and rigid-skin meshes to them.", "autorig");
+  CLI::App app(
+      "autorig: build skeletons from modular rig templates (JSON) and rigid-skin meshes to them.",
+      "autorig");
   app.footer("\n" + exit_codes_help());  // set first: subcommands copy it when they are added
   app.set_version_flag("--version", AUTORIG_VERSION);
   app.require_subcommand(1);
@@ -59,7 +56,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+      return app.exit(e);  // --help
     return fail(std::string(e.what()) + " (see 'autorig --help')", exit_usage);
   }
   if (!action) return fail("no command given (see 'autorig --help')", exit_usage);

@@ -305,7 +305,8 @@ void print_size(const SizeResult& r, const SizeResult& first, const std::string&
   std::cout << row("autorig skin, peak RSS", peak(d), peak(u));
   if (!r.blender_tried)
     std::cout << "  Blender automatic weights: "
-              << (r.blender_note.empty() ? "skipped (no `blender` on PATH)" : r.blender_note) << "\n";
+              << (r.blender_note.empty() ? "skipped (no `blender` on PATH)" : r.blender_note)
+              << "\n";
   else if (!r.blender)
     std::cout << "  Blender automatic weights: " << r.blender_note << "\n";
   else
@@ -374,13 +375,15 @@ int run(const BenchOptions& options) {
     // strategy do; `autorig skin` end to end also reads and writes the file.
     const double core = it->find_shells + it->by_strategy[0].assignment;
     const double ratio = *it->blender / core;
-    std::cout << fmt::format("  {:<60} {:>8.0f}x     {}\n",
-                             fmt::format("Blender automatic weights / autorig shells+assignment at {} >= 100x",
-                                         it->requested),
-                             ratio, ratio >= 100 ? "ok" : "MISSED");
-    std::cout << fmt::format("  {:<60} {:>8.0f}x\n",
-                             fmt::format("Blender automatic weights / autorig skin end to end at {}", it->requested),
-                             *it->blender / it->by_strategy[0].end_to_end);
+    std::cout << fmt::format(
+        "  {:<60} {:>8.0f}x     {}\n",
+        fmt::format("Blender automatic weights / autorig shells+assignment at {} >= 100x",
+                    it->requested),
+        ratio, ratio >= 100 ? "ok" : "MISSED");
+    std::cout << fmt::format(
+        "  {:<60} {:>8.0f}x\n",
+        fmt::format("Blender automatic weights / autorig skin end to end at {}", it->requested),
+        *it->blender / it->by_strategy[0].end_to_end);
     break;
   }
   return 0;

@@ -63,8 +63,8 @@ int run(const std::string& configs_dir, const std::string& template_path,
       "made the {} example: {} vertices, {} faces, {} rigid pieces on {} of {} joints\n"
       "  mesh -> {}\n  true weights -> {}\n",
       template_path.empty() ? "Brachur" : rig.name, creature.mesh.vertex_count(),
-      creature.mesh.face_count(), creature.pieces.size(),
-      joints.size(), rig.skeleton.size(), obj_path, glb_path);
+      creature.mesh.face_count(), creature.pieces.size(), joints.size(), rig.skeleton.size(),
+      obj_path, glb_path);
   return 0;
 }
 

@@ -34,7 +34,8 @@ py::object json_to_python(const Json& j) {
     }
     case nlohmann::json::value_t::object: {
       py::dict dict;
-      for (auto it = j.begin(); it != j.end(); ++it) dict[py::str(it.key())] = json_to_python(it.value());
+      for (auto it = j.begin(); it != j.end(); ++it)
+        dict[py::str(it.key())] = json_to_python(it.value());
       return dict;
     }
     case nlohmann::json::value_t::binary:
@@ -45,7 +46,9 @@ py::object json_to_python(const Json& j) {
 }
 
 // The name of a Python value's type, for messages.
-std::string type_name(py::handle value) { return py::str(py::type::handle_of(value).attr("__name__")); }
+std::string type_name(py::handle value) {
+  return py::str(py::type::handle_of(value).attr("__name__"));
+}
 
 nlohmann::json python_to_json(py::handle value, const std::string& file, const std::string& pointer,
                               int depth) {
@@ -75,7 +78,8 @@ nlohmann::json python_to_json(py::handle value, const std::string& file, const s
     return out;
   }
   if (PyList_Check(value.ptr()) || PyTuple_Check(value.ptr()) ||
-      (PySequence_Check(value.ptr()) && !PyBytes_Check(value.ptr()) && !PyByteArray_Check(value.ptr()))) {
+      (PySequence_Check(value.ptr()) && !PyBytes_Check(value.ptr()) &&
+       !PyByteArray_Check(value.ptr()))) {
     nlohmann::json out = nlohmann::json::array();
     py::sequence seq = py::reinterpret_borrow<py::sequence>(value);
     const std::size_t n = seq.size();
@@ -84,7 +88,9 @@ nlohmann::json python_to_json(py::handle value, const std::string& file, const s
     return out;
   }
   // numpy scalars and the like.
-  if (PyIndex_Check(value.ptr())) return python_to_json(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr())), file, pointer, depth + 1);
+  if (PyIndex_Check(value.ptr()))
+    return python_to_json(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr())), file,
+                          pointer, depth + 1);
   if (py::hasattr(value, "__float__")) {
     double v = PyFloat_AsDouble(value.ptr());
     if (v == -1.0 && PyErr_Occurred()) {
@@ -94,7 +100,9 @@ nlohmann::json python_to_json(py::handle value, const std::string& file, const s
     if (!std::isfinite(v)) throw Error(file, pointer, "expected a finite number");
     return v;
   }
-  throw Error(file, pointer, "expected a JSON value (dict, list, str, number, bool or None), got " + type_name(value));
+  throw Error(
+      file, pointer,
+      "expected a JSON value (dict, list, str, number, bool or None), got " + type_name(value));
 }
 
 // The element kind of a buffer: what its struct-module format letter says, with its byte size.
@@ -103,11 +111,14 @@ struct ElementKind {
   std::size_t size;
 };
 
-ElementKind element_kind(const py::buffer_info& info, const std::string& file, const std::string& what) {
+ElementKind element_kind(const py::buffer_info& info, const std::string& file,
+                         const std::string& what) {
   std::string format = info.format;
   if (!format.empty() && (format[0] == '>' || format[0] == '!'))
-    throw Error(file, what, "big-endian buffers are not supported; convert the array to native byte order");
-  if (!format.empty() && (format[0] == '@' || format[0] == '=' || format[0] == '<')) format.erase(0, 1);
+    throw Error(file, what,
+                "big-endian buffers are not supported; convert the array to native byte order");
+  if (!format.empty() && (format[0] == '@' || format[0] == '=' || format[0] == '<'))
+    format.erase(0, 1);
   const std::size_t size = static_cast<std::size_t>(info.itemsize);
   if (format.size() == 1) {
     const char c = format[0];
@@ -136,17 +147,25 @@ double element_double(const char* p, const ElementKind& k) {
       return k.size == 4 ? static_cast<double>(load<float>(p)) : load<double>(p);
     case ElementKind::signed_int:
       switch (k.size) {
-        case 1: return load<std::int8_t>(p);
-        case 2: return load<std::int16_t>(p);
-        case 4: return load<std::int32_t>(p);
-        default: return static_cast<double>(load<std::int64_t>(p));
+        case 1:
+          return load<std::int8_t>(p);
+        case 2:
+          return load<std::int16_t>(p);
+        case 4:
+          return load<std::int32_t>(p);
+        default:
+          return static_cast<double>(load<std::int64_t>(p));
       }
     case ElementKind::unsigned_int:
       switch (k.size) {
-        case 1: return load<std::uint8_t>(p);
-        case 2: return load<std::uint16_t>(p);
-        case 4: return load<std::uint32_t>(p);
-        default: return static_cast<double>(load<std::uint64_t>(p));
+        case 1:
+          return load<std::uint8_t>(p);
+        case 2:
+          return load<std::uint16_t>(p);
+        case 4:
+          return load<std::uint32_t>(p);
+        default:
+          return static_cast<double>(load<std::uint64_t>(p));
       }
     case ElementKind::boolean:
       return load<std::uint8_t>(p) ? 1.0 : 0.0;
@@ -160,25 +179,43 @@ bool element_index(const char* p, const ElementKind& k, std::uint64_t& out) {
   if (k.kind == ElementKind::signed_int) {
     std::int64_t v = 0;
     switch (k.size) {
-      case 1: v = load<std::int8_t>(p); break;
-      case 2: v = load<std::int16_t>(p); break;
-      case 4: v = load<std::int32_t>(p); break;
-      default: v = load<std::int64_t>(p); break;
+      case 1:
+        v = load<std::int8_t>(p);
+        break;
+      case 2:
+        v = load<std::int16_t>(p);
+        break;
+      case 4:
+        v = load<std::int32_t>(p);
+        break;
+      default:
+        v = load<std::int64_t>(p);
+        break;
     }
     if (v < 0) return false;
     out = static_cast<std::uint64_t>(v);
     return true;
   }
   switch (k.size) {
-    case 1: out = load<std::uint8_t>(p); break;
-    case 2: out = load<std::uint16_t>(p); break;
-    case 4: out = load<std::uint32_t>(p); break;
-    default: out = load<std::uint64_t>(p); break;
+    case 1:
+      out = load<std::uint8_t>(p);
+      break;
+    case 2:
+      out = load<std::uint16_t>(p);
+      break;
+    case 4:
+      out = load<std::uint32_t>(p);
+      break;
+    default:
+      out = load<std::uint64_t>(p);
+      break;
   }
   return true;
 }
 
-bool is_buffer(py::handle value) { return PyObject_CheckBuffer(value.ptr()) && !is_text(value); }
+bool is_buffer(py::handle value) {
+  return PyObject_CheckBuffer(value.ptr()) && !is_text(value);
+}
 
 double number(py::handle value, const std::string& file, const std::string& where) {
   if (is_text(value) || value.is_none() || PySequence_Check(value.ptr()))
@@ -209,7 +246,9 @@ std::uint64_t whole_number(py::handle value, std::uint64_t limit, const std::str
   return static_cast<std::uint64_t>(v);
 }
 
-std::string item(const std::string& what, std::size_t i) { return what + "[" + std::to_string(i) + "]"; }
+std::string item(const std::string& what, std::size_t i) {
+  return what + "[" + std::to_string(i) + "]";
+}
 
 // Reads every element of a buffer in C order, calling f(pointer, flat index).
 template <class F>
@@ -240,13 +279,20 @@ void for_each_element(const py::buffer_info& info, F&& f) {
 }  // namespace
 
 bool is_text(py::handle value) {
-  return PyUnicode_Check(value.ptr()) || PyBytes_Check(value.ptr()) || PyByteArray_Check(value.ptr());
+  return PyUnicode_Check(value.ptr()) || PyBytes_Check(value.ptr()) ||
+         PyByteArray_Check(value.ptr());
 }
 
-py::object to_python(const nlohmann::ordered_json& json) { return json_to_python(json); }
-py::object to_python(const nlohmann::json& json) { return json_to_python(json); }
+py::object to_python(const nlohmann::ordered_json& json) {
+  return json_to_python(json);
+}
+py::object to_python(const nlohmann::json& json) {
+  return json_to_python(json);
+}
 
-nlohmann::json to_json(py::handle value, const std::string& file) { return python_to_json(value, file, "", 0); }
+nlohmann::json to_json(py::handle value, const std::string& file) {
+  return python_to_json(value, file, "", 0);
+}
 
 std::vector<double> read_table(py::handle value, std::size_t columns, const std::string& file,
                                const std::string& what) {
@@ -258,18 +304,22 @@ std::vector<double> read_table(py::handle value, std::size_t columns, const std:
     const bool flat = info.ndim == 1 && static_cast<std::size_t>(info.shape[0]) % columns == 0;
     if (!table && !flat) {
       std::string shape;
-      for (py::ssize_t d = 0; d < info.ndim; ++d) shape += (d ? ", " : "") + std::to_string(info.shape[static_cast<std::size_t>(d)]);
+      for (py::ssize_t d = 0; d < info.ndim; ++d)
+        shape += (d ? ", " : "") + std::to_string(info.shape[static_cast<std::size_t>(d)]);
       throw Error(file, what,
                   "expected an array of shape (n, " + std::to_string(columns) +
-                      ") or a flat array of n*" + std::to_string(columns) + " numbers, got shape (" + shape + ")");
+                      ") or a flat array of n*" + std::to_string(columns) +
+                      " numbers, got shape (" + shape + ")");
     }
     out.reserve(static_cast<std::size_t>(info.size));
-    for_each_element(info, [&](const char* p, std::size_t) { out.push_back(element_double(p, kind)); });
+    for_each_element(info,
+                     [&](const char* p, std::size_t) { out.push_back(element_double(p, kind)); });
     return out;
   }
   if (is_text(value) || !PySequence_Check(value.ptr()))
-    throw Error(file, what, "expected a sequence of rows of " + std::to_string(columns) +
-                                " numbers or an array, got " + type_name(value));
+    throw Error(file, what,
+                "expected a sequence of rows of " + std::to_string(columns) +
+                    " numbers or an array, got " + type_name(value));
   py::sequence rows = py::reinterpret_borrow<py::sequence>(value);
   const std::size_t n = rows.size();
   if (n == 0) return out;
@@ -277,8 +327,9 @@ std::vector<double> read_table(py::handle value, std::size_t columns, const std:
   const bool flat = !is_text(first) && !PySequence_Check(first.ptr()) && !is_buffer(first);
   if (flat) {
     if (n % columns != 0)
-      throw Error(file, what, "a flat list needs a multiple of " + std::to_string(columns) + " numbers, got " +
-                                  std::to_string(n));
+      throw Error(file, what,
+                  "a flat list needs a multiple of " + std::to_string(columns) + " numbers, got " +
+                      std::to_string(n));
     out.reserve(n);
     for (std::size_t i = 0; i < n; ++i) out.push_back(number(rows[i], file, item(what, i)));
     return out;
@@ -294,37 +345,45 @@ std::vector<double> read_table(py::handle value, std::size_t columns, const std:
       continue;
     }
     if (is_text(row) || !PySequence_Check(row.ptr()))
-      throw Error(file, item(what, i), "expected " + std::to_string(columns) + " numbers, got " + type_name(row));
+      throw Error(file, item(what, i),
+                  "expected " + std::to_string(columns) + " numbers, got " + type_name(row));
     py::sequence r = py::reinterpret_borrow<py::sequence>(row);
     if (r.size() != columns)
-      throw Error(file, item(what, i),
-                  "expected " + std::to_string(columns) + " numbers, got " + std::to_string(r.size()));
-    for (std::size_t c = 0; c < columns; ++c) out.push_back(number(r[c], file, item(item(what, i), c)));
+      throw Error(
+          file, item(what, i),
+          "expected " + std::to_string(columns) + " numbers, got " + std::to_string(r.size()));
+    for (std::size_t c = 0; c < columns; ++c)
+      out.push_back(number(r[c], file, item(item(what, i), c)));
   }
   return out;
 }
 
-std::vector<std::uint32_t> read_indices(py::handle value, std::uint64_t limit, const std::string& file,
-                                        const std::string& what) {
+std::vector<std::uint32_t> read_indices(py::handle value, std::uint64_t limit,
+                                        const std::string& file, const std::string& what) {
   std::vector<std::uint32_t> out;
-  if (limit > std::numeric_limits<std::uint32_t>::max()) limit = std::numeric_limits<std::uint32_t>::max();
+  if (limit > std::numeric_limits<std::uint32_t>::max())
+    limit = std::numeric_limits<std::uint32_t>::max();
   if (is_buffer(value)) {
     py::buffer_info info = py::reinterpret_borrow<py::buffer>(value).request();
     const ElementKind kind = element_kind(info, file, what);
     if (kind.kind == ElementKind::floating || kind.kind == ElementKind::boolean)
-      throw Error(file, what, "expected whole numbers (an integer array), got format '" + info.format + "'");
+      throw Error(file, what,
+                  "expected whole numbers (an integer array), got format '" + info.format + "'");
     out.reserve(static_cast<std::size_t>(info.size));
     for_each_element(info, [&](const char* p, std::size_t i) {
       std::uint64_t v = 0;
       if (!element_index(p, kind, v))
         throw Error(file, item(what, i), "expected a whole number >= 0, got a negative one");
-      if (v > limit) throw Error(file, item(what, i), "the number " + std::to_string(v) + " is too large");
+      if (v > limit)
+        throw Error(file, item(what, i), "the number " + std::to_string(v) + " is too large");
       out.push_back(static_cast<std::uint32_t>(v));
     });
     return out;
   }
   if (is_text(value) || !PySequence_Check(value.ptr()))
-    throw Error(file, what, "expected a sequence of whole numbers or an integer array, got " + type_name(value));
+    throw Error(
+        file, what,
+        "expected a sequence of whole numbers or an integer array, got " + type_name(value));
   py::sequence seq = py::reinterpret_borrow<py::sequence>(value);
   const std::size_t n = seq.size();
   out.reserve(n);
@@ -345,7 +404,8 @@ void read_faces(py::handle faces, py::handle face_sizes, const std::string& file
       std::uint64_t total = 0;
       for (std::uint32_t s : sizes) {
         total += s;
-        face_start.push_back(static_cast<std::uint32_t>(std::min<std::uint64_t>(total, index_limit)));
+        face_start.push_back(
+            static_cast<std::uint32_t>(std::min<std::uint64_t>(total, index_limit)));
       }
       if (total != face_vertices.size())
         throw Error(file, "face_sizes",
@@ -354,10 +414,12 @@ void read_faces(py::handle faces, py::handle face_sizes, const std::string& file
       return;
     }
     if (face_vertices.size() % 3 != 0)
-      throw Error(file, "faces",
-                  "a flat list of indices without face_sizes is read as triangles, but its length " +
-                      std::to_string(face_vertices.size()) + " is not a multiple of 3");
-    for (std::size_t i = 3; i <= face_vertices.size(); i += 3) face_start.push_back(static_cast<std::uint32_t>(i));
+      throw Error(
+          file, "faces",
+          "a flat list of indices without face_sizes is read as triangles, but its length " +
+              std::to_string(face_vertices.size()) + " is not a multiple of 3");
+    for (std::size_t i = 3; i <= face_vertices.size(); i += 3)
+      face_start.push_back(static_cast<std::uint32_t>(i));
   };
   if (is_buffer(faces)) {
     py::buffer_info info = py::reinterpret_borrow<py::buffer>(faces).request();
@@ -365,19 +427,23 @@ void read_faces(py::handle faces, py::handle face_sizes, const std::string& file
       const std::size_t corners = static_cast<std::size_t>(info.shape[1]);
       face_vertices = read_indices(faces, index_limit, file, "faces");
       const std::size_t rows = static_cast<std::size_t>(info.shape[0]);
-      for (std::size_t f = 1; f <= rows; ++f) face_start.push_back(static_cast<std::uint32_t>(f * corners));
+      for (std::size_t f = 1; f <= rows; ++f)
+        face_start.push_back(static_cast<std::uint32_t>(f * corners));
       return;
     }
     if (info.ndim != 1)
-      throw Error(file, "faces",
-                  "expected an integer array of shape (faces, corners), or a flat one (with face_sizes, or "
-                  "triangles without)");
+      throw Error(
+          file, "faces",
+          "expected an integer array of shape (faces, corners), or a flat one (with face_sizes, or "
+          "triangles without)");
     from_flat(read_indices(faces, index_limit, file, "faces"));
     return;
   }
   if (is_text(faces) || !PySequence_Check(faces.ptr()))
-    throw Error(file, "faces", "expected a sequence of faces (each a sequence of vertex indices) or an "
-                               "integer array, got " + type_name(faces));
+    throw Error(file, "faces",
+                "expected a sequence of faces (each a sequence of vertex indices) or an "
+                "integer array, got " +
+                    type_name(faces));
   py::sequence seq = py::reinterpret_borrow<py::sequence>(faces);
   const std::size_t n = seq.size();
   if (n > 0) {
@@ -388,9 +454,11 @@ void read_faces(py::handle faces, py::handle face_sizes, const std::string& file
     }
   }
   if (!face_sizes.is_none())
-    throw Error(file, "face_sizes", "face_sizes goes with a flat list of indices, not a list of faces");
+    throw Error(file, "face_sizes",
+                "face_sizes goes with a flat list of indices, not a list of faces");
   for (std::size_t f = 0; f < n; ++f) {
-    std::vector<std::uint32_t> face = read_indices(seq[f], index_limit, file, "face " + std::to_string(f));
+    std::vector<std::uint32_t> face =
+        read_indices(seq[f], index_limit, file, "face " + std::to_string(f));
     face_vertices.insert(face_vertices.end(), face.begin(), face.end());
     face_start.push_back(static_cast<std::uint32_t>(face_vertices.size()));
   }

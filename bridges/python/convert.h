@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
+#include <nlohmann/json.hpp>
 
 namespace autorig::python {
 
@@ -34,8 +34,8 @@ std::vector<double> read_table(py::handle value, std::size_t columns, const std:
 
 // Whole numbers from a buffer (any shape, read in C order) or a flat sequence; each must lie in
 // [0, limit]. `what` names the argument in messages.
-std::vector<std::uint32_t> read_indices(py::handle value, std::uint64_t limit, const std::string& file,
-                                        const std::string& what);
+std::vector<std::uint32_t> read_indices(py::handle value, std::uint64_t limit,
+                                        const std::string& file, const std::string& what);
 
 // Faces as a start list and a flat index list (skinning::Mesh's layout), from: a buffer of shape
 // (faces, corners) (every face the same size); a flat buffer or sequence of indices with

@@ -5,8 +5,8 @@
 //
 // Rigs come from a template (+ guides) or a skeleton file (load_rig), a skeleton dict, or joints a
 // DCC passes (names, parents, positions: chains come from the hierarchy, as for an imported glTF).
-// Meshes come from a file (read_mesh) or from positions and faces (lists, n-gons, or any buffer such
-// as a numpy array), always kept in the caller's vertex order and count.
+// Meshes come from a file (read_mesh) or from positions and faces (lists, n-gons, or any buffer
+// such as a numpy array), always kept in the caller's vertex order and count.
 #include <algorithm>
 #include <cstring>
 #include <memory>
@@ -75,8 +75,8 @@ py::array_t<T> array_1d(const std::vector<T>& values) {
 // ---- meshes
 
 // `name` names the mesh in messages and in the report ("mesh"), as a file's path does.
-Mesh mesh_from_python(py::handle positions, py::handle faces, py::handle face_sizes, py::handle objects,
-                      const std::string& name) {
+Mesh mesh_from_python(py::handle positions, py::handle faces, py::handle face_sizes,
+                      py::handle objects, const std::string& name) {
   Mesh mesh;
   mesh.file = name;
   const std::vector<double> xyz = read_table(positions, 3, name, "positions");
@@ -100,7 +100,8 @@ Mesh mesh_from_python(py::handle positions, py::handle faces, py::handle face_si
 
 PyMesh make_mesh(py::handle positions, py::handle faces, py::handle face_sizes, py::handle objects,
                  const std::string& name) {
-  return PyMesh{std::make_shared<Mesh>(mesh_from_python(positions, faces, face_sizes, objects, name)), {}};
+  return PyMesh{
+      std::make_shared<Mesh>(mesh_from_python(positions, faces, face_sizes, objects, name)), {}};
 }
 
 py::list faces_of(const Mesh& mesh) {
@@ -108,7 +109,8 @@ py::list faces_of(const Mesh& mesh) {
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     py::list face(mesh.face_start[f + 1] - mesh.face_start[f]);
     std::size_t k = 0;
-    for (std::uint32_t i = mesh.face_start[f]; i < mesh.face_start[f + 1]; ++i) face[k++] = mesh.face_vertices[i];
+    for (std::uint32_t i = mesh.face_start[f]; i < mesh.face_start[f + 1]; ++i)
+      face[k++] = mesh.face_vertices[i];
     out[f] = std::move(face);
   }
   return out;
@@ -126,7 +128,8 @@ py::array_t<float> positions_of(const Mesh& mesh) {
 
 std::vector<int> parents_from_python(py::handle parents, const std::vector<std::string>& names) {
   if (is_text(parents) || !PySequence_Check(parents.ptr()))
-    throw Error(joints_input, "parents", "expected a sequence: a parent per joint (an index, a name, or None / -1)");
+    throw Error(joints_input, "parents",
+                "expected a sequence: a parent per joint (an index, a name, or None / -1)");
   py::sequence seq = py::reinterpret_borrow<py::sequence>(parents);
   if (seq.size() != names.size())
     throw Error(joints_input, "parents",
@@ -141,7 +144,8 @@ std::vector<int> parents_from_python(py::handle parents, const std::vector<std::
       const std::string name = p.cast<std::string>();
       if (name.empty()) continue;
       auto it = std::find(names.begin(), names.end(), name);
-      if (it == names.end()) throw Error(joints_input, where, "unknown parent joint '" + name + "'");
+      if (it == names.end())
+        throw Error(joints_input, where, "unknown parent joint '" + name + "'");
       out[j] = static_cast<int>(it - names.begin());
       continue;
     }
@@ -165,19 +169,21 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
   const std::size_t n = names.size();
   if (n == 0) throw Error(joints_input, "names", "a rig needs at least one joint");
   for (std::size_t j = 0; j < n; ++j)
-    if (names[j].empty()) throw Error(joints_input, "names[" + std::to_string(j) + "]", "a joint needs a name");
+    if (names[j].empty())
+      throw Error(joints_input, "names[" + std::to_string(j) + "]", "a joint needs a name");
   const std::vector<int> parent = parents_from_python(parents, names);
   const std::vector<double> xyz = read_table(positions, 3, joints_input, "positions");
   if (xyz.size() != 3 * n)
     throw Error(joints_input, "positions",
-                "expected one position per joint (" + std::to_string(n) + "), got " + std::to_string(xyz.size() / 3));
+                "expected one position per joint (" + std::to_string(n) + "), got " +
+                    std::to_string(xyz.size() / 3));
   std::vector<double> q;
   if (!orientations.is_none()) {
     q = read_table(orientations, 4, joints_input, "orientations");
     if (q.size() != 4 * n)
       throw Error(joints_input, "orientations",
-                  "expected one quaternion [x, y, z, w] per joint (" + std::to_string(n) + "), got " +
-                      std::to_string(q.size() / 4));
+                  "expected one quaternion [x, y, z, w] per joint (" + std::to_string(n) +
+                      "), got " + std::to_string(q.size() / 4));
   }
   std::vector<bool> deforms(n, true);
   if (!deform.is_none()) {
@@ -185,7 +191,8 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
       throw Error(joints_input, "deform", "expected a sequence of True/False, one per joint");
     py::sequence seq = py::reinterpret_borrow<py::sequence>(deform);
     if (seq.size() != n)
-      throw Error(joints_input, "deform", "expected one True/False per joint (" + std::to_string(n) + ")");
+      throw Error(joints_input, "deform",
+                  "expected one True/False per joint (" + std::to_string(n) + ")");
     for (std::size_t j = 0; j < n; ++j) deforms[j] = py::bool_(seq[j]);
   }
 
@@ -195,7 +202,8 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
     std::string cycle;
     for (int c : sorted.cycle) cycle += names[static_cast<std::size_t>(c)] + " -> ";
     throw Error(joints_input, "parents",
-                "the parents form a cycle: " + cycle + names[static_cast<std::size_t>(sorted.cycle.front())]);
+                "the parents form a cycle: " + cycle +
+                    names[static_cast<std::size_t>(sorted.cycle.front())]);
   }
   const std::vector<int>& order = sorted.order;
   const std::vector<int>& placed = sorted.place;
@@ -209,7 +217,8 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
     joint.id = names[u];
     joint.parent = parent[u] >= 0 ? placed[static_cast<std::size_t>(parent[u])] : -1;
     joint.position = Vec3(xyz[3 * u], xyz[3 * u + 1], xyz[3 * u + 2]);
-    if (!joint.position.allFinite()) throw Error(joints_input, where, "the position is not finite (NaN or infinity)");
+    if (!joint.position.allFinite())
+      throw Error(joints_input, where, "the position is not finite (NaN or infinity)");
     if (!q.empty()) {
       joint.orientation = Quat(q[4 * u + 3], q[4 * u], q[4 * u + 1], q[4 * u + 2]);
       if (!joint.orientation.coeffs().allFinite() || joint.orientation.norm() < 1e-9)
@@ -242,11 +251,15 @@ py::list joint_names(const Rig& rig) {
 
 std::optional<OverrideSet> overrides_from_python(py::handle overrides) {
   if (overrides.is_none()) return std::nullopt;
-  if (PyUnicode_Check(overrides.ptr()) || py::isinstance(overrides, py::module_::import("os").attr("PathLike")))
-    return load_overrides(py::str(py::module_::import("os").attr("fspath")(overrides)).cast<std::string>());
-  if (PyDict_Check(overrides.ptr())) return overrides_from_json(to_json(overrides, overrides_input), overrides_input);
+  if (PyUnicode_Check(overrides.ptr()) ||
+      py::isinstance(overrides, py::module_::import("os").attr("PathLike")))
+    return load_overrides(
+        py::str(py::module_::import("os").attr("fspath")(overrides)).cast<std::string>());
+  if (PyDict_Check(overrides.ptr()))
+    return overrides_from_json(to_json(overrides, overrides_input), overrides_input);
   throw Error(overrides_input, "",
-              "expected the path of an overrides file or a dict {\"overrides\": [...]} in the file's format");
+              "expected the path of an overrides file or a dict {\"overrides\": [...]} in the "
+              "file's format");
 }
 
 RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold) {
@@ -261,15 +274,17 @@ RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double
   return options;
 }
 
-PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig, const std::optional<std::string>& strategy,
-            double review_threshold, py::handle overrides) {
+PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig,
+            const std::optional<std::string>& strategy, double review_threshold,
+            py::handle overrides) {
   // As in the CLI: the overrides are read (and checked) before any work.
   const std::optional<OverrideSet> set = overrides_from_python(overrides);
   const RigidSkinOptions options = skin_options(strategy, review_threshold);
   std::shared_ptr<RigidSkinResult> result;
   {
     py::gil_scoped_release release;
-    result = std::make_shared<RigidSkinResult>(rigid_skin(*mesh, *rig, options, set ? &*set : nullptr));
+    result =
+        std::make_shared<RigidSkinResult>(rigid_skin(*mesh, *rig, options, set ? &*set : nullptr));
   }
   return PySkin{std::move(mesh), std::move(rig), std::move(result)};
 }
@@ -317,14 +332,15 @@ PYBIND11_MODULE(autorig, m) {
 
   // autorig.Error(Exception) and autorig.OutputError(autorig.Error), with file, pointer, message,
   // line and column attributes.
-  error_type = PyErr_NewExceptionWithDoc(
-      "autorig.Error",
-      "An autorig failure: a broken template, guides, mesh or overrides input, or a bad argument. str(e) is\n"
-      "the CLI's message; e.file, e.pointer (a JSON pointer or place such as 'face 3'), e.message, e.line\n"
-      "and e.column give its parts.",
-      PyExc_Exception, nullptr);
-  output_error_type = PyErr_NewExceptionWithDoc("autorig.OutputError", "An output file could not be written.",
-                                                error_type, nullptr);
+  error_type = PyErr_NewExceptionWithDoc("autorig.Error",
+                                         "An autorig failure: a broken template, guides, mesh or "
+                                         "overrides input, or a bad argument. str(e) is\n"
+                                         "the CLI's message; e.file, e.pointer (a JSON pointer or "
+                                         "place such as 'face 3'), e.message, e.line\n"
+                                         "and e.column give its parts.",
+                                         PyExc_Exception, nullptr);
+  output_error_type = PyErr_NewExceptionWithDoc(
+      "autorig.OutputError", "An output file could not be written.", error_type, nullptr);
   m.attr("Error") = py::handle(error_type);
   m.attr("OutputError") = py::handle(output_error_type);
   py::register_exception_translator([](std::exception_ptr p) {
@@ -351,12 +367,16 @@ PYBIND11_MODULE(autorig, m) {
         return out;
       },
       "Every rigid strategy as {'name', 'help'}, the default first.");
-  m.def("default_strategy", [] { return default_rigid_strategy(); }, "The name of the default strategy.");
+  m.def(
+      "default_strategy", [] { return default_rigid_strategy(); },
+      "The name of the default strategy.");
 
   // ---- Mesh
-  py::class_<PyMesh>(m, "Mesh", "A mesh: positions in the caller's (or the file's) vertex order, polygon faces.")
-      .def(py::init(&make_mesh), py::arg("positions"), py::arg("faces"), py::arg("face_sizes") = py::none(),
-           py::arg("objects") = py::none(), py::arg("name") = mesh_input,
+  py::class_<PyMesh>(
+      m, "Mesh", "A mesh: positions in the caller's (or the file's) vertex order, polygon faces.")
+      .def(py::init(&make_mesh), py::arg("positions"), py::arg("faces"),
+           py::arg("face_sizes") = py::none(), py::arg("objects") = py::none(),
+           py::arg("name") = mesh_input,
            R"(Mesh(positions, faces, face_sizes=None, objects=None, name="<mesh>")
 
 positions: (n, 3) numbers, as a list of rows, a flat list, or any buffer (numpy array ...).
@@ -365,29 +385,36 @@ faces: a list of faces, each a list of vertex indices (n-gons welcome), or an in
 objects: optionally one object number per vertex; welding never joins two objects.
 name: how messages and the report name the mesh (a file's path, an object's name).
 Vertices keep their order and count: weights come back one per vertex, in this order.)")
-      .def_property_readonly("vertex_count", [](const PyMesh& m_) { return m_.mesh->vertex_count(); })
+      .def_property_readonly("vertex_count",
+                             [](const PyMesh& m_) { return m_.mesh->vertex_count(); })
       .def_property_readonly("face_count", [](const PyMesh& m_) { return m_.mesh->face_count(); })
       .def_property_readonly("file", [](const PyMesh& m_) { return m_.mesh->file; })
-      .def_property_readonly("positions", [](const PyMesh& m_) { return positions_of(*m_.mesh); },
-                             "(n, 3) float32 array, a copy")
-      .def_property_readonly("faces", [](const PyMesh& m_) { return faces_of(*m_.mesh); }, "list of lists of indices")
-      .def_property_readonly("face_sizes",
-                             [](const PyMesh& m_) {
-                               std::vector<std::uint32_t> sizes;
-                               for (std::size_t f = 0; f < m_.mesh->face_count(); ++f)
-                                 sizes.push_back(m_.mesh->face_start[f + 1] - m_.mesh->face_start[f]);
-                               return array_1d(sizes);
-                             })
-      .def_property_readonly("face_vertices", [](const PyMesh& m_) { return array_1d(m_.mesh->face_vertices); },
-                             "the faces' indices, flat (uint32 array); face_sizes splits them")
-      .def_property_readonly("objects",
-                             [](const PyMesh& m_) -> py::object {
-                               if (m_.mesh->object.empty()) return py::none();
-                               return array_1d(m_.mesh->object);
-                             },
-                             "one object number per vertex (uint32 array), or None for one object")
-      .def_property_readonly("warnings", [](const PyMesh& m_) { return m_.warnings; },
-                             "what the reader repaired (glTF inputs)")
+      .def_property_readonly(
+          "positions", [](const PyMesh& m_) { return positions_of(*m_.mesh); },
+          "(n, 3) float32 array, a copy")
+      .def_property_readonly(
+          "faces", [](const PyMesh& m_) { return faces_of(*m_.mesh); }, "list of lists of indices")
+      .def_property_readonly(
+          "face_sizes",
+          [](const PyMesh& m_) {
+            std::vector<std::uint32_t> sizes;
+            for (std::size_t f = 0; f < m_.mesh->face_count(); ++f)
+              sizes.push_back(m_.mesh->face_start[f + 1] - m_.mesh->face_start[f]);
+            return array_1d(sizes);
+          })
+      .def_property_readonly(
+          "face_vertices", [](const PyMesh& m_) { return array_1d(m_.mesh->face_vertices); },
+          "the faces' indices, flat (uint32 array); face_sizes splits them")
+      .def_property_readonly(
+          "objects",
+          [](const PyMesh& m_) -> py::object {
+            if (m_.mesh->object.empty()) return py::none();
+            return array_1d(m_.mesh->object);
+          },
+          "one object number per vertex (uint32 array), or None for one object")
+      .def_property_readonly(
+          "warnings", [](const PyMesh& m_) { return m_.warnings; },
+          "what the reader repaired (glTF inputs)")
       .def("__len__", [](const PyMesh& m_) { return m_.mesh->vertex_count(); })
       .def("__repr__", [](const PyMesh& m_) {
         return "<autorig.Mesh " + std::to_string(m_.mesh->vertex_count()) + " vertices, " +
@@ -404,62 +431,80 @@ Vertices keep their order and count: weights come back one per vertex, in this o
         return out;
       },
       py::arg("path"),
-      "A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb (as `autorig skin --mesh` reads it).");
+      "A mesh from OBJ, PLY, OFF or STL, or the skinned meshes of a .gltf/.glb (as `autorig skin "
+      "--mesh` reads it).");
 
   // ---- Rig
   py::class_<PyRig>(m, "Rig", "A skeleton (joints parents-first) and its chains.")
       .def_property_readonly("name", [](const PyRig& r) { return r.rig->name; })
       .def_property_readonly("joint_names", [](const PyRig& r) { return joint_names(*r.rig); })
-      .def_property_readonly("parents",
-                             [](const PyRig& r) {
-                               std::vector<int> out;
-                               for (const Joint& j : r.rig->skeleton.joints()) out.push_back(j.parent);
-                               return out;
-                             },
-                             "each joint's parent index, -1 for a root")
-      .def_property_readonly("positions",
-                             [](const PyRig& r) {
-                               const Skeleton& s = r.rig->skeleton;
-                               py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}});
-                               auto w = out.mutable_unchecked<2>();
-                               for (std::size_t j = 0; j < s.size(); ++j)
-                                 for (py::ssize_t c = 0; c < 3; ++c) w(static_cast<py::ssize_t>(j), c) = s[j].position[c];
-                               return out;
-                             },
-                             "(joints, 3) bind positions")
-      .def("joint_index", [](const PyRig& r, const std::string& id) { return r.rig->skeleton.index(id); },
-           py::arg("name"))
-      .def("skeleton", [](const PyRig& r) { return to_python(skeleton_to_json(*r.rig)); },
-           "The skeleton file's content as a dict (what `autorig build` / `--skeleton` writes).")
-      .def("skeleton_text", [](const PyRig& r) { return skeleton_to_text(*r.rig); },
-           "The skeleton file's exact text.")
-      .def("write_skeleton", [](const PyRig& r, const std::string& path) { write_file_atomically(path, skeleton_to_text(*r.rig)); },
-           py::arg("path"), "Writes the skeleton file (through a temporary and a rename).")
+      .def_property_readonly(
+          "parents",
+          [](const PyRig& r) {
+            std::vector<int> out;
+            for (const Joint& j : r.rig->skeleton.joints()) out.push_back(j.parent);
+            return out;
+          },
+          "each joint's parent index, -1 for a root")
+      .def_property_readonly(
+          "positions",
+          [](const PyRig& r) {
+            const Skeleton& s = r.rig->skeleton;
+            py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}});
+            auto w = out.mutable_unchecked<2>();
+            for (std::size_t j = 0; j < s.size(); ++j)
+              for (py::ssize_t c = 0; c < 3; ++c)
+                w(static_cast<py::ssize_t>(j), c) = s[j].position[c];
+            return out;
+          },
+          "(joints, 3) bind positions")
+      .def(
+          "joint_index",
+          [](const PyRig& r, const std::string& id) { return r.rig->skeleton.index(id); },
+          py::arg("name"))
+      .def(
+          "skeleton", [](const PyRig& r) { return to_python(skeleton_to_json(*r.rig)); },
+          "The skeleton file's content as a dict (what `autorig build` / `--skeleton` writes).")
+      .def(
+          "skeleton_text", [](const PyRig& r) { return skeleton_to_text(*r.rig); },
+          "The skeleton file's exact text.")
+      .def(
+          "write_skeleton",
+          [](const PyRig& r, const std::string& path) {
+            write_file_atomically(path, skeleton_to_text(*r.rig));
+          },
+          py::arg("path"), "Writes the skeleton file (through a temporary and a rename).")
       .def("__len__", [](const PyRig& r) { return r.rig->skeleton.size(); })
       .def("__repr__", [](const PyRig& r) {
-        return "<autorig.Rig '" + r.rig->name + "': " + std::to_string(r.rig->skeleton.size()) + " joints, " +
-               std::to_string(r.rig->chains.size()) + " chains>";
+        return "<autorig.Rig '" + r.rig->name + "': " + std::to_string(r.rig->skeleton.size()) +
+               " joints, " + std::to_string(r.rig->chains.size()) + " chains>";
       });
 
   m.def(
       "load_rig",
-      [](const std::string& path, const std::string& guides) { return PyRig{std::make_shared<Rig>(load_rig(path, guides))}; },
+      [](const std::string& path, const std::string& guides) {
+        return PyRig{std::make_shared<Rig>(load_rig(path, guides))};
+      },
       py::arg("path"), py::arg("guides") = "",
-      "A rig from a template (built with the guides file when given) or a skeleton file, as the CLI's --rig.");
+      "A rig from a template (built with the guides file when given) or a skeleton file, as the "
+      "CLI's --rig.");
   m.def(
       "rig_from_skeleton",
       [](py::handle skeleton) {
-        return PyRig{std::make_shared<Rig>(rig_from_skeleton_json(to_json(skeleton, skeleton_input), skeleton_input))};
+        return PyRig{std::make_shared<Rig>(
+            rig_from_skeleton_json(to_json(skeleton, skeleton_input), skeleton_input))};
       },
-      py::arg("skeleton"), "A rig from a dict in the skeleton file's format (what Rig.skeleton() returns).");
+      py::arg("skeleton"),
+      "A rig from a dict in the skeleton file's format (what Rig.skeleton() returns).");
   m.def(
       "rig_from_joints",
-      [](const std::vector<std::string>& names, py::handle parents, py::handle positions, py::handle orientations,
-         py::handle deform, const std::string& name) {
-        return PyRig{std::make_shared<Rig>(rig_from_python(names, parents, positions, orientations, deform, name))};
+      [](const std::vector<std::string>& names, py::handle parents, py::handle positions,
+         py::handle orientations, py::handle deform, const std::string& name) {
+        return PyRig{std::make_shared<Rig>(
+            rig_from_python(names, parents, positions, orientations, deform, name))};
       },
-      py::arg("names"), py::arg("parents"), py::arg("positions"), py::arg("orientations") = py::none(),
-      py::arg("deform") = py::none(), py::arg("name") = "",
+      py::arg("names"), py::arg("parents"), py::arg("positions"),
+      py::arg("orientations") = py::none(), py::arg("deform") = py::none(), py::arg("name") = "",
       R"(A rig from joints given one by one (a DCC's armature).
 
 names: unique joint names. parents: per joint, the parent's index or name, or None / -1 for a root.
@@ -473,8 +518,9 @@ chains come from the hierarchy, as for an imported glTF.)");
   py::class_<PyShells>(m, "Shells", "The connected pieces of a mesh after welding seams.")
       .def_property_readonly("count", [](const PyShells& s) { return s.shells->count(); })
       .def("__len__", [](const PyShells& s) { return s.shells->count(); })
-      .def_property_readonly("shell_of", [](const PyShells& s) { return array_1d(s.shells->shell_of); },
-                             "per vertex, its shell (int32 array; -1 for a vertex no face uses)")
+      .def_property_readonly(
+          "shell_of", [](const PyShells& s) { return array_1d(s.shells->shell_of); },
+          "per vertex, its shell (int32 array; -1 for a vertex no face uses)")
       .def_property_readonly("sizes",
                              [](const PyShells& s) {
                                std::vector<std::uint32_t> sizes;
@@ -485,46 +531,59 @@ chains come from the hierarchy, as for an imported glTF.)");
       .def(
           "members",
           [](const PyShells& s, std::size_t shell) {
-            if (shell >= s.shells->count()) throw py::index_error("no shell " + std::to_string(shell));
-            return array_1d(std::vector<std::uint32_t>(s.shells->members.begin() + s.shells->start[shell],
-                                                       s.shells->members.begin() + s.shells->start[shell + 1]));
+            if (shell >= s.shells->count())
+              throw py::index_error("no shell " + std::to_string(shell));
+            return array_1d(
+                std::vector<std::uint32_t>(s.shells->members.begin() + s.shells->start[shell],
+                                           s.shells->members.begin() + s.shells->start[shell + 1]));
           },
           py::arg("shell"), "the shell's vertex indices, ascending")
       .def(
           "key",
           [](const PyShells& s, std::size_t shell) {
-            if (shell >= s.shells->count()) throw py::index_error("no shell " + std::to_string(shell));
+            if (shell >= s.shells->count())
+              throw py::index_error("no shell " + std::to_string(shell));
             const ShellKey key = shell_key(*s.mesh, *s.shells, shell);
             py::dict d;
             d["center"] = py::make_tuple(key.center.x(), key.center.y(), key.center.z());
             d["vertices"] = key.welded_vertices;
             return d;
           },
-          py::arg("shell"), "the overrides file's key of a shell: {'center': (x, y, z), 'vertices': welded count}");
+          py::arg("shell"),
+          "the overrides file's key of a shell: {'center': (x, y, z), 'vertices': welded count}");
 
   m.def(
-      "find_shells", [](const PyMesh& mesh) {
+      "find_shells",
+      [](const PyMesh& mesh) {
         return PyShells{mesh.mesh, std::make_shared<Shells>(find_shells(*mesh.mesh))};
       },
       py::arg("mesh"));
   m.def(
       "find_shells",
-      [](py::handle positions, py::handle faces, py::handle face_sizes, py::handle objects, const std::string& name) {
+      [](py::handle positions, py::handle faces, py::handle face_sizes, py::handle objects,
+         const std::string& name) {
         PyMesh mesh = make_mesh(positions, faces, face_sizes, objects, name);
         return PyShells{mesh.mesh, std::make_shared<Shells>(find_shells(*mesh.mesh))};
       },
-      py::arg("positions"), py::arg("faces"), py::arg("face_sizes") = py::none(), py::arg("objects") = py::none(),
-      py::arg("name") = mesh_input);
+      py::arg("positions"), py::arg("faces"), py::arg("face_sizes") = py::none(),
+      py::arg("objects") = py::none(), py::arg("name") = mesh_input);
 
   // ---- Skin result
-  py::class_<PySkin>(m, "SkinResult", "What rigid_skin gives: one joint per shell, weights per vertex.")
+  py::class_<PySkin>(m, "SkinResult",
+                     "What rigid_skin gives: one joint per shell, weights per vertex.")
       .def_property_readonly("strategy", [](const PySkin& s) { return s.result->strategy; })
-      .def_property_readonly("vertex_count", [](const PySkin& s) { return s.result->weights.vertex_count(); })
-      .def_property_readonly("mesh", [](const PySkin& s) { return PyMesh{s.mesh, {}}; })
+      .def_property_readonly("vertex_count",
+                             [](const PySkin& s) { return s.result->weights.vertex_count(); })
+      .def_property_readonly("mesh",
+                             [](const PySkin& s) {
+                               return PyMesh{s.mesh, {}};
+                             })
       .def_property_readonly("rig", [](const PySkin& s) { return PyRig{s.rig}; })
-      .def_property_readonly("shells", [](const PySkin& s) {
-        return PyShells{s.mesh, std::shared_ptr<const Shells>(s.result, &s.result->shells)};
-      })
+      .def_property_readonly(
+          "shells",
+          [](const PySkin& s) {
+            return PyShells{s.mesh, std::shared_ptr<const Shells>(s.result, &s.result->shells)};
+          })
       .def_property_readonly(
           "vertex_joints",
           [](const PySkin& s) {
@@ -556,34 +615,51 @@ chains come from the hierarchy, as for an imported glTF.)");
             return out;
           },
           "per vertex, a list of (joint index, weight)")
-      .def("weights", [](const PySkin& s) { return to_python(weights_to_json(s.rig->skeleton, s.result->weights)); },
-           "the weights as a dict equal to the weights JSON `autorig skin -o W.json` writes")
-      .def("report",
-           [](const PySkin& s) { return to_python(shell_report_to_json(s.input(), s.result->assignments, s.result->strategy)); },
-           "the per-shell report as a dict equal to what `--report` writes")
-      .def("skeleton", [](const PySkin& s) { return to_python(skeleton_to_json(*s.rig)); },
-           "the skeleton as a dict equal to what `--skeleton` writes")
+      .def(
+          "weights",
+          [](const PySkin& s) {
+            return to_python(weights_to_json(s.rig->skeleton, s.result->weights));
+          },
+          "the weights as a dict equal to the weights JSON `autorig skin -o W.json` writes")
+      .def(
+          "report",
+          [](const PySkin& s) {
+            return to_python(
+                shell_report_to_json(s.input(), s.result->assignments, s.result->strategy));
+          },
+          "the per-shell report as a dict equal to what `--report` writes")
+      .def(
+          "skeleton", [](const PySkin& s) { return to_python(skeleton_to_json(*s.rig)); },
+          "the skeleton as a dict equal to what `--skeleton` writes")
       .def_property_readonly("shell_joints",
                              [](const PySkin& s) {
                                std::vector<std::int32_t> out;
-                               for (const ShellAssignment& a : s.result->assignments) out.push_back(a.joint);
+                               for (const ShellAssignment& a : s.result->assignments)
+                                 out.push_back(a.joint);
                                return array_1d(out);
                              })
-      .def_property_readonly("flagged",
-                             [](const PySkin& s) {
-                               std::vector<std::size_t> out;
-                               for (std::size_t k = 0; k < s.result->assignments.size(); ++k)
-                                 if (s.result->assignments[k].flagged) out.push_back(k);
-                               return out;
-                             },
-                             "the shells flagged for review")
-      .def_property_readonly("unmatched_overrides", [](const PySkin& s) { return s.result->unmatched_overrides; },
-                             "one message per override that matched no shell (the CLI's warnings)")
-      .def("write_glb",
-           [](const PySkin& s, const std::string& path) { write_skinned_glb(*s.mesh, *s.rig, s.result->weights, path); },
-           py::arg("path"), "Writes a new skinned .glb: the mesh as one skinned node, the skeleton, the weights.");
+      .def_property_readonly(
+          "flagged",
+          [](const PySkin& s) {
+            std::vector<std::size_t> out;
+            for (std::size_t k = 0; k < s.result->assignments.size(); ++k)
+              if (s.result->assignments[k].flagged) out.push_back(k);
+            return out;
+          },
+          "the shells flagged for review")
+      .def_property_readonly(
+          "unmatched_overrides", [](const PySkin& s) { return s.result->unmatched_overrides; },
+          "one message per override that matched no shell (the CLI's warnings)")
+      .def(
+          "write_glb",
+          [](const PySkin& s, const std::string& path) {
+            write_skinned_glb(*s.mesh, *s.rig, s.result->weights, path);
+          },
+          py::arg("path"),
+          "Writes a new skinned .glb: the mesh as one skinned node, the skeleton, the weights.");
 
-  auto rigid_skin_doc = R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None)
+  auto rigid_skin_doc =
+      R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None)
 rigid_skin(positions, faces, rig, strategy=None, review_threshold=0.5, overrides=None, face_sizes=None, objects=None,
            name="<mesh>")
 
@@ -592,36 +668,46 @@ Finds the shells, runs the strategy (None: the default; see strategies()), appli
 as `autorig skin` does.)";
   m.def(
       "rigid_skin",
-      [](const PyMesh& mesh, const PyRig& rig, const std::optional<std::string>& strategy, double review_threshold,
-         py::handle overrides) { return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides); },
+      [](const PyMesh& mesh, const PyRig& rig, const std::optional<std::string>& strategy,
+         double review_threshold, py::handle overrides) {
+        return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides);
+      },
       py::arg("mesh"), py::arg("rig"), py::arg("strategy") = py::none(),
-      py::arg("review_threshold") = RigidOptions{}.review_threshold, py::arg("overrides") = py::none(), rigid_skin_doc);
+      py::arg("review_threshold") = RigidOptions{}.review_threshold,
+      py::arg("overrides") = py::none(), rigid_skin_doc);
   m.def(
       "rigid_skin",
-      [](py::handle positions, py::handle faces, const PyRig& rig, const std::optional<std::string>& strategy,
-         double review_threshold, py::handle overrides, py::handle face_sizes, py::handle objects,
-         const std::string& name) {
+      [](py::handle positions, py::handle faces, const PyRig& rig,
+         const std::optional<std::string>& strategy, double review_threshold, py::handle overrides,
+         py::handle face_sizes, py::handle objects, const std::string& name) {
         PyMesh mesh = make_mesh(positions, faces, face_sizes, objects, name);
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides);
       },
       py::arg("positions"), py::arg("faces"), py::arg("rig"), py::arg("strategy") = py::none(),
-      py::arg("review_threshold") = RigidOptions{}.review_threshold, py::arg("overrides") = py::none(),
-      py::arg("face_sizes") = py::none(), py::arg("objects") = py::none(), py::arg("name") = mesh_input,
-      rigid_skin_doc);
+      py::arg("review_threshold") = RigidOptions{}.review_threshold,
+      py::arg("overrides") = py::none(), py::arg("face_sizes") = py::none(),
+      py::arg("objects") = py::none(), py::arg("name") = mesh_input, rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
-  py::class_<PyGltf>(m, "SkinnedGltf", "A skinned .gltf/.glb/.fbx: its mesh and its own skeleton (chains from the hierarchy).")
-      .def_property_readonly("mesh", [](const PyGltf& g) {
-        return PyMesh{std::shared_ptr<const Mesh>(g.file, &g.file->mesh), g.warnings};
-      })
-      .def_property_readonly("rig", [](const PyGltf& g) { return PyRig{std::shared_ptr<const Rig>(g.file, &g.file->rig)}; })
+  py::class_<PyGltf>(
+      m, "SkinnedGltf",
+      "A skinned .gltf/.glb/.fbx: its mesh and its own skeleton (chains from the hierarchy).")
+      .def_property_readonly(
+          "mesh",
+          [](const PyGltf& g) {
+            return PyMesh{std::shared_ptr<const Mesh>(g.file, &g.file->mesh), g.warnings};
+          })
+      .def_property_readonly(
+          "rig",
+          [](const PyGltf& g) { return PyRig{std::shared_ptr<const Rig>(g.file, &g.file->rig)}; })
       .def_property_readonly("warnings", [](const PyGltf& g) { return g.warnings; })
       .def(
           "write_reskinned",
           [](const PyGltf& g, const PySkin& s, const std::string& path) {
             if (!g.file->document)
               throw Error(path, "",
-                          "only a glTF is re-written with new weights; this file is not one: write the result "
+                          "only a glTF is re-written with new weights; this file is not one: write "
+                          "the result "
                           "as a new .glb with write_glb");
             if (s.mesh.get() != &g.file->mesh || s.rig.get() != &g.file->rig)
               throw Error(path, "", "the skin result was not made from this file's mesh and rig");
@@ -637,7 +723,8 @@ as `autorig skin` does.)";
         return PyGltf{std::move(file), std::move(warnings)};
       },
       py::arg("path"),
-      "A skinned .gltf, .glb or .fbx to re-skin against its own skeleton (as `autorig skin IN`). A glTF "
+      "A skinned .gltf, .glb or .fbx to re-skin against its own skeleton (as `autorig skin IN`). A "
+      "glTF "
       "can be written back with write_reskinned; an FBX is never re-written: write the result with "
       "write_glb, as `autorig skin IN.fbx -o OUT.glb` does.");
   m.def(
@@ -647,5 +734,6 @@ as `autorig skin` does.)";
         std::vector<std::string> warnings = file->warnings;
         return PyGltf{std::move(file), std::move(warnings)};
       },
-      py::arg("path"), "A skinned glTF to re-skin against its own skeleton (as `autorig skin IN.glb`).");
+      py::arg("path"),
+      "A skinned glTF to re-skin against its own skeleton (as `autorig skin IN.glb`).");
 }

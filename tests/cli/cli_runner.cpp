@@ -38,7 +38,8 @@ CliRun run_cli(const std::vector<std::string>& args, const fs::path& work_dir) {
   fs::path out_file = work_dir / "cli.stdout", err_file = work_dir / "cli.stderr";
   std::string command = shell_quote(AUTORIG_CLI);
   for (const std::string& arg : args) command += " " + shell_quote(arg);
-  command += " >" + shell_quote(out_file.string()) + " 2>" + shell_quote(err_file.string()) + " </dev/null";
+  command += " >" + shell_quote(out_file.string()) + " 2>" + shell_quote(err_file.string()) +
+             " </dev/null";
   int status = std::system(command.c_str());
   CliRun run;
   // std::system runs `sh -c`; a child killed by a signal shows as the shell exiting 128 + signal.
@@ -74,7 +75,11 @@ std::string read_file(const fs::path& path) {
   return text.str();
 }
 
-fs::path source_path(const std::string& relative) { return fs::path(AUTORIG_SOURCE_DIR) / relative; }
-fs::path test_data_path(const std::string& relative) { return fs::path(AUTORIG_TEST_DATA) / relative; }
+fs::path source_path(const std::string& relative) {
+  return fs::path(AUTORIG_SOURCE_DIR) / relative;
+}
+fs::path test_data_path(const std::string& relative) {
+  return fs::path(AUTORIG_TEST_DATA) / relative;
+}
 
 }  // namespace autorig::testing

@@ -10,10 +10,10 @@
 namespace autorig::testing {
 
 struct CliRun {
-  int exit_code = -1;   // the process's exit status; -1 when it did not exit normally
-  int signal = 0;       // the signal that killed it, 0 if none
-  std::string out;      // everything it printed on stdout
-  std::string err;      // and on stderr
+  int exit_code = -1;  // the process's exit status; -1 when it did not exit normally
+  int signal = 0;      // the signal that killed it, 0 if none
+  std::string out;     // everything it printed on stdout
+  std::string err;     // and on stderr
 };
 
 // Runs AUTORIG_CLI with `args` (each passed as one argument, shell-quoted), stdout and stderr

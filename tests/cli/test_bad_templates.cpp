@@ -18,19 +18,24 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BadCase {
-  std::string name;                      // NAME of NAME.json
+  std::string name;  // NAME of NAME.json
   fs::path template_path;
-  fs::path guides_path;                  // empty unless the .expect names one
-  std::vector<std::string> expected;     // substrings the error must contain
+  fs::path guides_path;               // empty unless the .expect names one
+  std::vector<std::string> expected;  // substrings the error must contain
 };
 
 // Shown by gtest in place of the raw bytes of a parameter.
-void PrintTo(const BadCase& c, std::ostream* out) { *out << c.name; }
+void PrintTo(const BadCase& c, std::ostream* out) {
+  *out << c.name;
+}
 
-fs::path bad_dir() { return test_data_path("bad"); }
+fs::path bad_dir() {
+  return test_data_path("bad");
+}
 
 bool ends_with(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string trim(const std::string& text) {
@@ -47,7 +52,8 @@ std::vector<BadCase> load_cases() {
   if (!fs::is_directory(bad_dir())) return cases;
   for (const fs::directory_entry& entry : fs::directory_iterator(bad_dir())) {
     std::string file = entry.path().filename().string();
-    if (!entry.is_regular_file() || !ends_with(file, ".json") || ends_with(file, ".guides.json")) continue;
+    if (!entry.is_regular_file() || !ends_with(file, ".json") || ends_with(file, ".guides.json"))
+      continue;
     BadCase c;
     c.name = file.substr(0, file.size() - 5);
     c.template_path = entry.path();
@@ -63,7 +69,8 @@ std::vector<BadCase> load_cases() {
     }
     cases.push_back(std::move(c));
   }
-  std::sort(cases.begin(), cases.end(), [](const BadCase& a, const BadCase& b) { return a.name < b.name; });
+  std::sort(cases.begin(), cases.end(),
+            [](const BadCase& a, const BadCase& b) { return a.name < b.name; });
   return cases;
 }
 
@@ -81,10 +88,12 @@ void expect_clean_refusal(const CliRun& run, const BadCase& c) {
   EXPECT_NE(run.exit_code, 4) << "an internal error instead of a clear message:\n" << run.err;
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_EQ(run.err.rfind("autorig: error: ", 0), 0u) << run.err;
-  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "expected one error line:\n" << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "expected one error line:\n"
+                                                                 << run.err;
   for (const std::string& part : c.expected)
     EXPECT_NE(run.err.find(part), std::string::npos)
-        << "the error should contain \"" << part << "\"; it was:\n" << run.err;
+        << "the error should contain \"" << part << "\"; it was:\n"
+        << run.err;
 }
 
 class BadTemplate : public ::testing::TestWithParam<BadCase> {};

@@ -32,7 +32,8 @@ Config shipped(const std::string& name) {
 }
 
 CliRun build(const Config& config, const fs::path& output, const fs::path& dir) {
-  return run_cli({"build", config.template_path, "--guides", config.guides_path, "-o", output.string()}, dir);
+  return run_cli(
+      {"build", config.template_path, "--guides", config.guides_path, "-o", output.string()}, dir);
 }
 
 // Builds a shipped config and returns the parsed skeleton file.
@@ -45,9 +46,12 @@ json build_and_read(const std::string& name, const fs::path& dir) {
   return json::parse(read_file(output));
 }
 
-Vec3 vec(const json& v) { return {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()}; }
+Vec3 vec(const json& v) {
+  return {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()};
+}
 Quat quat(const json& q) {
-  return Quat(q.at(3).get<double>(), q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>());
+  return Quat(q.at(3).get<double>(), q.at(0).get<double>(), q.at(1).get<double>(),
+              q.at(2).get<double>());
 }
 
 // Joint objects by ID.
@@ -75,7 +79,9 @@ class BuildBrachur : public ::testing::Test {
   std::map<std::string, json> joints_;
 };
 
-TEST_F(BuildBrachur, GivesAtLeastSixtyJoints) { EXPECT_GE(skeleton_.at("joints").size(), 60u); }
+TEST_F(BuildBrachur, GivesAtLeastSixtyJoints) {
+  EXPECT_GE(skeleton_.at("joints").size(), 60u);
+}
 
 TEST_F(BuildBrachur, ListsEveryParentBeforeItsChildren) {
   std::set<std::string> seen;
@@ -92,7 +98,8 @@ TEST_F(BuildBrachur, EveryJointNamesAnExistingPreviousAndNextJoint) {
   for (const json& j : skeleton_.at("joints")) {
     for (const char* key : {"previous", "next"}) {
       ASSERT_TRUE(j.contains(key) && j.at(key).is_string()) << j.at("id") << " has no " << key;
-      EXPECT_TRUE(joints_.count(j.at(key).get<std::string>())) << j.at("id") << " " << key << " " << j.at(key);
+      EXPECT_TRUE(joints_.count(j.at(key).get<std::string>()))
+          << j.at("id") << " " << key << " " << j.at(key);
     }
   }
 }
@@ -129,7 +136,8 @@ TEST_F(BuildBrachur, HasFourArmsTwoOfThemEndingInClaws) {
     bool has_claw = std::any_of(claws.begin(), claws.end(), [&](const std::string& claw) {
       std::vector<json> claw_chains = chains_of(claw);
       return !claw_chains.empty() &&
-             std::find(arm_joints.begin(), arm_joints.end(), claw_chains.front().at("attach")) != arm_joints.end();
+             std::find(arm_joints.begin(), arm_joints.end(), claw_chains.front().at("attach")) !=
+                 arm_joints.end();
     });
     arms_with_claws += has_claw ? 1 : 0;
   }
@@ -138,7 +146,8 @@ TEST_F(BuildBrachur, HasFourArmsTwoOfThemEndingInClaws) {
 
 TEST_F(BuildBrachur, HasATailOfAtLeastEightJoints) {
   RigTemplate t = load_template(shipped("brachur").template_path);
-  auto tail = std::find_if(t.modules.begin(), t.modules.end(), [](const ModuleSpec& m) { return m.type == "basic_tail"; });
+  auto tail = std::find_if(t.modules.begin(), t.modules.end(),
+                           [](const ModuleSpec& m) { return m.type == "basic_tail"; });
   ASSERT_NE(tail, t.modules.end());
   std::vector<json> chains = chains_of(t.naming.format(tail->name, tail->side, ""));
   ASSERT_FALSE(chains.empty());
@@ -160,12 +169,14 @@ TEST_F(BuildBrachur, MirrorTwinsAreMirrorImages) {
       const json &a = source[c].at("joints"), &b = twin[c].at("joints");
       ASSERT_EQ(a.size(), b.size()) << source[c].at("name");
       for (std::size_t k = 0; k < a.size(); ++k) {
-        const json &ja = joints_.at(a[k].get<std::string>()), &jb = joints_.at(b[k].get<std::string>());
+        const json &ja = joints_.at(a[k].get<std::string>()),
+                   &jb = joints_.at(b[k].get<std::string>());
         EXPECT_NE(ja.at("side"), jb.at("side"));
         EXPECT_LT((mirror_position(vec(ja.at("position"))) - vec(jb.at("position"))).norm(), 1e-6)
             << ja.at("id") << " and " << jb.at("id");
         Quat expected = mirror_behavior(quat(ja.at("orientation")));
-        EXPECT_NEAR(std::abs(expected.dot(quat(jb.at("orientation")))), 1.0, 1e-6) << ja.at("id") << " and " << jb.at("id");
+        EXPECT_NEAR(std::abs(expected.dot(quat(jb.at("orientation")))), 1.0, 1e-6)
+            << ja.at("id") << " and " << jb.at("id");
         ++pairs;
       }
     }
@@ -189,7 +200,8 @@ TEST(BuildCommand, EveryShippedConfigBuildsWithItsGuides) {
     CliRun run = build(shipped(name), output, dir);
     EXPECT_EQ(run.exit_code, 0) << name << ": " << run.err;
     EXPECT_TRUE(fs::exists(output)) << name;
-    EXPECT_NE(run.out.find(output.string()), std::string::npos) << "the summary names the output: " << run.out;
+    EXPECT_NE(run.out.find(output.string()), std::string::npos)
+        << "the summary names the output: " << run.out;
     EXPECT_NE(run.out.find("joints"), std::string::npos) << run.out;
   }
 }
@@ -223,7 +235,8 @@ TEST(BuildCommand, AnUnwritableOutputExitsThreeAndLeavesNoFile) {
 
 TEST(BuildCommand, AMissingTemplateIsInvalidInput) {
   fs::path dir = fresh_test_dir();
-  CliRun run = run_cli({"build", (dir / "nowhere.json").string(), "-o", (dir / "out.json").string()}, dir);
+  CliRun run =
+      run_cli({"build", (dir / "nowhere.json").string(), "-o", (dir / "out.json").string()}, dir);
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("nowhere.json"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir / "out.json"));
@@ -280,7 +293,8 @@ TEST(ModulesCommand, TextNamesEveryTypeAndOption) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   for (const auto& [name, type] : ModuleRegistry::instance().types()) {
     EXPECT_NE(run.out.find("\n" + name + "\n"), std::string::npos) << name;
-    for (const OptionSpec& o : type.options) EXPECT_NE(run.out.find(o.name), std::string::npos) << o.name;
+    for (const OptionSpec& o : type.options)
+      EXPECT_NE(run.out.find(o.name), std::string::npos) << o.name;
   }
   EXPECT_NE(run.out.find("required"), std::string::npos) << "basic_chain's length is required";
 }
@@ -305,9 +319,8 @@ TEST(SchemaCommand, MatchesTheCommittedSchemaByteForByte) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   std::string committed = read_file(source_path("configs/rig.schema.json"));
   EXPECT_FALSE(committed.empty()) << "configs/rig.schema.json is missing";
-  EXPECT_TRUE(run.out == committed)
-      << "configs/rig.schema.json is out of date; regenerate it with "
-         "`build/tools/autorig schema -o configs/rig.schema.json`";
+  EXPECT_TRUE(run.out == committed) << "configs/rig.schema.json is out of date; regenerate it with "
+                                       "`build/tools/autorig schema -o configs/rig.schema.json`";
   ASSERT_EQ(run_cli({"schema", "-o", (dir / "schema.json").string()}, dir).exit_code, 0);
   EXPECT_EQ(read_file(dir / "schema.json"), run.out);
   EXPECT_NO_THROW(json::parse(run.out));
@@ -326,8 +339,9 @@ TEST(Documentation, TheTemplateGuideShowsTheModulesAsTheCliPrintsThem) {
 TEST(CommandLine, HelpDocumentsTheExitCodes) {
   CliRun run = run_cli({"--help"}, fresh_test_dir());
   EXPECT_EQ(run.exit_code, 0);
-  for (const char* text : {"Exit codes", "0  success", "1  usage error", "2  invalid input",
-                           "3  cannot write", "4  internal error", "build", "validate", "modules", "schema"})
+  for (const char* text :
+       {"Exit codes", "0  success", "1  usage error", "2  invalid input", "3  cannot write",
+        "4  internal error", "build", "validate", "modules", "schema"})
     EXPECT_NE(run.out.find(text), std::string::npos) << text << " in\n" << run.out;
 }
 
@@ -342,9 +356,9 @@ TEST(CommandLine, UsageErrorsExitOneWithOneErrorLine) {
   fs::path dir = fresh_test_dir();
   std::string brachur = shipped("brachur").template_path;
   const std::vector<std::vector<std::string>> mistakes = {
-      {},                                   // no command
-      {"frobnicate"},                       // unknown command
-      {"build", brachur},                   // no -o
+      {},                                          // no command
+      {"frobnicate"},                              // unknown command
+      {"build", brachur},                          // no -o
       {"build", "-o", (dir / "x.json").string()},  // no template
       {"validate", brachur, "--no-such-flag"},
       {"validate", brachur, "extra"},

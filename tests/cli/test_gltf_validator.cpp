@@ -37,7 +37,8 @@ void PrintTo(const ValidatorInput& input, std::ostream* out) {
 }
 
 std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);
   return text;
 }
@@ -121,7 +122,8 @@ std::vector<ValidatorInput> validator_inputs() {
       out.push_back(matched);
     }
   }
-  if (out.empty()) out.push_back({"malformed", list.string() + ": no input lines", "", "no_inputs"});
+  if (out.empty())
+    out.push_back({"malformed", list.string() + ": no input lines", "", "no_inputs"});
   return out;
 }
 
@@ -208,8 +210,8 @@ class GltfValidator : public ::testing::TestWithParam<ValidatorInput> {
       std::cout << "validated " << p.filename().string() << ": " << c.errors << " errors, "
                 << c.warnings << " warnings, " << c.infos << " infos, " << c.hints << " hints\n";
     }
-    std::cout << "validated " << outputs.size() << " files of " << GetParam().file << ": "
-              << errors << " errors, " << warnings << " warnings\n";
+    std::cout << "validated " << outputs.size() << " files of " << GetParam().file << ": " << errors
+              << " errors, " << warnings << " warnings\n";
     EXPECT_EQ(status == 0, errors == 0) << "validate.mjs exited with " << status << ":\n" << report;
   }
 };
@@ -283,7 +285,8 @@ TEST(GltfValidatorRepairs, SkeletonGlbsWeightErrorsAreOneWarningAndGoneFromTheOu
   for (std::string line; std::getline(lines, line);)
     if (line.find("do not sum to 1") != std::string::npos) {
       ++weight_warnings;
-      EXPECT_EQ(line.rfind("autorig: warning: 44 vertices have weights that do not sum to 1", 0), 0u)
+      EXPECT_EQ(line.rfind("autorig: warning: 44 vertices have weights that do not sum to 1", 0),
+                0u)
           << line;
       EXPECT_NE(line.find("in accessor 4 (WEIGHTS_0 of /meshes/0/primitives/0): renormalised"),
                 std::string::npos)
@@ -295,12 +298,13 @@ TEST(GltfValidatorRepairs, SkeletonGlbsWeightErrorsAreOneWarningAndGoneFromTheOu
                  quote(out.string()),
              log);
   const std::string report = read_file(log);
-  const Counts before = counts_for(report, model.string()), after = counts_for(report, out.string());
+  const Counts before = counts_for(report, model.string()),
+               after = counts_for(report, out.string());
   ASSERT_TRUE(before.found && after.found) << report;
   EXPECT_EQ(before.errors, 44) << report;
   std::size_t non_normalized = 0;
-  for (std::size_t at = before.details.find("ACCESSOR_WEIGHTS_NON_NORMALIZED"); at != std::string::npos;
-       at = before.details.find("ACCESSOR_WEIGHTS_NON_NORMALIZED", at + 1))
+  for (std::size_t at = before.details.find("ACCESSOR_WEIGHTS_NON_NORMALIZED");
+       at != std::string::npos; at = before.details.find("ACCESSOR_WEIGHTS_NON_NORMALIZED", at + 1))
     ++non_normalized;
   EXPECT_EQ(non_normalized, 44u);
   EXPECT_EQ(after.errors, 0) << after.details;

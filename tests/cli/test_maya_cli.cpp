@@ -43,7 +43,8 @@ std::string boxes_obj() {
              std::to_string(bits & 4 ? b.hi[2] : b.lo[2]) + "\n";
   int slot_of[8];
   for (int s = 0; s < 8; ++s) slot_of[order[s]] = s;
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (int box = 0; box < 2; ++box)
     for (const auto& q : quads) {
       out += "f";
@@ -66,8 +67,12 @@ std::vector<std::vector<double>> obj_vertices(const std::string& obj) {
   return out;
 }
 
-std::string brachur_template() { return source_path("configs/brachur.json").string(); }
-std::string brachur_guides() { return source_path("configs/brachur.guides.json").string(); }
+std::string brachur_template() {
+  return source_path("configs/brachur.json").string();
+}
+std::string brachur_guides() {
+  return source_path("configs/brachur.guides.json").string();
+}
 
 std::vector<std::string> files_in(const fs::path& dir) {
   std::vector<std::string> out;
@@ -86,8 +91,8 @@ TEST(MayaXmlOutput, SkinWritesTheJsonWeightsAsDeformerWeights) {
   const std::string obj = boxes_obj();
   write_text(dir / "boxes.obj", obj);
   for (const char* output : {"boxes.xml", "boxes.json"}) {
-    CliRun run = run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
-                          (dir / "boxes.obj").string(), "-o", (dir / output).string()},
+    CliRun run = run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(),
+                          "--mesh", (dir / "boxes.obj").string(), "-o", (dir / output).string()},
                          dir / "run");
     ASSERT_EQ(run.exit_code, 0) << run.err;
     EXPECT_NE(run.out.find((dir / output).string()), std::string::npos) << run.out;
@@ -118,13 +123,15 @@ TEST(MayaXmlOutput, SkinWritesTheJsonWeightsAsDeformerWeights) {
   std::size_t covered = 0;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const Element& w = root.children[2 + j];
-    EXPECT_EQ(w.at("source"), joints[j]["joint"].get<std::string>());  // Brachur's IDs are Maya-legal
+    EXPECT_EQ(w.at("source"),
+              joints[j]["joint"].get<std::string>());  // Brachur's IDs are Maya-legal
     EXPECT_EQ(w.at("layer"), std::to_string(j));
     EXPECT_EQ(w.at("deformer"), "skinCluster1");
     ASSERT_EQ(w.children.size(), joints[j]["vertices"].size()) << joints[j]["joint"];
     for (std::size_t k = 0; k < w.children.size(); ++k) {
       EXPECT_EQ(std::stoul(w.children[k].at("index")), joints[j]["vertices"][k].get<std::size_t>());
-      EXPECT_NEAR(std::stod(w.children[k].at("value")), joints[j]["weights"][k].get<double>(), 5e-7);
+      EXPECT_NEAR(std::stod(w.children[k].at("value")), joints[j]["weights"][k].get<double>(),
+                  5e-7);
     }
     covered += w.children.size();
   }
@@ -135,8 +142,8 @@ TEST(MayaXmlOutput, RigTakesTheShapeAndDeformerNames) {
   fs::path dir = fresh_test_dir();
   write_text(dir / "boxes.obj", boxes_obj());
   CliRun run = run_cli({"rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
-                        (dir / "boxes.obj").string(), "-o", (dir / "boxes.xml").string(), "--maya-shape",
-                        "bodyShape", "--maya-deformer", "char:skinCluster3"},
+                        (dir / "boxes.obj").string(), "-o", (dir / "boxes.xml").string(),
+                        "--maya-shape", "bodyShape", "--maya-deformer", "char:skinCluster3"},
                        dir / "run");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const Element root = xml_test::parse(read_file(dir / "boxes.xml"));
@@ -155,7 +162,8 @@ TEST(MayaXmlOutput, ReskinningAGlbWritesItToo) {
                     dir / "run")
                 .exit_code,
             0);
-  CliRun run = run_cli({"skin", (dir / "boxes.glb").string(), "-o", (dir / "re.xml").string()}, dir / "run");
+  CliRun run =
+      run_cli({"skin", (dir / "boxes.glb").string(), "-o", (dir / "re.xml").string()}, dir / "run");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const Element root = xml_test::parse(read_file(dir / "re.xml"));
   EXPECT_EQ(root.children.at(1).at("size"), "16");
@@ -179,16 +187,16 @@ TEST(MayaXmlOutput, ABadMayaNameIsAUsageErrorAndWritesNothing) {
   fs::path dir = fresh_test_dir();
   write_text(dir / "boxes.obj", boxes_obj());
   for (const char* option : {"--maya-shape", "--maya-deformer"}) {
-    CliRun run = run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
-                          (dir / "boxes.obj").string(), "-o", (dir / "out.xml").string(), option,
-                          "2 bad"},
-                         dir / "run");
+    CliRun run =
+        run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
+                 (dir / "boxes.obj").string(), "-o", (dir / "out.xml").string(), option, "2 bad"},
+                dir / "run");
     EXPECT_EQ(run.exit_code, 1) << option << ": " << run.err;
     EXPECT_NE(run.err.find("Maya node name"), std::string::npos) << run.err;
     EXPECT_FALSE(fs::exists(dir / "out.xml"));
   }
-  CliRun wrong_extension = run_cli({"skin", "--rig", brachur_template(), "--mesh", (dir / "boxes.obj").string(),
-                                    "-o", (dir / "out.mb").string()},
+  CliRun wrong_extension = run_cli({"skin", "--rig", brachur_template(), "--mesh",
+                                    (dir / "boxes.obj").string(), "-o", (dir / "out.mb").string()},
                                    dir / "run");
   EXPECT_EQ(wrong_extension.exit_code, 1);
   EXPECT_NE(wrong_extension.err.find(".xml"), std::string::npos) << wrong_extension.err;

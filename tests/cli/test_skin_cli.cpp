@@ -477,7 +477,9 @@ struct BadMesh {
 };
 
 // How ctest lists a case: its file name, not its bytes.
-void PrintTo(const BadMesh& mesh, std::ostream* out) { *out << mesh.file; }
+void PrintTo(const BadMesh& mesh, std::ostream* out) {
+  *out << mesh.file;
+}
 
 std::vector<BadMesh> bad_meshes() {
   std::string glb = two_boxes_glb(true_weights());

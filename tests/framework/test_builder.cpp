@@ -43,7 +43,9 @@ std::string temp_dir() {
   return dir;
 }
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 }  // namespace
 
@@ -66,7 +68,8 @@ TEST(Builder, ModulesListedBeforeTheirParentsStillComeOutParentsFirst) {
 TEST(Mirroring, NamesSwapSidesAndParentsFollowTheirTwin) {
   Rig rig = build(kArms);
   const Skeleton& s = rig.skeleton;
-  for (const char* id : {"arm_R_clavicle", "arm_R_wrist", "finger_R_1", "finger_R_end"}) EXPECT_TRUE(s.find(id)) << id;
+  for (const char* id : {"arm_R_clavicle", "arm_R_wrist", "finger_R_1", "finger_R_end"})
+    EXPECT_TRUE(s.find(id)) << id;
   EXPECT_EQ(s[s.index("finger_R_1")].parent, s.index("arm_R_wrist"));
   EXPECT_EQ(s[s.index("arm_R_clavicle")].parent, s.index("spine_C_2"));
   EXPECT_EQ(s[s.index("arm_R_elbow")].side, "right");
@@ -91,7 +94,9 @@ TEST(Mirroring, OrientationsAreBehaviourMirrored) {
     if (j.side != "left") continue;
     std::string twin = j.id;
     twin.replace(twin.find("_L"), 2, "_R");
-    EXPECT_NEAR(s[s.index(twin)].orientation.angularDistance(mirror_behavior(j.orientation)), 0.0, 1e-9) << j.id;
+    EXPECT_NEAR(s[s.index(twin)].orientation.angularDistance(mirror_behavior(j.orientation)), 0.0,
+                1e-9)
+        << j.id;
   }
   // The right arm's aim axis points back up the chain, so its children sit at negative local X.
   Transform local = s.local(s.index("arm_R_elbow"));
@@ -145,7 +150,8 @@ TEST(Builder, DuplicateIdsAreReportedWithBothModules) {
     {"type": "basic_chain", "name": "a", "length": 1, "guides": {"start": [0,0,0], "end": [0,1,0]}},
     {"type": "basic_chain", "name": "a", "length": 2, "guides": {"start": [0,1,0], "end": [0,2,0]}}]})");
   EXPECT_EQ(e.pointer(), "/modules/1");
-  EXPECT_NE(std::string(e.what()).find("duplicate joint ID 'a_C_1'"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("duplicate joint ID 'a_C_1'"), std::string::npos)
+      << e.what();
 }
 
 TEST(Registry, AnUnknownTypeListsTheKnownTypesAndSuggestsTheClosest) {
@@ -153,7 +159,8 @@ TEST(Registry, AnUnknownTypeListsTheKnownTypesAndSuggestsTheClosest) {
   EXPECT_EQ(e.pointer(), "/modules/0/type");
   std::string what = e.what();
   EXPECT_NE(what.find("did you mean 'basic_finger'"), std::string::npos) << what;
-  for (const std::string& name : ModuleRegistry::instance().names()) EXPECT_NE(what.find(name), std::string::npos) << name;
+  for (const std::string& name : ModuleRegistry::instance().names())
+    EXPECT_NE(what.find(name), std::string::npos) << name;
 }
 
 TEST(Registry, EveryTypeDeclaresHelpForItselfAndEachOption) {
@@ -166,7 +173,8 @@ TEST(Registry, EveryTypeDeclaresHelpForItselfAndEachOption) {
 
 TEST(Options, WrongTypesRangesAndUnknownOptionsAreErrors) {
   auto spine = [](const std::string& extra) {
-    return std::string(R"({"modules": [{"type": "basic_spine", "name": "s", "guides": {"start": [0,0,0], "end": [0,1,0]}, )") +
+    return std::string(
+               R"({"modules": [{"type": "basic_spine", "name": "s", "guides": {"start": [0,0,0], "end": [0,1,0]}, )") +
            extra + "}]}";
   };
   EXPECT_EQ(build_error(spine(R"("length": "three")")).pointer(), "/modules/0/length");
@@ -174,10 +182,14 @@ TEST(Options, WrongTypesRangesAndUnknownOptionsAreErrors) {
   EXPECT_EQ(build_error(spine(R"("length": -2)")).pointer(), "/modules/0/length");
   EXPECT_EQ(build_error(spine(R"("length": 1000000000)")).pointer(), "/modules/0/length");
   EXPECT_EQ(build_error(spine(R"("length": 2.5)")).pointer(), "/modules/0/length");
-  EXPECT_EQ(build_error(spine(R"("options": {"lenght": 2})")).pointer(), "/modules/0/options/lenght");
-  EXPECT_EQ(build_error(spine(R"("length": 2, "options": {"length": 3})")).pointer(), "/modules/0/options/length");
-  Error missing = build_error(R"({"modules": [{"type": "basic_chain", "name": "c", "guides": {"start": [0,0,0], "end": [0,1,0]}}]})");
-  EXPECT_NE(std::string(missing.what()).find("missing option 'length'"), std::string::npos) << missing.what();
+  EXPECT_EQ(build_error(spine(R"("options": {"lenght": 2})")).pointer(),
+            "/modules/0/options/lenght");
+  EXPECT_EQ(build_error(spine(R"("length": 2, "options": {"length": 3})")).pointer(),
+            "/modules/0/options/length");
+  Error missing = build_error(
+      R"({"modules": [{"type": "basic_chain", "name": "c", "guides": {"start": [0,0,0], "end": [0,1,0]}}]})");
+  EXPECT_NE(std::string(missing.what()).find("missing option 'length'"), std::string::npos)
+      << missing.what();
   Rig ok = build(spine(R"("options": {"length": 3})"));
   EXPECT_EQ(ok.skeleton.size(), 4u);
 }
@@ -190,37 +202,51 @@ TEST(Template, BrokenJsonGivesLineAndColumn) {
 }
 
 TEST(Template, ANumberTooLargeForADoubleIsAnInputErrorWithItsPlace) {
-  Error e = build_error("{\"modules\": [\n  {\"type\": \"root\", \"name\": \"r\", \"guides\": {\"start\": [0, 1e999, 0]}}]}", "big.json");
+  Error e = build_error(
+      "{\"modules\": [\n  {\"type\": \"root\", \"name\": \"r\", \"guides\": {\"start\": [0, 1e999, "
+      "0]}}]}",
+      "big.json");
   EXPECT_EQ(e.line(), 2);
   EXPECT_NE(std::string(e.what()).find("1e999"), std::string::npos) << e.what();
 }
 
 TEST(Template, UnknownKeysAndBadNamingAreErrors) {
   EXPECT_EQ(build_error(R"({"modulez": []})").pointer(), "/modulez");
-  EXPECT_EQ(build_error(R"({"naming": {"pattern": "{name}_{side}"}, "modules": []})").pointer(), "/naming/pattern");
-  EXPECT_EQ(build_error(R"({"naming": {"sides": {"left": "X", "right": "X"}}, "modules": []})").pointer(), "/naming/sides");
-  EXPECT_EQ(build_error(R"({"modules": [{"type": "root", "name": "r", "side": "middle"}]})").pointer(), "/modules/0/side");
+  EXPECT_EQ(build_error(R"({"naming": {"pattern": "{name}_{side}"}, "modules": []})").pointer(),
+            "/naming/pattern");
+  EXPECT_EQ(
+      build_error(R"({"naming": {"sides": {"left": "X", "right": "X"}}, "modules": []})").pointer(),
+      "/naming/sides");
+  EXPECT_EQ(
+      build_error(R"({"modules": [{"type": "root", "name": "r", "side": "middle"}]})").pointer(),
+      "/modules/0/side");
 }
 
 TEST(Template, NamingPatternAndSidesComeFromTheTemplate) {
-  Rig rig = build(R"({"naming": {"pattern": "{side}_{name}{index}", "sides": {"left": "lf", "right": "rt"}, "padding": 2},
+  Rig rig = build(
+      R"({"naming": {"pattern": "{side}_{name}{index}", "sides": {"left": "lf", "right": "rt"}, "padding": 2},
     "modules": [{"type": "basic_finger", "name": "finger", "side": "left", "mirror": true, "length": 2,
                  "guides": {"start": [1,0,0], "end": [3,0,0]}}]})");
-  for (const char* id : {"lf_finger01", "lf_finger02", "lf_fingerend", "rt_finger01", "rt_fingerend"})
+  for (const char* id :
+       {"lf_finger01", "lf_finger02", "lf_fingerend", "rt_finger01", "rt_fingerend"})
     EXPECT_TRUE(rig.skeleton.find(id)) << id;
 }
 
 TEST(Guides, AGuidesFileOverridesTheTemplateAndOneTemplateServesTwoCharacters) {
   RigTemplate t = load_template_json(parse_json_text(R"({"modules": [
-    {"type": "basic_tail", "name": "tail", "length": 4, "guides": {"start": [0,0,0], "end": [0,0,-4]}}]})", "t.json"), "t.json");
-  GuideFile small = load_guides_json(json::parse(R"({"modules": {"tail": {"start": [0,1,0], "end": [0,1,-2]}}})"), "small.json");
+    {"type": "basic_tail", "name": "tail", "length": 4, "guides": {"start": [0,0,0], "end": [0,0,-4]}}]})",
+                                                     "t.json"),
+                                     "t.json");
+  GuideFile small = load_guides_json(
+      json::parse(R"({"modules": {"tail": {"start": [0,1,0], "end": [0,1,-2]}}})"), "small.json");
   GuideFile tweak = load_guides_json(json::parse(R"({"tail_C_2": [5,5,5]})"), "tweak.json");
   Rig a = build_rig(t), b = build_rig(t, &small), c = build_rig(t, &tweak);
   EXPECT_NEAR(a.skeleton[4].position.z(), -4, 1e-12);
   EXPECT_NEAR(b.skeleton[4].position.z(), -2, 1e-12);
   EXPECT_NEAR(b.skeleton[0].position.y(), 1, 1e-12);
   EXPECT_EQ(c.skeleton[c.skeleton.index("tail_C_2")].position, Vec3(5, 5, 5));
-  GuideFile unknown = load_guides_json(json::parse(R"({"joints": {"tail_C_9": [0,0,0]}})"), "u.json");
+  GuideFile unknown =
+      load_guides_json(json::parse(R"({"joints": {"tail_C_9": [0,0,0]}})"), "u.json");
   try {
     build_rig(t, &unknown);
     FAIL();
@@ -232,7 +258,8 @@ TEST(Guides, AGuidesFileOverridesTheTemplateAndOneTemplateServesTwoCharacters) {
 
 TEST(Guides, AnExplicitRightSideGuideOverridesTheMirror) {
   RigTemplate t = load_template_json(parse_json_text(kArms, "arms.json"), "arms.json");
-  GuideFile g = load_guides_json(json::parse(R"({"joints": {"arm_R_elbow": [-40, 130, -10]}})"), "g.json");
+  GuideFile g =
+      load_guides_json(json::parse(R"({"joints": {"arm_R_elbow": [-40, 130, -10]}})"), "g.json");
   Rig rig = build_rig(t, &g);
   EXPECT_EQ(rig.skeleton[rig.skeleton.index("arm_R_elbow")].position, Vec3(-40, 130, -10));
   EXPECT_NEAR(rig.skeleton[rig.skeleton.index("arm_L_elbow")].position.x(), 45, 1e-12);
@@ -240,7 +267,9 @@ TEST(Guides, AnExplicitRightSideGuideOverridesTheMirror) {
 
 TEST(Guides, ATwinCanBeGuidedOnItsOwnByItsInstanceName) {
   RigTemplate t = load_template_json(parse_json_text(kArms, "arms.json"), "arms.json");
-  GuideFile g = load_guides_json(json::parse(R"({"modules": {"finger_R": {"start": [-70, 130, 0], "end": [-70, 120, 0]}}})"), "g.json");
+  GuideFile g = load_guides_json(
+      json::parse(R"({"modules": {"finger_R": {"start": [-70, 130, 0], "end": [-70, 120, 0]}}})"),
+      "g.json");
   Rig rig = build_rig(t, &g);
   EXPECT_EQ(rig.skeleton[rig.skeleton.index("finger_R_end")].position, Vec3(-70, 120, 0));
   EXPECT_NEAR(rig.skeleton[rig.skeleton.index("finger_L_end")].position.x(), 84, 1e-12);
@@ -252,7 +281,8 @@ TEST(Extends, AChildAddsAndReplacesModulesByName) {
     {"type": "basic_spine", "name": "spine", "length": 3, "guides": {"start": [0,0,0], "end": [0,3,0]}},
     {"type": "basic_neck", "name": "neck", "parent": "spine_C_3", "guides": {"start": [0,3,0], "end": [0,4,0]}},
     {"type": "basic_tail", "name": "tail", "parent": "spine_C_1", "guides": {"start": [0,0,0], "end": [0,0,-5]}}]})");
-  write(dir + "/child.json", R"({"extends": "base.json", "name": "child", "remove": ["tail"], "modules": [
+  write(dir + "/child.json",
+        R"({"extends": "base.json", "name": "child", "remove": ["tail"], "modules": [
     {"type": "basic_spine", "name": "spine", "length": 5, "guides": {"start": [0,0,0], "end": [0,3,0]}},
     {"type": "basic_chain", "name": "horn", "length": 2, "parent": "neck_C_end", "guides": {"start": [0,4,0], "end": [0,5,1]}}]})");
   Rig rig = build_rig(load_template(dir + "/child.json"));
@@ -296,7 +326,8 @@ TEST(SkeletonFile, TheSameRigGivesTheSameTextAndReadsBack) {
 TEST(SkeletonFile, AFailedWriteLeavesNoFile) {
   std::string dir = temp_dir();
   std::filesystem::create_directories(dir + "/blocker");
-  // The target is an existing folder: the rename fails, and neither target nor temporary remains a file.
+  // The target is an existing folder: the rename fails, and neither target nor temporary remains a
+  // file.
   EXPECT_THROW(write_file_atomically(dir + "/blocker", "text"), OutputError);
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();

@@ -39,8 +39,8 @@ TEST(GuideSpreading, AnyChainLengthFitsTheSameLine) {
 
 TEST(Guides, PerJointPositionsWinOverSpreadOnes) {
   ModuleGuides g;
-  parse_guides(json::parse(R"({"start": [0,0,0], "end": [0,3,0], "joints": {"2": [9,9,9]}})"), "t.json", "/modules/0/guides",
-               {{"1", "a_1"}, {"2", "a_2"}, {"end", "a_end"}}, g);
+  parse_guides(json::parse(R"({"start": [0,0,0], "end": [0,3,0], "joints": {"2": [9,9,9]}})"),
+               "t.json", "/modules/0/guides", {{"1", "a_1"}, {"2", "a_2"}, {"end", "a_end"}}, g);
   auto p = g.chain("", {"a_1", "a_2", "a_end"});
   EXPECT_NEAR(p[0].y(), 0, 1e-12);
   EXPECT_EQ(p[1], Vec3(9, 9, 9));
@@ -50,7 +50,8 @@ TEST(Guides, PerJointPositionsWinOverSpreadOnes) {
 TEST(Guides, AGuideForAnUnknownJointIsAnError) {
   ModuleGuides g;
   try {
-    parse_guides(json::parse(R"({"joints": {"7": [0,0,0]}})"), "t.json", "/modules/0/guides", {{"1", "a_1"}}, g);
+    parse_guides(json::parse(R"({"joints": {"7": [0,0,0]}})"), "t.json", "/modules/0/guides",
+                 {{"1", "a_1"}}, g);
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.pointer(), "/modules/0/guides/joints/7");

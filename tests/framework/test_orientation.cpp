@@ -5,7 +5,9 @@
 using namespace autorig;
 
 namespace {
-Vec3 axis(const Quat& q, int i) { return q.toRotationMatrix().col(i); }
+Vec3 axis(const Quat& q, int i) {
+  return q.toRotationMatrix().col(i);
+}
 }  // namespace
 
 TEST(Orientation, TheAimAxisRunsAlongEachBone) {
@@ -20,7 +22,8 @@ TEST(Orientation, TheEndJointTakesItsParentsOrientation) {
   std::vector<Vec3> p = {{0, 0, 0}, {0, 2, 0}, {1, 3, 0}};
   auto q = orient_chain(p, AxisConvention{}, Quat::Identity());
   EXPECT_NEAR(q[2].angularDistance(q[1]), 0.0, 1e-12);
-  auto single = orient_chain({{1, 1, 1}}, AxisConvention{}, Quat(Eigen::AngleAxisd(0.5, Vec3::UnitY())));
+  auto single =
+      orient_chain({{1, 1, 1}}, AxisConvention{}, Quat(Eigen::AngleAxisd(0.5, Vec3::UnitY())));
   EXPECT_NEAR(single[0].angularDistance(Quat(Eigen::AngleAxisd(0.5, Vec3::UnitY()))), 0.0, 1e-12);
 }
 

@@ -65,7 +65,8 @@ TEST(Skeleton, LocalTransformsComposeBackToWorld) {
 
 TEST(ChainSet, EveryJointAnswersPreviousAndNext) {
   Skeleton s = branching();
-  std::vector<Chain> chains = {{"spine", "spine", {0, 1, 2}, -1}, {"c1", "c", {3, 4}, 2}, {"c2", "c", {5}, 2}};
+  std::vector<Chain> chains = {
+      {"spine", "spine", {0, 1, 2}, -1}, {"c1", "c", {3, 4}, 2}, {"c2", "c", {5}, 2}};
   ChainSet set(s, chains);
   EXPECT_EQ(set.previous(0), 0);  // the rig's root answers itself
   EXPECT_EQ(set.next(0), 1);

@@ -146,9 +146,12 @@ TEST(Configs, OnlyTheRootsPlacementJointMovesNoMeshAndTheSkeletonFileSaysSo) {
   for (const char* name : {"biped", "brachur", "quadruped"}) {
     const Rig rig = build_config(name);
     for (std::size_t i = 0; i < rig.skeleton.size(); ++i)
-      EXPECT_EQ(rig.skeleton[i].deform, rig.skeleton[i].id != "root_C") << name << " " << rig.skeleton[i].id;
-    const Rig back = rig_from_skeleton_json(nlohmann::json::parse(skeleton_to_text(rig)), "x.skeleton.json");
-    for (std::size_t i = 0; i < rig.skeleton.size(); ++i) EXPECT_EQ(back.skeleton[i].deform, rig.skeleton[i].deform);
+      EXPECT_EQ(rig.skeleton[i].deform, rig.skeleton[i].id != "root_C")
+          << name << " " << rig.skeleton[i].id;
+    const Rig back =
+        rig_from_skeleton_json(nlohmann::json::parse(skeleton_to_text(rig)), "x.skeleton.json");
+    for (std::size_t i = 0; i < rig.skeleton.size(); ++i)
+      EXPECT_EQ(back.skeleton[i].deform, rig.skeleton[i].deform);
   }
 }
 

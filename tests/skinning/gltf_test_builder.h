@@ -193,8 +193,8 @@ inline Builder two_bones() {
 
 // two_bones() and a second skin: skin 1 lists tip and a new joint "end" (child of tip, at y = 2),
 // in a mesh space shifted by +10 in x (there tip's bind is at (10, 1, 0), so its IBM translates
-// by (-10, -1, 0)); "end" is node 3. Its mesh "second" is a triangle (10,1,0) (11,1,0) (10,2,0), the first two
-// vertices on tip and the third on end.
+// by (-10, -1, 0)); "end" is node 3. Its mesh "second" is a triangle (10,1,0) (11,1,0) (10,2,0),
+// the first two vertices on tip and the third on end.
 inline Builder two_bones_and_a_second_skin() {
   Builder b = two_bones();
   b.doc["nodes"][1]["children"] = {3};

@@ -35,8 +35,11 @@ inline std::uint32_t add_vertex(Mesh& mesh, const Vec3& p, std::uint32_t object 
 inline void add_box(Mesh& mesh, const Vec3& lo, const Vec3& hi, std::uint32_t object = 0) {
   std::uint32_t v[8];
   for (int i = 0; i < 8; ++i)
-    v[i] = add_vertex(mesh, Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()), object);
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    v[i] = add_vertex(
+        mesh, Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()),
+        object);
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {
     mesh.add_face({v[q[0]], v[q[1]], v[q[2]]});
     mesh.add_face({v[q[0]], v[q[2]], v[q[3]]});
@@ -46,31 +49,43 @@ inline void add_box(Mesh& mesh, const Vec3& lo, const Vec3& hi, std::uint32_t ob
 // The same box as an exporter writes it with split normals: 4 corners of its own per side (24
 // vertices, each corner position three times).
 inline void add_split_box(Mesh& mesh, const Vec3& lo, const Vec3& hi, std::uint32_t object = 0) {
-  auto corner = [&](int i) { return Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()); };
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  auto corner = [&](int i) {
+    return Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  };
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {
-    std::uint32_t a = add_vertex(mesh, corner(q[0]), object), b = add_vertex(mesh, corner(q[1]), object),
-                  c = add_vertex(mesh, corner(q[2]), object), d = add_vertex(mesh, corner(q[3]), object);
+    std::uint32_t a = add_vertex(mesh, corner(q[0]), object),
+                  b = add_vertex(mesh, corner(q[1]), object),
+                  c = add_vertex(mesh, corner(q[2]), object),
+                  d = add_vertex(mesh, corner(q[3]), object);
     mesh.add_face({a, b, c, d});
   }
 }
 
 // A UV sphere: `rings` x `segments` quads, poles as single vertices.
-inline void add_sphere(Mesh& mesh, const Vec3& centre, double radius, int rings = 8, int segments = 12) {
+inline void add_sphere(Mesh& mesh, const Vec3& centre, double radius, int rings = 8,
+                       int segments = 12) {
   const double pi = 3.14159265358979323846;
   const std::uint32_t top = add_vertex(mesh, centre + Vec3(0, radius, 0));
   std::vector<std::uint32_t> ring;
   for (int r = 1; r < rings; ++r)
     for (int s = 0; s < segments; ++s) {
       const double th = pi * r / rings, ph = 2 * pi * s / segments;
-      ring.push_back(add_vertex(mesh, centre + radius * Vec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph))));
+      ring.push_back(
+          add_vertex(mesh, centre + radius * Vec3(std::sin(th) * std::cos(ph), std::cos(th),
+                                                  std::sin(th) * std::sin(ph))));
     }
   const std::uint32_t bottom = add_vertex(mesh, centre - Vec3(0, radius, 0));
-  auto at = [&](int r, int s) { return ring[static_cast<std::size_t>((r - 1) * segments + (s % segments))]; };
+  auto at = [&](int r, int s) {
+    return ring[static_cast<std::size_t>((r - 1) * segments + (s % segments))];
+  };
   for (int s = 0; s < segments; ++s) mesh.add_face({top, at(1, s + 1), at(1, s)});
   for (int r = 1; r + 1 < rings; ++r)
-    for (int s = 0; s < segments; ++s) mesh.add_face({at(r, s), at(r, s + 1), at(r + 1, s + 1), at(r + 1, s)});
-  for (int s = 0; s < segments; ++s) mesh.add_face({bottom, at(rings - 1, s), at(rings - 1, s + 1)});
+    for (int s = 0; s < segments; ++s)
+      mesh.add_face({at(r, s), at(r, s + 1), at(r + 1, s + 1), at(r + 1, s)});
+  for (int s = 0; s < segments; ++s)
+    mesh.add_face({bottom, at(rings - 1, s), at(rings - 1, s + 1)});
 }
 
 // A flat grid of n x n small triangles pairs on the plane y = `y`, x and z in [lo, hi]: many
@@ -78,7 +93,8 @@ inline void add_sphere(Mesh& mesh, const Vec3& centre, double radius, int rings 
 inline void add_dense_cap(Mesh& mesh, double y, double lo, double hi, int n) {
   std::vector<std::uint32_t> v;
   for (int i = 0; i <= n; ++i)
-    for (int k = 0; k <= n; ++k) v.push_back(add_vertex(mesh, Vec3(lo + (hi - lo) * i / n, y, lo + (hi - lo) * k / n)));
+    for (int k = 0; k <= n; ++k)
+      v.push_back(add_vertex(mesh, Vec3(lo + (hi - lo) * i / n, y, lo + (hi - lo) * k / n)));
   auto at = [&](int i, int k) { return v[static_cast<std::size_t>(i * (n + 1) + k)]; };
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < n; ++k) {
@@ -127,8 +143,9 @@ struct StrategyRun {
   }
 };
 
-inline StrategyRun run(autorig::RigidStrategy strategy, const Mesh& mesh, const autorig::Skeleton& sk,
-               const autorig::ChainSet& chains, double review_threshold = 0.5) {
+inline StrategyRun run(autorig::RigidStrategy strategy, const Mesh& mesh,
+                       const autorig::Skeleton& sk, const autorig::ChainSet& chains,
+                       double review_threshold = 0.5) {
   StrategyRun r;
   r.skeleton = &sk;
   r.shells = autorig::find_shells(mesh);
@@ -140,10 +157,16 @@ inline StrategyRun run(autorig::RigidStrategy strategy, const Mesh& mesh, const 
 }
 
 // The shell holding input vertex v.
-inline std::size_t shell_at(const StrategyRun& r, std::uint32_t v) { return static_cast<std::size_t>(r.shells.shell_of.at(v)); }
+inline std::size_t shell_at(const StrategyRun& r, std::uint32_t v) {
+  return static_cast<std::size_t>(r.shells.shell_of.at(v));
+}
 
-inline std::string shared_models() { return std::string(AUTORIG_SHARED_DIR) + "/models"; }
-inline bool shared_models_present() { return std::filesystem::is_directory(shared_models()); }
+inline std::string shared_models() {
+  return std::string(AUTORIG_SHARED_DIR) + "/models";
+}
+inline bool shared_models_present() {
+  return std::filesystem::is_directory(shared_models());
+}
 
 inline std::string temp_file(const std::string& name, const std::string& text) {
   std::filesystem::path dir = std::filesystem::path(AUTORIG_BINARY_DIR) / "test_output" / "rigid";

@@ -38,8 +38,9 @@ TEST(ShellTruth, IsTheJointOfLargestSummedWeightWithItsShareAsRigidity) {
   add_box(mesh, Vec3(5, 0, 0), Vec3(6, 1, 1));  // shell 1: vertices 8..15
   const autorig::Shells shells = autorig::find_shells(mesh);
   std::vector<std::vector<autorig::Influence>> w(16);
-  for (int v = 0; v < 8; ++v) w[v] = {{1, 0.5f}, {2, 0.5f}};  // a tie of joints 1 and 2 per vertex ...
-  w[0] = {{2, 1.0f}};                                            // ... broken by vertex 0
+  for (int v = 0; v < 8; ++v)
+    w[v] = {{1, 0.5f}, {2, 0.5f}};  // a tie of joints 1 and 2 per vertex ...
+  w[0] = {{2, 1.0f}};               // ... broken by vertex 0
   for (int v = 8; v < 16; ++v) w[v] = {{0, 1.0f}};
   w[15] = {{0, 0.2f}, {3, 0.8f}};
   const auto truth = autorig::shell_truth(shells, weights(w), 4);
@@ -68,13 +69,16 @@ TEST(ShellTruth, AnAnswerKeyOfTheWrongSizeOrJointIsAnError) {
   Mesh mesh;
   add_box(mesh, Vec3(0, 0, 0), Vec3(1, 1, 1));
   const autorig::Shells shells = autorig::find_shells(mesh);
-  EXPECT_THROW(autorig::shell_truth(shells, weights(std::vector<std::vector<autorig::Influence>>(7)), 2), autorig::Error);
+  EXPECT_THROW(
+      autorig::shell_truth(shells, weights(std::vector<std::vector<autorig::Influence>>(7)), 2),
+      autorig::Error);
   std::vector<std::vector<autorig::Influence>> w(8, {{5, 1.0f}});
   EXPECT_THROW(autorig::shell_truth(shells, weights(w), 2), autorig::Error);
 }
 
 TEST(Evaluate, CountsShellsRigidCorrectFlaggedAndWrongButNotFlagged) {
-  const std::vector<autorig::ShellTruth> truth = {{0, 1.0}, {1, 0.96}, {2, 0.95}, {3, 0.5}, {4, 0.94}};
+  const std::vector<autorig::ShellTruth> truth = {
+      {0, 1.0}, {1, 0.96}, {2, 0.95}, {3, 0.5}, {4, 0.94}};
   const std::vector<autorig::ShellAssignment> a = {
       assigned(0),        // rigid, correct
       assigned(2, true),  // rigid, wrong, flagged
@@ -96,15 +100,19 @@ TEST(Evaluate, DifferentCountsOfTruthsAndAssignmentsAreAnError) {
 }
 
 TEST(Evaluate, TheSharedModelsHaveTheRefereesShellAndRigidCounts) {
-  if (!shared_models_present()) GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
+  if (!shared_models_present())
+    GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
   // referee.py table: shells and rigid shells per model.
   struct Counts {
     const char* file;
     std::size_t shells, rigid;
   };
-  const Counts models[] = {{"Skeleton.glb", 17, 17},           {"godot_3DGodotRobot.glb", 42, 32},
-                           {"godot_ccdik_robotic_arm.glb", 21, 21}, {"godot_platformer_enemy.glb", 13, 0},
-                           {"RobotExpressive.glb", 2, 0},      {"godot_platformer_robot.glb", 1, 0}};
+  const Counts models[] = {{"Skeleton.glb", 17, 17},
+                           {"godot_3DGodotRobot.glb", 42, 32},
+                           {"godot_ccdik_robotic_arm.glb", 21, 21},
+                           {"godot_platformer_enemy.glb", 13, 0},
+                           {"RobotExpressive.glb", 2, 0},
+                           {"godot_platformer_robot.glb", 1, 0}};
   for (const Counts& m : models) {
     const autorig::SkinnedFile f = autorig::read_skinned_gltf(shared_models() + "/" + m.file);
     const autorig::Shells shells = autorig::find_shells(f.mesh);

@@ -316,17 +316,19 @@ TEST(GltfRead, WeightsOffByMoreThanTheValidatorsToleranceAreCountedWithTheirAcce
   const float one_ulp = std::nextafter(1.0f, 2.0f), two_ulps = std::nextafter(one_ulp, 2.0f);
   // Vertex 0 sums to 0.9995 (as in Skeleton.glb); vertex 1 to 1 exactly; vertex 2 one float
   // step over 1 (within 2e-7, not reported), vertex 3 two steps (over it, reported).
-  std::vector<float> weights = {0.5f, 0.4995f, 0, 0, 0.75f, 0.25f, 0, 0,
-                                one_ulp, 0, 0, 0, two_ulps, 0, 0, 0};
+  std::vector<float> weights = {0.5f,    0.4995f, 0, 0, 0.75f,    0.25f, 0, 0,
+                                one_ulp, 0,       0, 0, two_ulps, 0,     0, 0};
   std::vector<std::uint8_t> joints = {0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
   json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
   attributes["WEIGHTS_0"] = b.accessor(weights, kFloat, "VEC4");
   attributes["JOINTS_0"] = b.accessor(joints, kUnsignedByte, "VEC4");
   const int accessor = attributes["WEIGHTS_0"].get<int>();
   SkinnedFile f = read_skinned_gltf(b.write_glb("off_sums.glb"));
-  EXPECT_TRUE(has_warning(f, "2 vertices have weights that do not sum to 1 (off by up to 0.0005) "
-                             "in accessor " + std::to_string(accessor) +
-                             " (WEIGHTS_0 of /meshes/0/primitives/0): renormalised"))
+  EXPECT_TRUE(has_warning(f,
+                          "2 vertices have weights that do not sum to 1 (off by up to 0.0005) "
+                          "in accessor " +
+                              std::to_string(accessor) +
+                              " (WEIGHTS_0 of /meshes/0/primitives/0): renormalised"))
       << (f.warnings.empty() ? "" : f.warnings[0]);
   for (std::size_t v = 0; v < 4; ++v) EXPECT_NEAR(sum_of(f.answer_key, v), 1.0, 1e-6) << v;
   EXPECT_NEAR(weight_of(f.answer_key, 0, 0), 0.5 / 0.9995, 1e-6);
@@ -345,8 +347,9 @@ TEST(GltfRead, JointsThatCarryNoWeightAreKeptWithAWarningNamingTheSkin) {
   b.doc["skins"][0]["inverseBindMatrices"] = b.accessor(ibm, kFloat, "MAT4");
   b.doc["skins"][0]["name"] = "body";
   SkinnedFile f = read_skinned_gltf(b.write_glb("unused_joint.glb"));
-  EXPECT_TRUE(has_warning(f, "1 of 3 joints carry no weight in the file (skin 0 'body': 1 of 3): "
-                             "helper; kept in the skeleton"))
+  EXPECT_TRUE(has_warning(f,
+                          "1 of 3 joints carry no weight in the file (skin 0 'body': 1 of 3): "
+                          "helper; kept in the skeleton"))
       << (f.warnings.empty() ? "" : f.warnings[0]);
   ASSERT_EQ(f.rig.skeleton.size(), 3u);
   EXPECT_EQ(f.rig.skeleton[2].id, "helper");

@@ -329,7 +329,6 @@ std::vector<int> dominant_joints(const SkinnedFile& f) {
   return out;
 }
 
-
 // The Khronos glTF Validator (tools/validator/validate.mjs) on `output`, which autorig wrote from
 // `input` ("" for none): every error it has must be one the input already had (the fixtures here
 // carry some on purpose: a fake image, a texture without TEXCOORD_0), so that what autorig adds
@@ -358,14 +357,15 @@ void expect_validator_adds_no_error(const std::string& input, const std::string&
         current = file;
         counts[file] = line;
       }
-    if (line.rfind("  error ", 0) == 0) codes[current].insert(line.substr(8, line.find(' ', 8) - 8));
+    if (line.rfind("  error ", 0) == 0)
+      codes[current].insert(line.substr(8, line.find(' ', 8) - 8));
   }
   ASSERT_TRUE(counts.count(output)) << read_bytes(log);
   std::cout << counts[output] << "\n";
   for (const std::string& code : codes[output])
-    EXPECT_TRUE(codes[input].count(code)) << output << ": the validator reports " << code
-                                          << ", which the input did not have:\n"
-                                          << read_bytes(log);
+    EXPECT_TRUE(codes[input].count(code))
+        << output << ": the validator reports " << code << ", which the input did not have:\n"
+        << read_bytes(log);
 }
 }  // namespace
 

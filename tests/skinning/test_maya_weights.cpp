@@ -23,14 +23,17 @@ namespace {
 using xml_test::Element;
 
 autorig::Skeleton chain3() {
-  return skeleton({{"root", "", Vec3(0, 0, 0)}, {"mid", "root", Vec3(0, 10, 0)}, {"tip", "mid", Vec3(0, 20, 0)}});
+  return skeleton({{"root", "", Vec3(0, 0, 0)},
+                   {"mid", "root", Vec3(0, 10, 0)},
+                   {"tip", "mid", Vec3(0, 20, 0)}});
 }
 
 // Five vertices in no particular spatial order, so that "in order" means the mesh's order.
 Mesh five_points() {
   Mesh mesh;
   mesh.file = "meshes/five.obj";
-  for (const Vec3& p : {Vec3(3, 1, -2), Vec3(-1.5, 0.25, 7), Vec3(0, 0, 0), Vec3(10, -4, 0.125), Vec3(-0.5, 9, 2)})
+  for (const Vec3& p :
+       {Vec3(3, 1, -2), Vec3(-1.5, 0.25, 7), Vec3(0, 0, 0), Vec3(10, -4, 0.125), Vec3(-0.5, 9, 2)})
     add_vertex(mesh, p);
   mesh.add_face({0, 1, 2});
   mesh.add_face({2, 3, 4});
@@ -89,7 +92,8 @@ TEST(MayaWeightsXml, HasTheDocumentedStructure) {
 
   const Element& shape = root.children[1];
   ASSERT_EQ(shape.name, "shape");
-  EXPECT_EQ(shape.attribute_names(), (std::vector<std::string>{"name", "group", "stride", "size", "max"}));
+  EXPECT_EQ(shape.attribute_names(),
+            (std::vector<std::string>{"name", "group", "stride", "size", "max"}));
   EXPECT_EQ(shape.at("name"), "fiveShape");
   EXPECT_EQ(shape.at("group"), "0");
   EXPECT_EQ(shape.at("stride"), "3");
@@ -163,11 +167,13 @@ TEST(MayaWeightsXml, WeightsReadBackAsGiven) {
 TEST(MayaWeightsXml, WeightPrecisionIsTheDecimalsWritten) {
   autorig::MayaWeightsOptions options;
   options.weight_precision = 3;
-  const Element root = xml_test::parse(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options));
+  const Element root =
+      xml_test::parse(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options));
   EXPECT_EQ(root.children.at(2).children.at(1).at("value"), "0.300");
   EXPECT_EQ(root.children.at(4).children.at(0).at("value"), "0.700");
   options.weight_precision = 0;
-  EXPECT_THROW(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options), autorig::Error);
+  EXPECT_THROW(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options),
+               autorig::Error);
 }
 
 TEST(MayaWeightsXml, RigidSkinOfAMeshRoundTrips) {
@@ -180,7 +186,8 @@ TEST(MayaWeightsXml, RigidSkinOfAMeshRoundTrips) {
   rig.skeleton = chain3();
   rig.chains = hierarchy_chains(rig.skeleton);
   const autorig::RigidSkinResult result = autorig::rigid_skin(mesh, rig, {});
-  const Element root = xml_test::parse(autorig::maya_weights_xml(mesh, rig.skeleton, result.weights));
+  const Element root =
+      xml_test::parse(autorig::maya_weights_xml(mesh, rig.skeleton, result.weights));
   const auto back = read_back(root);
   ASSERT_EQ(back.size(), mesh.vertex_count());
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -197,7 +204,8 @@ TEST(MayaWeightsXml, NamesAreConfigurableAndEscaped) {
   options.deformer = "rig:skinCluster7";
   options.file_name = "a \"quoted\" <name> & more";
   options.group = 27;
-  const Element root = xml_test::parse(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options));
+  const Element root =
+      xml_test::parse(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options));
   EXPECT_EQ(root.children.at(0).at("fileName"), options.file_name);
   EXPECT_EQ(root.children.at(1).at("name"), "rig:bodyShape");
   EXPECT_EQ(root.children.at(1).at("group"), "27");
@@ -207,7 +215,8 @@ TEST(MayaWeightsXml, NamesAreConfigurableAndEscaped) {
   }
   for (const char* bad : {"", "2body", "body Shape", "a::b", "body-shape"}) {
     options.deformer = bad;
-    EXPECT_THROW(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options), autorig::Error)
+    EXPECT_THROW(autorig::maya_weights_xml(five_points(), chain3(), mixed_weights(), options),
+                 autorig::Error)
         << bad;
   }
 }
@@ -220,7 +229,8 @@ TEST(MayaWeightsXml, JointNamesBecomeLegalAndUniqueMayaNames) {
                                          {"ok_C_1", "arm-L", Vec3(0, 4, 0)}});
   EXPECT_EQ(autorig::maya_node_names(sk),
             (std::vector<std::string>{"arm_L", "arm_L_1", "_2nd_joint", "arm_L_2", "ok_C_1"}));
-  for (const std::string& name : autorig::maya_node_names(sk)) EXPECT_TRUE(autorig::is_maya_node_name(name));
+  for (const std::string& name : autorig::maya_node_names(sk))
+    EXPECT_TRUE(autorig::is_maya_node_name(name));
   EXPECT_EQ(autorig::maya_shape_name("out/brachur mesh.v2.obj"), "brachur_mesh_v2Shape");
   EXPECT_EQ(autorig::maya_shape_name("3d.obj"), "_3dShape");
 }
@@ -234,8 +244,9 @@ TEST(MayaWeightsXml, RefusesWeightsThatDoNotFitTheMeshOrSkeleton) {
 
 TEST(XmlTestParser, RejectsWhatIsNotWellFormed) {
   // The checker the tests above rely on must be able to fail.
-  for (const char* bad : {"<a>", "<a></b>", "<a x=\"1\" x=\"2\"/>", "<a x=1/>", "<a/><b/>", "<a>text</a>",
-                          "<a x=\"&bogus;\"/>", "<a x=\"<\"/>", "<ax=\"1\"/>"})
+  for (const char* bad : {"<a>", "<a></b>", "<a x=\"1\" x=\"2\"/>", "<a x=1/>", "<a/><b/>",
+                          "<a>text</a>", "<a x=\"&bogus;\"/>", "<a x=\"<\"/>", "<ax=\"1\"/>"})
     EXPECT_THROW(xml_test::parse(bad), std::runtime_error) << bad;
-  EXPECT_EQ(xml_test::parse("<?xml version=\"1.0\"?>\n<a k='v &amp; w'><b/></a>\n").at("k"), "v & w");
+  EXPECT_EQ(xml_test::parse("<?xml version=\"1.0\"?>\n<a k='v &amp; w'><b/></a>\n").at("k"),
+            "v & w");
 }

@@ -17,7 +17,8 @@ using autorig::Error;
 namespace {
 
 autorig::Skeleton chain3() {
-  return skeleton({{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}, {"C", "B", Vec3(0, 20, 0)}});
+  return skeleton(
+      {{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}, {"C", "B", Vec3(0, 20, 0)}});
 }
 
 // Two pieces: A's link and a split box near B (the one a rigger fixes).
@@ -28,10 +29,14 @@ Mesh two_pieces() {
   return mesh;
 }
 
-std::string override_file(const autorig::ShellKey& key, const std::string& joint, const std::string& name) {
-  return temp_file(name, fmt::format(R"({{"overrides": [{{"shell": {{"center": [{:.17g}, {:.17g}, {:.17g}], "vertices": {}}},
+std::string override_file(const autorig::ShellKey& key, const std::string& joint,
+                          const std::string& name) {
+  return temp_file(
+      name,
+      fmt::format(
+          R"({{"overrides": [{{"shell": {{"center": [{:.17g}, {:.17g}, {:.17g}], "vertices": {}}},
                                        "joint": "{}", "note": "the guard"}}]}})",
-                                     key.center.x(), key.center.y(), key.center.z(), key.welded_vertices, joint));
+          key.center.x(), key.center.y(), key.center.z(), key.welded_vertices, joint));
 }
 
 // The same mesh with its vertices in another order (faces renumbered to match).
@@ -48,7 +53,8 @@ Mesh renumbered(const Mesh& mesh) {
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     std::vector<std::uint32_t> face;
-    for (std::uint32_t k = mesh.face_start[f]; k < mesh.face_start[f + 1]; ++k) face.push_back(new_index[mesh.face_vertices[k]]);
+    for (std::uint32_t k = mesh.face_start[f]; k < mesh.face_start[f + 1]; ++k)
+      face.push_back(new_index[mesh.face_vertices[k]]);
     out.add_face(face.data(), face.size());
   }
   return out;
@@ -91,7 +97,8 @@ TEST(Overrides, SurviveRenumberedVerticesAndResplitSeams) {
   const autorig::Skeleton sk = chain3();
   const auto chains = hierarchy_chains(sk);
   const autorig::Shells shells = autorig::find_shells(original);
-  const std::string path = override_file(autorig::shell_key(original, shells, 1), "C", "renumber.json");
+  const std::string path =
+      override_file(autorig::shell_key(original, shells, 1), "C", "renumber.json");
   const autorig::OverrideSet set = autorig::load_overrides(path);
 
   // A re-export: vertex order changed, and the split box re-split (written as shared corners).
@@ -108,7 +115,8 @@ TEST(Overrides, SurviveRenumberedVerticesAndResplitSeams) {
     if (fit.shell[s].overridden) {
       ++overridden;
       EXPECT_EQ(fit.joint(s), "C");
-      EXPECT_NEAR((autorig::shell_key(reexport, fit.shells, s).center - Vec3(3, 10, 0)).norm(), 0, 1e-5);
+      EXPECT_NEAR((autorig::shell_key(reexport, fit.shells, s).center - Vec3(3, 10, 0)).norm(), 0,
+                  1e-5);
     }
   EXPECT_EQ(overridden, 1u);
 }
@@ -121,7 +129,8 @@ TEST(Overrides, AnOverrideThatMatchesNoShellIsReportedAndChangesNothing) {
   const auto before = fit.shell;
   autorig::ShellKey wrong = autorig::shell_key(mesh, fit.shells, 1);
   wrong.welded_vertices = 9;  // no shell has nine
-  const autorig::OverrideSet set = autorig::load_overrides(override_file(wrong, "C", "unmatched.json"));
+  const autorig::OverrideSet set =
+      autorig::load_overrides(override_file(wrong, "C", "unmatched.json"));
   const autorig::RigidInput input{mesh, fit.shells, sk, chains};
   const std::vector<std::string> unmatched = autorig::apply_overrides(set, input, fit.shell);
   ASSERT_EQ(unmatched.size(), 1u);
@@ -132,12 +141,13 @@ TEST(Overrides, AnOverrideThatMatchesNoShellIsReportedAndChangesNothing) {
 
 TEST(Overrides, AnUnknownJointIsAnErrorThatSuggestsTheClosestName) {
   const Mesh mesh = two_pieces();
-  const autorig::Skeleton sk = skeleton({{"arm_L_shoulder", "", Vec3(0, 0, 0)}, {"arm_L_elbow", "arm_L_shoulder", Vec3(0, 10, 0)}});
+  const autorig::Skeleton sk = skeleton(
+      {{"arm_L_shoulder", "", Vec3(0, 0, 0)}, {"arm_L_elbow", "arm_L_shoulder", Vec3(0, 10, 0)}});
   const auto chains = hierarchy_chains(sk);
   StrategyRun fit = run(autorig::rigid_bone_fit, mesh, sk, chains);
   const auto before = fit.shell;
-  const autorig::OverrideSet set =
-      autorig::load_overrides(override_file(autorig::shell_key(mesh, fit.shells, 1), "arm_L_elbw", "unknown.json"));
+  const autorig::OverrideSet set = autorig::load_overrides(
+      override_file(autorig::shell_key(mesh, fit.shells, 1), "arm_L_elbw", "unknown.json"));
   const autorig::RigidInput input{mesh, fit.shells, sk, chains};
   try {
     autorig::apply_overrides(set, input, fit.shell);
@@ -150,7 +160,9 @@ TEST(Overrides, AnUnknownJointIsAnErrorThatSuggestsTheClosestName) {
 }
 
 TEST(Overrides, BrokenJsonIsAnErrorWithLineAndColumn) {
-  const std::string path = temp_file("broken.json", "{\"overrides\": [\n  {\"shell\": {\"center\": [1, 2, 3] \"vertices\": 8}}\n]}\n");
+  const std::string path =
+      temp_file("broken.json",
+                "{\"overrides\": [\n  {\"shell\": {\"center\": [1, 2, 3] \"vertices\": 8}}\n]}\n");
   try {
     autorig::load_overrides(path);
     FAIL() << "expected an Error";
@@ -171,10 +183,14 @@ TEST(Overrides, WrongShapesAreErrorsThatSayWhere) {
       {R"({"overides": []})", "", "did you mean 'overrides'"},
       {R"({"overrides": {}})", "/overrides", "list"},
       {R"({"overrides": [{"joint": "A"}]})", "/overrides/0", "shell"},
-      {R"({"overrides": [{"shell": {"center": [1, 2], "vertices": 3}, "joint": "A"}]})", "/overrides/0/shell/center", "three"},
-      {R"({"overrides": [{"shell": {"center": [1, 2, 3], "vertices": 0}, "joint": "A"}]})", "/overrides/0/shell/vertices", "positive"},
-      {R"({"overrides": [{"shell": {"center": [1, 2, 3], "vertices": 4}, "joint": 7}]})", "/overrides/0/joint", "name"},
-      {R"({"overrides": [{"shell": {"center": [1, 2, 3], "vertices": 4}, "joint": "A", "nite": "x"}]})", "/overrides/0", "note"},
+      {R"({"overrides": [{"shell": {"center": [1, 2], "vertices": 3}, "joint": "A"}]})",
+       "/overrides/0/shell/center", "three"},
+      {R"({"overrides": [{"shell": {"center": [1, 2, 3], "vertices": 0}, "joint": "A"}]})",
+       "/overrides/0/shell/vertices", "positive"},
+      {R"({"overrides": [{"shell": {"center": [1, 2, 3], "vertices": 4}, "joint": 7}]})",
+       "/overrides/0/joint", "name"},
+      {R"({"overrides": [{"shell": {"center": [1, 2, 3], "vertices": 4}, "joint": "A", "nite": "x"}]})",
+       "/overrides/0", "note"},
   };
   int i = 0;
   for (const Case& c : cases) {

@@ -108,16 +108,19 @@ TEST(FindShells, ShellsAreNumberedByTheirLowestVertexAndMembersAscend) {
   Mesh faces_first;
   faces_first.positions = reordered.positions;
   for (std::size_t f = reordered.face_count(); f-- > 0;)
-    faces_first.add_face(&reordered.face_vertices[reordered.face_start[f]], reordered.face_start[f + 1] - reordered.face_start[f]);
+    faces_first.add_face(&reordered.face_vertices[reordered.face_start[f]],
+                         reordered.face_start[f + 1] - reordered.face_start[f]);
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
-    faces_first.add_face(&mesh.face_vertices[mesh.face_start[f]], mesh.face_start[f + 1] - mesh.face_start[f]);
+    faces_first.add_face(&mesh.face_vertices[mesh.face_start[f]],
+                         mesh.face_start[f + 1] - mesh.face_start[f]);
   const Shells s = find_shells(faces_first);
   ASSERT_EQ(s.count(), 3u);
   EXPECT_EQ(s.shell_of[0], 0);
   EXPECT_EQ(s.shell_of[8], 1);
   EXPECT_EQ(s.shell_of[16], 2);
   for (std::size_t k = 0; k < 3; ++k)
-    for (std::uint32_t i = s.start[k] + 1; i < s.start[k + 1]; ++i) EXPECT_LT(s.members[i - 1], s.members[i]);
+    for (std::uint32_t i = s.start[k] + 1; i < s.start[k + 1]; ++i)
+      EXPECT_LT(s.members[i - 1], s.members[i]);
 }
 
 TEST(FindShells, PositionsInOneCellOfAMillionthOfTheModelSizeWeldAndFartherOnesDoNot) {
@@ -126,11 +129,13 @@ TEST(FindShells, PositionsInOneCellOfAMillionthOfTheModelSizeWeldAndFartherOnesD
   add_box(mesh, Vec3(0, 0, 0), Vec3(1, 1, 1));
   // A triangle whose first corner is 4e-7 from box corner 7 (same cell), the others elsewhere.
   const std::uint32_t near = add_vertex(mesh, Vec3(1, 1, 1 - 4e-7));
-  const std::uint32_t x = add_vertex(mesh, Vec3(0.5, 0.5, 2)), y = add_vertex(mesh, Vec3(0.6, 0.5, 2));
+  const std::uint32_t x = add_vertex(mesh, Vec3(0.5, 0.5, 2)),
+                      y = add_vertex(mesh, Vec3(0.6, 0.5, 2));
   mesh.add_face({near, x, y});
   // And one 1e-3 away (hundreds of cells): a shell of its own.
   const std::uint32_t far = add_vertex(mesh, Vec3(1, 1, 1 - 1e-3));
-  const std::uint32_t p = add_vertex(mesh, Vec3(-0.5, 0.5, 2)), q = add_vertex(mesh, Vec3(-0.6, 0.5, 2));
+  const std::uint32_t p = add_vertex(mesh, Vec3(-0.5, 0.5, 2)),
+                      q = add_vertex(mesh, Vec3(-0.6, 0.5, 2));
   mesh.add_face({far, p, q});
   ASSERT_NE(mesh.positions[near], mesh.positions[7]);
   const Shells s = find_shells(mesh);

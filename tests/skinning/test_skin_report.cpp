@@ -11,7 +11,8 @@ using namespace rigid_test;
 namespace {
 
 autorig::Skeleton chain3() {
-  return skeleton({{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}, {"C", "B", Vec3(0, 20, 0)}});
+  return skeleton(
+      {{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}, {"C", "B", Vec3(0, 20, 0)}});
 }
 
 }  // namespace
@@ -46,7 +47,8 @@ TEST(ShellReport, ListsEveryShellWithItsKeyJointConfidenceReasonAndCandidates) {
   add_box(mesh, Vec3(-1, 1, -1), Vec3(1, 9, 1));
   add_split_box(mesh, Vec3(-1, 14, 3), Vec3(1, 16, 5));
   const auto chains = hierarchy_chains(sk);
-  const StrategyRun fit = run(autorig::rigid_bone_fit, mesh, sk, chains, 1.01);  // everything flagged
+  const StrategyRun fit =
+      run(autorig::rigid_bone_fit, mesh, sk, chains, 1.01);  // everything flagged
   const autorig::RigidInput input{mesh, fit.shells, sk, chains};
   const auto j = autorig::shell_report_to_json(input, fit.shell, "bone_fit");
   EXPECT_EQ(j["format"], "autorig-shell-report");
@@ -83,7 +85,9 @@ TEST(ShellReport, TheSameInputGivesTheSameText) {
     const StrategyRun fit = run(autorig::rigid_bone_fit, mesh, sk, chains);
     const autorig::RigidInput input{mesh, fit.shells, sk, chains};
     return autorig::shell_report_to_json(input, fit.shell, "bone_fit").dump(2) +
-           autorig::weights_to_json(sk, autorig::Weights::rigid(autorig::joints_per_vertex(input, fit.shell))).dump(2);
+           autorig::weights_to_json(
+               sk, autorig::Weights::rigid(autorig::joints_per_vertex(input, fit.shell)))
+               .dump(2);
   };
   EXPECT_EQ(text(), text());
 }

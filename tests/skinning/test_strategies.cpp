@@ -21,7 +21,8 @@ namespace {
 
 // A straight chain A(0,0,0) -> B(0,10,0) -> C(0,20,0), C a leaf.
 autorig::Skeleton straight_chain() {
-  return skeleton({{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}, {"C", "B", Vec3(0, 20, 0)}});
+  return skeleton(
+      {{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}, {"C", "B", Vec3(0, 20, 0)}});
 }
 
 }  // namespace
@@ -51,7 +52,8 @@ TEST(BoneFit, VertexDensityDoesNotVoteOnlyAreaDoes) {
   const auto chains = hierarchy_chains(sk);
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, chains);
   ASSERT_EQ(fit.shells.count(), 1u);
-  EXPECT_EQ(run(rigid_nearest_center, mesh, sk, chains).joint(0), "B") << "the vertex mean is pulled to the cap";
+  EXPECT_EQ(run(rigid_nearest_center, mesh, sk, chains).joint(0), "B")
+      << "the vertex mean is pulled to the cap";
   EXPECT_EQ(fit.joint(0), "A") << fit.shell[0].reason;
   EXPECT_FALSE(fit.shell[0].flagged) << fit.shell[0].reason;
 }
@@ -60,7 +62,7 @@ TEST(BoneFit, ALeafJointTakesThePieceBeyondIt) {
   // B is a leaf; its bone continues A -> B's direction. The hand past the wrist is B's.
   const autorig::Skeleton sk = skeleton({{"A", "", Vec3(0, 0, 0)}, {"B", "A", Vec3(0, 10, 0)}});
   Mesh mesh;
-  add_box(mesh, Vec3(-1, 1, -1), Vec3(1, 9, 1));     // shell 0: A's link
+  add_box(mesh, Vec3(-1, 1, -1), Vec3(1, 9, 1));        // shell 0: A's link
   add_box(mesh, Vec3(-1.5, 11, -1), Vec3(1.5, 18, 1));  // shell 1: beyond the leaf
   const auto chains = hierarchy_chains(sk);
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, chains);
@@ -72,8 +74,8 @@ TEST(BoneFit, ALeafJointTakesThePieceBeyondIt) {
 TEST(BoneFit, ABoltOnALinkNearTheNextJointStaysWithTheLink) {
   const autorig::Skeleton sk = straight_chain();
   Mesh mesh;
-  add_box(mesh, Vec3(-1, 0.5, -1), Vec3(1, 9.5, 1));          // shell 0: A's link
-  add_box(mesh, Vec3(1, 8.9, -0.2), Vec3(1.4, 9.3, 0.2));     // shell 1: a bolt on its side, by B
+  add_box(mesh, Vec3(-1, 0.5, -1), Vec3(1, 9.5, 1));       // shell 0: A's link
+  add_box(mesh, Vec3(1, 8.9, -0.2), Vec3(1.4, 9.3, 0.2));  // shell 1: a bolt on its side, by B
   const auto chains = hierarchy_chains(sk);
   EXPECT_EQ(run(rigid_nearest_center, mesh, sk, chains).joint(1), "B");
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, chains);
@@ -94,8 +96,8 @@ TEST(BoneFit, TwoPiecesCentredOnOneJointGoToItsTwoSides) {
   // A hinge at B: one piece reaches further down toward A, the other further up toward C.
   const autorig::Skeleton sk = straight_chain();
   Mesh mesh;
-  add_box(mesh, Vec3(-2, 8.9, -0.5), Vec3(2, 10.7, 0.5));    // shell 0: more of it below B
-  add_box(mesh, Vec3(-1, 9.3, -1), Vec3(1, 10.9, 1));        // shell 1: more of it above B
+  add_box(mesh, Vec3(-2, 8.9, -0.5), Vec3(2, 10.7, 0.5));  // shell 0: more of it below B
+  add_box(mesh, Vec3(-1, 9.3, -1), Vec3(1, 10.9, 1));      // shell 1: more of it above B
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, hierarchy_chains(sk));
   EXPECT_EQ(fit.joint(0), "A") << fit.shell[0].reason;
   EXPECT_EQ(fit.joint(1), "B") << fit.shell[1].reason;
@@ -105,21 +107,22 @@ TEST(BoneFit, APieceClearlyOnOneSideOfAJointMakesTheCentredOneMateWithTheOtherSi
   const autorig::Skeleton sk = straight_chain();
   Mesh mesh;
   add_box(mesh, Vec3(-2, 8.2, -0.5), Vec3(2, 10.4, 0.5));  // shell 0: mostly below B (A's fork)
-  add_sphere(mesh, Vec3(0, 10, 0), 1.0);                    // shell 1: the ball in it
+  add_sphere(mesh, Vec3(0, 10, 0), 1.0);                   // shell 1: the ball in it
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, hierarchy_chains(sk));
   EXPECT_EQ(fit.joint(0), "A") << fit.shell[0].reason;
   EXPECT_EQ(fit.joint(1), "B") << fit.shell[1].reason;
 }
 
-TEST(BoneFit, ASideJointTakesOnlyPiecesThatContainItAndOtherwiseTheShellIsFlaggedWhileItMovesNothing) {
+TEST(BoneFit,
+     ASideJointTakesOnlyPiecesThatContainItAndOtherwiseTheShellIsFlaggedWhileItMovesNothing) {
   // Head's bone goes up to HeadTop; Eye is a side leaf in front of it.
   const autorig::Skeleton sk = skeleton({{"Neck", "", Vec3(0, 0, 0)},
                                          {"Head", "Neck", Vec3(0, 10, 0)},
                                          {"HeadTop", "Head", Vec3(0, 20, 0)},
                                          {"Eye", "Head", Vec3(0, 15, 4)}});
   Mesh both;
-  add_box(both, Vec3(-1, 14, 3), Vec3(1, 16, 5));     // shell 0: contains Eye
-  add_box(both, Vec3(3, 14, 4), Vec3(5, 16, 6));      // shell 1: beside it, Eye does not reach
+  add_box(both, Vec3(-1, 14, 3), Vec3(1, 16, 5));  // shell 0: contains Eye
+  add_box(both, Vec3(3, 14, 4), Vec3(5, 16, 6));   // shell 1: beside it, Eye does not reach
   const StrategyRun fit = run(rigid_bone_fit, both, sk, hierarchy_chains(sk));
   EXPECT_EQ(fit.joint(0), "Eye");
   EXPECT_EQ(fit.joint(1), "Head");
@@ -143,10 +146,10 @@ TEST(BoneFit, AnEyeNestedInItsSocketGoesToTheLookAtJointThatWouldMoveNothing) {
                                          {"HeadTop", "Head", Vec3(0, 20, 0)},
                                          {"Eyes", "Head", Vec3(0, 15, 4)}});
   Mesh mesh;
-  add_box(mesh, Vec3(-6, 10.5, -5), Vec3(6, 19.5, 5));     // shell 0: the head
-  add_box(mesh, Vec3(2, 14, 3), Vec3(4, 16, 4.8));         // shell 1: the left socket
-  add_box(mesh, Vec3(2.5, 14.5, 4.5), Vec3(3.5, 15.5, 4.7));  // shell 2: the left eye
-  add_box(mesh, Vec3(-4, 14, 3), Vec3(-2, 16, 4.8));       // shell 3: the right socket
+  add_box(mesh, Vec3(-6, 10.5, -5), Vec3(6, 19.5, 5));          // shell 0: the head
+  add_box(mesh, Vec3(2, 14, 3), Vec3(4, 16, 4.8));              // shell 1: the left socket
+  add_box(mesh, Vec3(2.5, 14.5, 4.5), Vec3(3.5, 15.5, 4.7));    // shell 2: the left eye
+  add_box(mesh, Vec3(-4, 14, 3), Vec3(-2, 16, 4.8));            // shell 3: the right socket
   add_box(mesh, Vec3(-3.5, 14.5, 4.5), Vec3(-2.5, 15.5, 4.7));  // shell 4: the right eye
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, hierarchy_chains(sk));
   EXPECT_EQ(fit.joint(0), "Head");
@@ -169,7 +172,8 @@ TEST(BoneFit, AnEyeNestedInItsSocketGoesToTheLookAtJointThatWouldMoveNothing) {
 TEST(BoneFit, APieceThatIsANearTieFollowsTheLargerPieceItSitsIn) {
   // A jaw in front of the neck joint, as near the neck's bone as the head's; the skull around it
   // goes with the head, and so does the jaw.
-  const autorig::Skeleton sk = skeleton({{"Neck", "", Vec3(0, 0, 0)}, {"Head", "Neck", Vec3(0, 3, 0)}});
+  const autorig::Skeleton sk =
+      skeleton({{"Neck", "", Vec3(0, 0, 0)}, {"Head", "Neck", Vec3(0, 3, 0)}});
   Mesh jaw;
   add_box(jaw, Vec3(-1, 0.5, 3), Vec3(1, 5.5, 5));  // shell 0: the jaw, centred on y = 3
   const StrategyRun alone = run(rigid_bone_fit, jaw, sk, hierarchy_chains(sk));
@@ -182,7 +186,8 @@ TEST(BoneFit, APieceThatIsANearTieFollowsTheLargerPieceItSitsIn) {
   EXPECT_EQ(fit.joint(0), "Head");
   EXPECT_FALSE(fit.shell[0].flagged);
   EXPECT_EQ(fit.candidate(0, 1), "Neck");
-  EXPECT_NE(fit.shell[0].reason.find("sits in the larger piece"), std::string::npos) << fit.shell[0].reason;
+  EXPECT_NE(fit.shell[0].reason.find("sits in the larger piece"), std::string::npos)
+      << fit.shell[0].reason;
 }
 
 TEST(BoneFit, APieceBridgingTwoPiecesOfDifferentJointsIsFlagged) {
@@ -193,9 +198,9 @@ TEST(BoneFit, APieceBridgingTwoPiecesOfDifferentJointsIsFlagged) {
                                          {"C", "B", Vec3(0, 20, 0)},
                                          {"D", "C", Vec3(0, 30, 0)}});
   Mesh mesh;
-  add_box(mesh, Vec3(-3, 7, -3), Vec3(3, 13, 3));    // shell 0: the housing at B
-  add_box(mesh, Vec3(-3, 17, -3), Vec3(3, 23, 3));   // shell 1: the housing at C
-  add_box(mesh, Vec3(-1, 12, -1), Vec3(1, 18, 1));   // shell 2: the tube
+  add_box(mesh, Vec3(-3, 7, -3), Vec3(3, 13, 3));   // shell 0: the housing at B
+  add_box(mesh, Vec3(-3, 17, -3), Vec3(3, 23, 3));  // shell 1: the housing at C
+  add_box(mesh, Vec3(-1, 12, -1), Vec3(1, 18, 1));  // shell 2: the tube
   const StrategyRun fit = run(rigid_bone_fit, mesh, sk, hierarchy_chains(sk));
   ASSERT_NE(fit.shell[0].joint, fit.shell[1].joint);
   EXPECT_EQ(fit.joint(2), "B");
@@ -289,7 +294,8 @@ TEST(BoneFit, ATemplateChainEndTakesNoShellItsLastBoneDoes) {
 }
 
 TEST(BoneFit, AnEndJointOnTheNextChainsFirstJointLeavesTheNeckToTheNeck) {
-  // spine_C_1 -> spine_C_2 -> spine_C_end, and neck_C_1 (hanging from spine_C_2) where spine_C_end is.
+  // spine_C_1 -> spine_C_2 -> spine_C_end, and neck_C_1 (hanging from spine_C_2) where spine_C_end
+  // is.
   const autorig::Skeleton sk = skeleton({{"spine_C_1", "", Vec3(0, 0, 0), "spine_C"},
                                          {"spine_C_2", "spine_C_1", Vec3(0, 10, 0), "spine_C"},
                                          {"spine_C_end", "spine_C_2", Vec3(0, 20, 0), "spine_C"},
@@ -462,7 +468,8 @@ const ModelFigures kReferee[] = {
     {"godot_platformer_robot.glb", 0, 0, 1},
 };
 
-autorig::EvalSummary score(const autorig::SkinnedFile& f, const autorig::Shells& shells, autorig::RigidStrategy strategy) {
+autorig::EvalSummary score(const autorig::SkinnedFile& f, const autorig::Shells& shells,
+                           autorig::RigidStrategy strategy) {
   const autorig::RigidInput input{f.mesh, shells, f.rig.skeleton, f.rig.chains};
   return autorig::evaluate(autorig::shell_truth(shells, f.answer_key, f.rig.skeleton.size()),
                            strategy(input, autorig::RigidOptions{}));
@@ -471,7 +478,8 @@ autorig::EvalSummary score(const autorig::SkinnedFile& f, const autorig::Shells&
 }  // namespace
 
 TEST(RealModels, TheSeedRulesGiveTheRefereesCountsOnEveryModel) {
-  if (!shared_models_present()) GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
+  if (!shared_models_present())
+    GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
   for (const ModelFigures& m : kReferee) {
     const autorig::SkinnedFile f = autorig::read_skinned_gltf(shared_models() + "/" + m.file);
     const autorig::Shells shells = autorig::find_shells(f.mesh);
@@ -482,7 +490,8 @@ TEST(RealModels, TheSeedRulesGiveTheRefereesCountsOnEveryModel) {
 }
 
 TEST(RealModels, BoneFitMeetsTheIssuesTargetsOnTheThreeRigidModels) {
-  if (!shared_models_present()) GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
+  if (!shared_models_present())
+    GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
   // The issue's bar: at least 67 of the 70 rigid shells right, at least 90% on each file, every
   // wrong shell among the flagged ones, and at most one shell in ten flagged (in each file too).
   const char* files[] = {"godot_ccdik_robotic_arm.glb", "godot_3DGodotRobot.glb", "Skeleton.glb"};
@@ -508,8 +517,10 @@ TEST(RealModels, BoneFitMeetsTheIssuesTargetsOnTheThreeRigidModels) {
 }
 
 TEST(RealModels, OnTheOtherModelsBoneFitFlagsEveryShellItGetsWrong) {
-  if (!shared_models_present()) GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
-  for (const char* file : {"godot_platformer_enemy.glb", "godot_platformer_robot.glb", "RobotExpressive.glb"}) {
+  if (!shared_models_present())
+    GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
+  for (const char* file :
+       {"godot_platformer_enemy.glb", "godot_platformer_robot.glb", "RobotExpressive.glb"}) {
     const autorig::SkinnedFile f = autorig::read_skinned_gltf(shared_models() + "/" + file);
     const autorig::Shells shells = autorig::find_shells(f.mesh);
     EXPECT_EQ(score(f, shells, rigid_bone_fit).wrong_unflagged, 0u) << file;

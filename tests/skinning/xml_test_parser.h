@@ -63,7 +63,8 @@ class Parser {
            c == ':' || c == '-' || c == '.';
   }
   void skip_space() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r'))
+      ++i_;
   }
   void expect(char c) {
     if (i_ >= s_.size() || s_[i_] != c) fail(std::string("expected '") + c + "'");
@@ -88,11 +89,16 @@ class Parser {
         std::size_t end = s_.find(';', i_);
         if (end == std::string::npos) fail("unterminated entity");
         std::string entity = s_.substr(i_ + 1, end - i_ - 1);
-        if (entity == "amp") out += '&';
-        else if (entity == "lt") out += '<';
-        else if (entity == "gt") out += '>';
-        else if (entity == "quot") out += '"';
-        else if (entity == "apos") out += '\'';
+        if (entity == "amp")
+          out += '&';
+        else if (entity == "lt")
+          out += '<';
+        else if (entity == "gt")
+          out += '>';
+        else if (entity == "quot")
+          out += '"';
+        else if (entity == "apos")
+          out += '\'';
         else if (entity.size() > 1 && entity[0] == '#') {
           unsigned long code = entity[1] == 'x' ? std::stoul(entity.substr(2), nullptr, 16)
                                                 : std::stoul(entity.substr(1));
@@ -155,6 +161,8 @@ class Parser {
   std::size_t i_ = 0;
 };
 
-inline Element parse(const std::string& text) { return Parser(text).document(); }
+inline Element parse(const std::string& text) {
+  return Parser(text).document();
+}
 
 }  // namespace xml_test

@@ -24,8 +24,9 @@ int run_build(const BuildArgs& args) {
   Rig rig = build_rig(input.rig_template, input.guides_or_null());
   std::string text = skeleton_to_text(rig);
   write_output(args.output_path, text);
-  std::string summary = fmt::format("built {}: {} joints, {} chains -> {}\n", rig.name, rig.skeleton.size(),
-                                    rig.chains.size(), args.output_path == "-" ? "stdout" : args.output_path);
+  std::string summary =
+      fmt::format("built {}: {} joints, {} chains -> {}\n", rig.name, rig.skeleton.size(),
+                  rig.chains.size(), args.output_path == "-" ? "stdout" : args.output_path);
   // With the skeleton itself on stdout, the summary goes to stderr so a pipe gets pure JSON.
   if (args.output_path == "-") {
     std::cerr << summary;
@@ -41,8 +42,11 @@ void add_build_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<BuildArgs>();
   CLI::App* sub = app.add_subcommand("build", "Build a rig template into a skeleton file");
   sub->add_option("TEMPLATE", args->template_path, "Rig template (JSON)")->required();
-  sub->add_option("-g,--guides", args->guides_path, "Guides file (JSON) overriding the template's guides");
-  sub->add_option("-o,--output", args->output_path, "Skeleton file to write (JSON), or - for stdout")->required();
+  sub->add_option("-g,--guides", args->guides_path,
+                  "Guides file (JSON) overriding the template's guides");
+  sub->add_option("-o,--output", args->output_path,
+                  "Skeleton file to write (JSON), or - for stdout")
+      ->required();
   sub->callback([args, &action] { action = [args] { return run_build(*args); }; });
 }
 

@@ -1,9 +1,9 @@
-// `autorig eval IN.glb|IN.fbx [--strategy NAME] [--json]`: how a strategy does on a file rigged elsewhere.
-// It re-skins the file from its own skeleton (never reading its weights), then scores every shell
-// against the file's weights with the referee's definitions (skinning/evaluation.h): a shell's
-// truth is its dominant joint, rigid shells are those at 0.95 or more on it. The first line has the
-// form of `referee.py score ORIGINAL.glb RESKINNED.glb`, with the same figures; then the shells the
-// strategy got wrong and the ones it flagged.
+// `autorig eval IN.glb|IN.fbx [--strategy NAME] [--json]`: how a strategy does on a file rigged
+// elsewhere. It re-skins the file from its own skeleton (never reading its weights), then scores
+// every shell against the file's weights with the referee's definitions (skinning/evaluation.h): a
+// shell's truth is its dominant joint, rigid shells are those at 0.95 or more on it. The first line
+// has the form of `referee.py score ORIGINAL.glb RESKINNED.glb`, with the same figures; then the
+// shells the strategy got wrong and the ones it flagged.
 #include <filesystem>
 #include <memory>
 
@@ -128,9 +128,10 @@ int run_eval(const EvalArgs& args) {
 
 void add_eval_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* sub = app.add_subcommand("eval",
-                                     "Re-skin a skinned glTF or FBX from its own skeleton and score it, "
-                                     "per shell, against its own weights");
+  CLI::App* sub =
+      app.add_subcommand("eval",
+                         "Re-skin a skinned glTF or FBX from its own skeleton and score it, "
+                         "per shell, against its own weights");
   sub->add_option("IN", args->input_path,
                   "Skinned glTF (.glb/.gltf) or FBX (.fbx) whose weights are the answer key")
       ->required();

@@ -30,7 +30,9 @@ nlohmann::ordered_json bound_json(const OptionSpec& o, double value) {
   return value;
 }
 
-std::string bound_text(double value) { return fmt::format("{}", value); }
+std::string bound_text(double value) {
+  return fmt::format("{}", value);
+}
 
 // "1 to 1000", "at least 0", "one of: a, b" or "" when anything goes.
 std::string range_text(const OptionSpec& o) {
@@ -53,8 +55,8 @@ std::vector<const ModuleType*> selected_types(const ModulesArgs& args) {
     const ModuleType* type = registry.find(name);
     if (type == nullptr) {
       std::string hint = closest(name, registry.names());
-      throw UsageError(fmt::format("unknown module type '{}'{}; see 'autorig modules' for the list", name,
-                                   hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+      throw UsageError(fmt::format("unknown module type '{}'{}; see 'autorig modules' for the list",
+                                   name, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
     }
     if (std::find(out.begin(), out.end(), type) == out.end()) out.push_back(type);
   }

@@ -1,7 +1,7 @@
-// `autorig rig TEMPLATE --mesh MESH [--guides G] -o OUT.glb|.json|.xml [--report R] [--skeleton S.json]`:
-// builds the rig and skins the mesh to it in one step (what `build` then `skin --rig` would do),
-// writing the skinned .glb and, when asked, the shell report and the skeleton file. All outputs
-// appear together or not at all.
+// `autorig rig TEMPLATE --mesh MESH [--guides G] -o OUT.glb|.json|.xml [--report R] [--skeleton
+// S.json]`: builds the rig and skins the mesh to it in one step (what `build` then `skin --rig`
+// would do), writing the skinned .glb and, when asked, the shell report and the skeleton file. All
+// outputs appear together or not at all.
 #include <memory>
 
 #include "cli/command.h"

@@ -3,7 +3,8 @@
 //       re-skins a skinned glTF or FBX against its own skeleton; the file's weights are never read;
 //       a glTF is written back with everything but the weights as it was, an FBX as a new skinned
 //       .glb of its mesh and skeleton;
-//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o OUT.glb|OUT.json|OUT.xml
+//   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o
+//   OUT.glb|OUT.json|OUT.xml
 //       skins a mesh (OBJ, PLY, OFF, STL or a glTF's mesh) to a rig built from a template or read
 //       from a skeleton file, writing a new skinned .glb, the weights as JSON, or the weights as
 //       Maya's deformerWeights XML (skinning/maya_weights.h; either form takes .json and .xml).
@@ -46,7 +47,8 @@ std::string written_text(const std::vector<std::pair<std::string, std::string>>&
 }
 
 // The .json (weights alone) or .xml (Maya's deformerWeights) output, when `path` asks for one.
-bool add_weights_output(OutputSet& outputs, std::vector<std::pair<std::string, std::string>>& written,
+bool add_weights_output(OutputSet& outputs,
+                        std::vector<std::pair<std::string, std::string>>& written,
                         const RigAndMeshArgs& a, const Mesh& mesh, const Skeleton& skeleton,
                         const Weights& weights) {
   if (has_extension(a.output_path, ".json")) {

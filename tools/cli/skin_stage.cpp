@@ -56,7 +56,8 @@ void add_maya_options(CLI::App* sub, RigAndMeshArgs& args) {
   auto maya_name = CLI::Validator(
       [](std::string& name) -> std::string {
         if (is_maya_node_name(name)) return "";
-        return "'" + name + "' is not a Maya node name (letters, digits and _, not starting with a "
+        return "'" + name +
+               "' is not a Maya node name (letters, digits and _, not starting with a "
                "digit; ':' between namespaces)";
       },
       "NAME", "Maya node name");

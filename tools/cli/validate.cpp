@@ -21,8 +21,9 @@ int run_validate(const ValidateArgs& args) {
   validate_rig(input.rig_template, input.guides_or_null());
   const auto& modules = input.rig_template.modules;
   // Mirror twins are modules of the rig too, though the template writes them once.
-  auto count = modules.size() + static_cast<std::size_t>(std::count_if(
-                                    modules.begin(), modules.end(), [](const ModuleSpec& m) { return m.mirror; }));
+  auto count = modules.size() +
+               static_cast<std::size_t>(std::count_if(
+                   modules.begin(), modules.end(), [](const ModuleSpec& m) { return m.mirror; }));
   print(fmt::format("ok: {} modules\n", count));
   return exit_ok;
 }
@@ -31,9 +32,11 @@ int run_validate(const ValidateArgs& args) {
 
 void add_validate_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<ValidateArgs>();
-  CLI::App* sub = app.add_subcommand("validate", "Check a rig template (and guides) without building it");
+  CLI::App* sub =
+      app.add_subcommand("validate", "Check a rig template (and guides) without building it");
   sub->add_option("TEMPLATE", args->template_path, "Rig template (JSON)")->required();
-  sub->add_option("-g,--guides", args->guides_path, "Guides file (JSON) overriding the template's guides");
+  sub->add_option("-g,--guides", args->guides_path,
+                  "Guides file (JSON) overriding the template's guides");
   sub->callback([args, &action] { action = [args] { return run_validate(*args); }; });
 }
 
