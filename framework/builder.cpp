@@ -58,10 +58,7 @@ class Builder {
   std::map<std::string, Vec3> positions_;
   std::map<std::string, Quat> orientations_;
 
-  const ChainDef& chain(const JointRef& r) const {
-    return instances_[static_cast<std::size_t>(r.instance)]
-        .chains[static_cast<std::size_t>(r.chain)];
-  }
+  const ChainDef& chain(const JointRef& r) const { return instances_[r.instance].chains[r.chain]; }
 
   void add_instance(ModuleSpec spec, int source) {
     const ModuleType& type =
@@ -83,8 +80,7 @@ class Builder {
         auto [it, fresh] =
             joints_.emplace(id, JointRef{index, static_cast<int>(c), static_cast<int>(k)});
         if (!fresh) {
-          const ModuleSpec& other =
-              instances_[static_cast<std::size_t>(it->second.instance)].module->spec();
+          const ModuleSpec& other = instances_[it->second.instance].module->spec();
           throw Error(
               s.file, s.pointer,
               fmt::format("duplicate joint ID '{}': made by {} and again by {}; give the modules "
@@ -101,11 +97,10 @@ class Builder {
   std::string mirrored_id(const std::string& id) const {
     auto it = joints_.find(id);
     if (it == joints_.end()) return id;
-    const Instance& owner = instances_[static_cast<std::size_t>(it->second.instance)];
+    const Instance& owner = instances_[it->second.instance];
     if (owner.twin < 0) return id;
-    const Instance& twin = instances_[static_cast<std::size_t>(owner.twin)];
-    return twin.chains[static_cast<std::size_t>(it->second.chain)]
-        .ids[static_cast<std::size_t>(it->second.position)];
+    const Instance& twin = instances_[owner.twin];
+    return twin.chains[it->second.chain].ids[it->second.position];
   }
 
   void instantiate() {
@@ -176,7 +171,7 @@ class Builder {
       for (const ChainDef& ch : inst.chains)
         listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
       if (inst.twin >= 0)
-        for (const ChainDef& ch : instances_[static_cast<std::size_t>(inst.twin)].chains)
+        for (const ChainDef& ch : instances_[inst.twin].chains)
           listing.insert(listing.end(), ch.ids.begin(), ch.ids.end());
     }
     std::vector<std::string> path;
@@ -187,13 +182,12 @@ class Builder {
         auto from = std::find(path.begin(), path.end(), id);
         std::vector<std::string> modules;
         for (auto it = from; it != path.end(); ++it) {
-          const ModuleSpec& s =
-              instances_[static_cast<std::size_t>(joints_.at(*it).instance)].module->spec();
+          const ModuleSpec& s = instances_[joints_.at(*it).instance].module->spec();
           std::string m = fmt::format("'{}' ({})", s.name, s.pointer);
           if (modules.empty() || modules.back() != m) modules.push_back(m);
         }
         const JointRef& r = joints_.at(id);
-        const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+        const Instance& inst = instances_[r.instance];
         throw Error(
             inst.module->spec().file, inst.parent_pointer,
             fmt::format("parent cycle: joint '{}' ends up as its own ancestor through modules {}",
@@ -318,11 +312,9 @@ class Builder {
     std::map<int, ModuleGuides> resolved;
     for (std::size_t i = 0; i < instances_.size(); ++i) {
       const Instance& inst = instances_[i];
-      ModuleGuides g =
-          inst.source >= 0
-              ? mirrored_guides(resolved.at(inst.source),
-                                instances_[static_cast<std::size_t>(inst.source)], inst)
-              : guides_for(inst);
+      ModuleGuides g = inst.source >= 0 ? mirrored_guides(resolved.at(inst.source),
+                                                          instances_[inst.source], inst)
+                                        : guides_for(inst);
       // A twin can be guided on its own by its instance name ("arm_R") in the guides file.
       if (inst.source >= 0 && guides_ && guides_->modules.contains(inst.module->instance_name())) {
         const std::string key = inst.module->instance_name();
@@ -369,7 +361,7 @@ class Builder {
     for (const std::string& id : order_) {
       if (oriented[id]) continue;
       const JointRef& r = joints_.at(id);
-      const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+      const Instance& inst = instances_[r.instance];
       const ChainDef& ch = chain(r);
       const std::string& attach = parent_of_.at(ch.ids.front());
       Quat parent = attach.empty() ? Quat::Identity() : orientations_.at(attach);
@@ -409,7 +401,7 @@ class Builder {
     rig.axes = t_.axes;
     for (const std::string& id : order_) {
       const JointRef& r = joints_.at(id);
-      const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+      const Instance& inst = instances_[r.instance];
       Joint j;
       j.id = id;
       const std::string& parent = parent_of_.at(id);
@@ -418,7 +410,7 @@ class Builder {
       j.side = side_name(chain(r).side.value_or(inst.module->side()));
       j.position = positions_.at(id);
       j.orientation = orientations_.at(id);
-      j.deform = inst.module->deforms(chain(r).labels[static_cast<std::size_t>(r.position)]);
+      j.deform = inst.module->deforms(chain(r).labels[r.position]);
       rig.skeleton.add(std::move(j));
     }
     rig.skeleton.validate();
@@ -428,7 +420,7 @@ class Builder {
     for (const std::string& id : order_) {
       const JointRef& r = joints_.at(id);
       if (r.position != 0) continue;
-      const Instance& inst = instances_[static_cast<std::size_t>(r.instance)];
+      const Instance& inst = instances_[r.instance];
       const ChainDef& ch = chain(r);
       Chain c;
       c.module = inst.module->instance_name();

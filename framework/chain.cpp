@@ -20,7 +20,7 @@ ChainSet::ChainSet(const Skeleton& skeleton, std::vector<Chain> chains)
       if (chain_of_[uj] >= 0)
         throw Error("", "chain " + chain.name,
                     "joint '" + skeleton[uj].id + "' is already in chain '" +
-                        chains_[static_cast<std::size_t>(chain_of_[uj])].name + "'");
+                        chains_[chain_of_[uj]].name + "'");
       chain_of_[uj] = static_cast<int>(c);
       position_in_chain_[uj] = static_cast<int>(k);
     }
@@ -31,15 +31,15 @@ ChainSet::ChainSet(const Skeleton& skeleton, std::vector<Chain> chains)
 }
 
 int ChainSet::previous(int joint) const {
-  const Chain& chain = chains_[static_cast<std::size_t>(chain_of(joint))];
-  int k = position_in_chain_[static_cast<std::size_t>(joint)];
-  if (k > 0) return chain.joints[static_cast<std::size_t>(k - 1)];
+  const Chain& chain = chains_[chain_of(joint)];
+  int k = position_in_chain_[joint];
+  if (k > 0) return chain.joints[k - 1];
   return chain.attach >= 0 ? chain.attach : joint;
 }
 
 int ChainSet::next(int joint) const {
-  const Chain& chain = chains_[static_cast<std::size_t>(chain_of(joint))];
-  auto k = static_cast<std::size_t>(position_in_chain_[static_cast<std::size_t>(joint)]);
+  const Chain& chain = chains_[chain_of(joint)];
+  auto k = static_cast<std::size_t>(position_in_chain_[joint]);
   if (k + 1 < chain.joints.size()) return chain.joints[k + 1];
   return joint;
 }
@@ -47,12 +47,11 @@ int ChainSet::next(int joint) const {
 std::vector<Chain> chains_from_hierarchy(const Skeleton& skeleton) {
   std::vector<std::vector<int>> children(skeleton.size());
   for (std::size_t j = 0; j < skeleton.size(); ++j)
-    if (skeleton[j].parent >= 0)
-      children[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+    if (skeleton[j].parent >= 0) children[skeleton[j].parent].push_back(static_cast<int>(j));
   std::vector<Chain> chains;
   for (std::size_t j = 0; j < skeleton.size(); ++j) {
     int parent = skeleton[j].parent;
-    bool starts_chain = parent < 0 || children[static_cast<std::size_t>(parent)].size() != 1;
+    bool starts_chain = parent < 0 || children[parent].size() != 1;
     if (!starts_chain) continue;
     Chain chain;
     chain.name = skeleton[j].id;
@@ -61,7 +60,7 @@ std::vector<Chain> chains_from_hierarchy(const Skeleton& skeleton) {
     int cur = static_cast<int>(j);
     while (true) {
       chain.joints.push_back(cur);
-      const auto& kids = children[static_cast<std::size_t>(cur)];
+      const auto& kids = children[cur];
       if (kids.size() != 1) break;
       cur = kids[0];
     }

@@ -29,7 +29,7 @@ class ChainSet {
   const std::vector<Chain>& chains() const { return chains_; }
   std::size_t size() const { return chains_.size(); }
   // Index of the chain a joint belongs to.
-  int chain_of(int joint) const { return chain_of_[static_cast<std::size_t>(joint)]; }
+  int chain_of(int joint) const { return chain_of_[joint]; }
   int previous(int joint) const;
   int next(int joint) const;
   bool is_chain_end(int joint) const { return next(joint) == joint; }

@@ -52,7 +52,7 @@ Vec3 read_point(const json& value, const std::string& file, const std::string& p
   if (!value.is_array() || value.size() != 3) fail(value.dump());
   Vec3 p;
   for (int i = 0; i < 3; ++i) {
-    const json& c = value[static_cast<std::size_t>(i)];
+    const json& c = value[i];
     if (!c.is_number()) fail(value.dump());
     p[i] = c.get<double>();
     if (!std::isfinite(p[i])) fail(value.dump());

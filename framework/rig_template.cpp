@@ -133,7 +133,7 @@ void parse_naming(const json& v, const std::string& file, Naming& naming) {
     const char* names[] = {"left", "right", "center"};
     for (int s = 0; s < 3; ++s)
       if (sides.contains(names[s]))
-        naming.side_labels[static_cast<std::size_t>(s)] =
+        naming.side_labels[s] =
             expect_string(sides[names[s]], file, at + "/sides/" + names[s], "a side label");
     if (naming.side_labels[0] == naming.side_labels[1])
       throw Error(file, at + "/sides",

@@ -75,26 +75,25 @@ ParentsFirst parents_first(const std::vector<int>& parent) {
   std::vector<char> on_walk(n, 0);
   for (std::size_t j = 0; j < n; ++j) {
     walk.clear();
-    for (int k = static_cast<int>(j); k >= 0 && out.place[static_cast<std::size_t>(k)] < 0;
-         k = parent[static_cast<std::size_t>(k)]) {
-      if (on_walk[static_cast<std::size_t>(k)]) {
+    for (int k = static_cast<int>(j); k >= 0 && out.place[k] < 0; k = parent[k]) {
+      if (on_walk[k]) {
         for (int c = k;;) {
           out.cycle.push_back(c);
-          c = parent[static_cast<std::size_t>(c)];
+          c = parent[c];
           if (c == k) break;
         }
         out.order.clear();
         out.place.clear();
         return out;
       }
-      on_walk[static_cast<std::size_t>(k)] = 1;
+      on_walk[k] = 1;
       walk.push_back(k);
     }
     for (auto it = walk.rbegin(); it != walk.rend(); ++it) {
-      out.place[static_cast<std::size_t>(*it)] = static_cast<int>(out.order.size());
+      out.place[*it] = static_cast<int>(out.order.size());
       out.order.push_back(*it);
     }
-    for (int k : walk) on_walk[static_cast<std::size_t>(k)] = 0;
+    for (int k : walk) on_walk[k] = 0;
   }
   return out;
 }

@@ -35,7 +35,7 @@ ordered_json quat(Quat q) {
 
 ordered_json id_or_null(const Skeleton& s, int index) {
   if (index < 0) return nullptr;
-  return s[static_cast<std::size_t>(index)].id;
+  return s[index].id;
 }
 
 }  // namespace
@@ -59,9 +59,9 @@ ordered_json skeleton_to_json(const Rig& rig) {
     o["module"] = j.module;
     o["side"] = j.side;
     o["deform"] = j.deform;
-    o["chain"] = rig.chains.chains()[static_cast<std::size_t>(rig.chains.chain_of(index))].name;
-    o["previous"] = s[static_cast<std::size_t>(rig.chains.previous(index))].id;
-    o["next"] = s[static_cast<std::size_t>(rig.chains.next(index))].id;
+    o["chain"] = rig.chains.chains()[rig.chains.chain_of(index)].name;
+    o["previous"] = s[rig.chains.previous(index)].id;
+    o["next"] = s[rig.chains.next(index)].id;
     o["position"] = vec(j.position);
     o["orientation"] = quat(j.orientation);
     o["local"] = {{"translation", vec(local.translation)}, {"rotation", quat(local.rotation)}};
@@ -75,7 +75,7 @@ ordered_json skeleton_to_json(const Rig& rig) {
     o["module"] = c.module;
     o["attach"] = id_or_null(s, c.attach);
     ordered_json ids = ordered_json::array();
-    for (int j : c.joints) ids.push_back(s[static_cast<std::size_t>(j)].id);
+    for (int j : c.joints) ids.push_back(s[j].id);
     o["joints"] = std::move(ids);
     chains.push_back(std::move(o));
   }

@@ -25,8 +25,8 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
         if (inf.joint < 0 || static_cast<std::size_t>(inf.joint) >= joint_count)
           throw Error("", "vertex " + std::to_string(v),
                       fmt::format("weight on joint {}, which does not exist", inf.joint));
-        if (mass[static_cast<std::size_t>(inf.joint)] == 0) touched.push_back(inf.joint);
-        mass[static_cast<std::size_t>(inf.joint)] += inf.weight;
+        if (mass[inf.joint] == 0) touched.push_back(inf.joint);
+        mass[inf.joint] += inf.weight;
         total += inf.weight;
       }
     }
@@ -36,13 +36,12 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
     t.joint = joint_count > 0 ? 0 : -1;
     double best = joint_count > 0 ? mass[0] : 0;
     for (int j : touched)
-      if (mass[static_cast<std::size_t>(j)] > best ||
-          (mass[static_cast<std::size_t>(j)] == best && j < t.joint)) {
-        best = mass[static_cast<std::size_t>(j)];
+      if (mass[j] > best || (mass[j] == best && j < t.joint)) {
+        best = mass[j];
         t.joint = j;
       }
     t.rigidity = best / std::max(total, 1e-12);
-    for (int j : touched) mass[static_cast<std::size_t>(j)] = 0;
+    for (int j : touched) mass[j] = 0;
     touched.clear();
   }
   return out;

@@ -121,8 +121,7 @@ NodeTable flatten(const aiNode* root, const std::string& path) {
     t.node.push_back(n);
     t.parent.push_back(parent);
     Mat4 local = to_eigen(n->mTransformation);
-    t.global.push_back(parent >= 0 ? Mat4(t.global[static_cast<std::size_t>(parent)] * local)
-                                   : local);
+    t.global.push_back(parent >= 0 ? Mat4(t.global[parent] * local) : local);
     t.by_name.emplace(name_of(n->mName), i);
     t.index.emplace(n, i);
     for (unsigned c = n->mNumChildren; c-- > 0;) stack.emplace_back(n->mChildren[c], i);
@@ -249,12 +248,12 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
       }
     }
   }
-  const Mat4 ref_from_scene = inverse_or_throw(
-      nodes.global[static_cast<std::size_t>(parts[first].node)], path,
-      "node '" + name_of(nodes.node[static_cast<std::size_t>(parts[first].node)]->mName) + "'");
+  const Mat4 ref_from_scene =
+      inverse_or_throw(nodes.global[parts[first].node], path,
+                       "node '" + name_of(nodes.node[parts[first].node]->mName) + "'");
   for (std::size_t p : skinned)
     if (!is_placed[p]) {
-      parts[p].to_ref = ref_from_scene * nodes.global[static_cast<std::size_t>(parts[p].node)];
+      parts[p].to_ref = ref_from_scene * nodes.global[parts[p].node];
       out.warnings.push_back(mesh_where(parts[p].mesh) +
                              " shares no bone with the first skinned mesh: placed by its node's "
                              "transform");
@@ -265,21 +264,20 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
   std::vector<Mat4> union_bind;
   for (std::size_t p : skinned)
     for (int n : bone_nodes[p])
-      if (union_of_node[static_cast<std::size_t>(n)] < 0) {
-        union_of_node[static_cast<std::size_t>(n)] = static_cast<int>(union_nodes.size());
+      if (union_of_node[n] < 0) {
+        union_of_node[n] = static_cast<int>(union_nodes.size());
         union_nodes.push_back(n);
         union_bind.push_back(parts[p].to_ref * bind[p].at(n));
       }
   const std::size_t joint_count = union_nodes.size();
   auto joint_above = [&](int n) {  // the nearest ancestor-or-self node that is a joint, or -1
-    while (n >= 0 && union_of_node[static_cast<std::size_t>(n)] < 0)
-      n = nodes.parent[static_cast<std::size_t>(n)];
+    while (n >= 0 && union_of_node[n] < 0) n = nodes.parent[n];
     return n;
   };
   std::vector<int> union_parent(joint_count, -1);
   for (std::size_t j = 0; j < joint_count; ++j) {
-    int p = joint_above(nodes.parent[static_cast<std::size_t>(union_nodes[j])]);
-    union_parent[j] = p >= 0 ? union_of_node[static_cast<std::size_t>(p)] : -1;
+    int p = joint_above(nodes.parent[union_nodes[j]]);
+    union_parent[j] = p >= 0 ? union_of_node[p] : -1;
   }
 
   // Parents first: the union order, a joint listed before its parent moved after it (a node
@@ -288,12 +286,12 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
   const std::vector<int>& order = sorted.order;
   const std::vector<int>& skeleton_of_union = sorted.place;
   std::unordered_set<std::string> taken, used_ids;
-  for (int n : union_nodes) taken.insert(name_of(nodes.node[static_cast<std::size_t>(n)]->mName));
+  for (int n : union_nodes) taken.insert(name_of(nodes.node[n]->mName));
   std::vector<std::string> renamed;
   out.joint_node.resize(joint_count);
   for (int u : order) {
-    const int n = union_nodes[static_cast<std::size_t>(u)];
-    const std::string node_name = name_of(nodes.node[static_cast<std::size_t>(n)]->mName);
+    const int n = union_nodes[u];
+    const std::string node_name = name_of(nodes.node[n]->mName);
     std::string id = node_name.empty() ? "joint" + std::to_string(u) : node_name;
     if (used_ids.count(id)) {
       const std::string base = id;
@@ -305,13 +303,13 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
     used_ids.insert(id);
     Joint joint;
     joint.id = id;
-    const int up = union_parent[static_cast<std::size_t>(u)];
-    joint.parent = up >= 0 ? skeleton_of_union[static_cast<std::size_t>(up)] : -1;
-    const Mat4& m = union_bind[static_cast<std::size_t>(u)];
+    const int up = union_parent[u];
+    joint.parent = up >= 0 ? skeleton_of_union[up] : -1;
+    const Mat4& m = union_bind[u];
     joint.position = m.block<3, 1>(0, 3);
     joint.orientation = rotation_of(m);
     const int index = out.rig.skeleton.add(std::move(joint));
-    out.joint_node[static_cast<std::size_t>(index)] = n;
+    out.joint_node[index] = n;
   }
   if (!renamed.empty()) out.warnings.push_back("joint names made unique: " + list_names(renamed));
   out.rig.name = std::filesystem::path(path).stem().string();
@@ -327,14 +325,12 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
         left_out.push_back(name_of(scene->mMeshes[part.mesh]->mName));
         continue;
       }
-      const int u = union_of_node[static_cast<std::size_t>(above)];
-      part.joint = skeleton_of_union[static_cast<std::size_t>(u)];
-      part.to_ref =
-          union_bind[static_cast<std::size_t>(u)] *
-          inverse_or_throw(
-              nodes.global[static_cast<std::size_t>(above)], path,
-              "node '" + out.rig.skeleton[static_cast<std::size_t>(part.joint)].id + "'") *
-          nodes.global[static_cast<std::size_t>(part.node)];
+      const int u = union_of_node[above];
+      part.joint = skeleton_of_union[u];
+      part.to_ref = union_bind[u] *
+                    inverse_or_throw(nodes.global[above], path,
+                                     "node '" + out.rig.skeleton[part.joint].id + "'") *
+                    nodes.global[part.node];
     }
     kept.push_back(part);
   }
@@ -414,7 +410,7 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
         key.influences.push_back({part.joint, 1.0f});
         key.start.push_back(static_cast<std::uint32_t>(key.influences.size()));
       }
-      if (n) joint_has_weight[static_cast<std::size_t>(part.joint)] = 1;
+      if (n) joint_has_weight[part.joint] = 1;
       continue;
     }
 
@@ -440,8 +436,8 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
     raw.resize(count[n]);
     for (unsigned b = 0; b < m.mNumBones; ++b) {
       const aiBone& bone = *m.mBones[b];
-      const int u = union_of_node[static_cast<std::size_t>(bone_nodes[p][b])];
-      const int joint = skeleton_of_union[static_cast<std::size_t>(u)];
+      const int u = union_of_node[bone_nodes[p][b]];
+      const int joint = skeleton_of_union[u];
       for (unsigned w = 0; w < bone.mNumWeights; ++w) {
         const aiVertexWeight& vw = bone.mWeights[w];
         if (vw.mWeight > 0) raw[count[vw.mVertexId]++] = {joint, static_cast<float>(vw.mWeight)};
@@ -470,7 +466,7 @@ SkinnedFile read_skinned_fbx(const std::string& path) {
         }
         for (std::size_t i = first_influence; i < key.influences.size(); ++i) {
           key.influences[i].weight = static_cast<float>(key.influences[i].weight / sum);
-          joint_has_weight[static_cast<std::size_t>(key.influences[i].joint)] = 1;
+          joint_has_weight[key.influences[i].joint] = 1;
         }
       }
       key.start.push_back(static_cast<std::uint32_t>(key.influences.size()));

@@ -15,7 +15,7 @@ namespace autorig::gltf_detail {
 const Accessor& accessor(const Document& doc, int index) {
   if (index < 0 || static_cast<std::size_t>(index) >= doc.accessors.size())
     throw Error(doc.path, "", "accessor " + std::to_string(index) + " does not exist");
-  return doc.accessors[static_cast<std::size_t>(index)];
+  return doc.accessors[index];
 }
 
 namespace {
@@ -54,7 +54,7 @@ const unsigned char* locate(const Document& doc, const std::string& where, int v
                       std::to_string(offset) + " do not fit in bufferView " + std::to_string(view) +
                       " (" + std::to_string(length) + " bytes)");
   }
-  return doc.buffers[static_cast<std::size_t>(bv.buffer)].data + bv.byte_offset + offset;
+  return doc.buffers[bv.buffer].data + bv.byte_offset + offset;
 }
 
 template <class T>
@@ -165,7 +165,7 @@ void decode(const Document& doc, int index, int components, Out* out, std::size_
   const auto n = static_cast<std::size_t>(components);
 
   if (a.buffer_view >= 0) {
-    const BufferView& bv = doc.buffer_views[static_cast<std::size_t>(a.buffer_view)];
+    const BufferView& bv = doc.buffer_views[a.buffer_view];
     const std::size_t stride = bv.byte_stride ? bv.byte_stride : element_size;
     if (stride < element_size)
       throw Error(doc.path, where,

@@ -175,7 +175,7 @@ Mat4 local_transform(const Fields& f, const json& node, const std::string& where
   if (node.contains("matrix")) {
     std::vector<double> m = f.numbers(node, "matrix", where, 16, {});
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) out(r, c) = m[static_cast<std::size_t>(c * 4 + r)];
+      for (int r = 0; r < 4; ++r) out(r, c) = m[c * 4 + r];
     return out;
   }
   std::vector<double> t = f.numbers(node, "translation", where, 3, {0, 0, 0});
@@ -367,7 +367,7 @@ std::unique_ptr<Document> load_document(const std::string& path) {
     view.byte_stride = f.size(v, "byteStride", where, 0);
     if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= d.buffers.size())
       f.fail(where + "/buffer", "buffer " + std::to_string(view.buffer) + " does not exist");
-    std::size_t size = d.buffers[static_cast<std::size_t>(view.buffer)].size;
+    std::size_t size = d.buffers[view.buffer].size;
     if (view.byte_offset > size || view.byte_length > size - view.byte_offset)
       f.fail(where, "the bufferView reaches past the end of its buffer (" + std::to_string(size) +
                         " bytes)");

@@ -135,14 +135,14 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   std::vector<int> parent_of(node_count, -1);
   for (std::size_t n = 0; n < node_count; ++n)
     for (int child : doc.nodes[n].children) {
-      if (parent_of[static_cast<std::size_t>(child)] >= 0)
+      if (parent_of[child] >= 0)
         throw Error(path, pointer("nodes", static_cast<std::size_t>(child)),
                     "the node has two parents");
-      parent_of[static_cast<std::size_t>(child)] = static_cast<int>(n);
+      parent_of[child] = static_cast<int>(n);
     }
   for (std::size_t n = 0; n < node_count; ++n) {
     std::size_t steps = 0;
-    for (int p = parent_of[n]; p >= 0; p = parent_of[static_cast<std::size_t>(p)])
+    for (int p = parent_of[n]; p >= 0; p = parent_of[p])
       if (++steps > node_count)
         throw Error(path, pointer("nodes", n), "the node hierarchy has a cycle");
   }
@@ -162,13 +162,11 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
     std::vector<std::size_t> up;
     for (std::size_t n = 0; n < node_count; ++n) {
       up.clear();
-      for (int k = static_cast<int>(n); k >= 0 && !done[static_cast<std::size_t>(k)];
-           k = parent_of[static_cast<std::size_t>(k)])
+      for (int k = static_cast<int>(n); k >= 0 && !done[k]; k = parent_of[k])
         up.push_back(static_cast<std::size_t>(k));
       for (auto it = up.rbegin(); it != up.rend(); ++it) {
         const int p = parent_of[*it];
-        world[*it] = p >= 0 ? Mat4(world[static_cast<std::size_t>(p)] * doc.nodes[*it].local)
-                            : doc.nodes[*it].local;
+        world[*it] = p >= 0 ? Mat4(world[p] * doc.nodes[*it].local) : doc.nodes[*it].local;
         done[*it] = 1;
       }
     }
@@ -256,18 +254,17 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   std::vector<Mat4> union_bind;
   for (std::size_t s = 0; s < skin_count; ++s)
     for (int n : doc.skins[s].joints)
-      if (union_of_node[static_cast<std::size_t>(n)] < 0) {
-        union_of_node[static_cast<std::size_t>(n)] = static_cast<int>(union_nodes.size());
+      if (union_of_node[n] < 0) {
+        union_of_node[n] = static_cast<int>(union_nodes.size());
         union_nodes.push_back(n);
         union_bind.push_back(doc.to_ref[s] * bind_of(s, n));
       }
   const std::size_t joint_count = union_nodes.size();
   std::vector<int> union_parent(joint_count, -1);
   for (std::size_t j = 0; j < joint_count; ++j) {
-    int p = parent_of[static_cast<std::size_t>(union_nodes[j])];
-    while (p >= 0 && union_of_node[static_cast<std::size_t>(p)] < 0)
-      p = parent_of[static_cast<std::size_t>(p)];
-    union_parent[j] = p >= 0 ? union_of_node[static_cast<std::size_t>(p)] : -1;
+    int p = parent_of[union_nodes[j]];
+    while (p >= 0 && union_of_node[p] < 0) p = parent_of[p];
+    union_parent[j] = p >= 0 ? union_of_node[p] : -1;
   }
 
   // Parents first: the union order, a joint listed before its parent moved after it (a node
@@ -277,15 +274,15 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   const std::vector<int>& skeleton_of_union = sorted.place;
 
   std::unordered_set<std::string> taken;
-  for (int n : union_nodes) taken.insert(doc.nodes[static_cast<std::size_t>(n)].name);
+  for (int n : union_nodes) taken.insert(doc.nodes[n].name);
   std::unordered_set<std::string> used_ids;
   std::vector<std::string> renamed;
   doc.skeleton_of_node.assign(node_count, -1);
   doc.joint_bind.resize(joint_count);
   out.joint_node.resize(joint_count);
   for (int u : order) {
-    const int n = union_nodes[static_cast<std::size_t>(u)];
-    const std::string& node_name = doc.nodes[static_cast<std::size_t>(n)].name;
+    const int n = union_nodes[u];
+    const std::string& node_name = doc.nodes[n].name;
     std::string id = node_name.empty() ? "joint" + std::to_string(u) : node_name;
     if (used_ids.count(id)) {
       const std::string base = id;
@@ -297,15 +294,15 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
     used_ids.insert(id);
     Joint joint;
     joint.id = id;
-    int up = union_parent[static_cast<std::size_t>(u)];
-    joint.parent = up >= 0 ? skeleton_of_union[static_cast<std::size_t>(up)] : -1;
-    const Mat4& m = union_bind[static_cast<std::size_t>(u)];
+    int up = union_parent[u];
+    joint.parent = up >= 0 ? skeleton_of_union[up] : -1;
+    const Mat4& m = union_bind[u];
     joint.position = m.block<3, 1>(0, 3);
     joint.orientation = rotation_of(m);
     int index = out.rig.skeleton.add(std::move(joint));
-    out.joint_node[static_cast<std::size_t>(index)] = n;
-    doc.skeleton_of_node[static_cast<std::size_t>(n)] = index;
-    doc.joint_bind[static_cast<std::size_t>(index)] = m;
+    out.joint_node[index] = n;
+    doc.skeleton_of_node[n] = index;
+    doc.joint_bind[index] = m;
   }
   if (!renamed.empty()) out.warnings.push_back("joint names made unique: " + list_names(renamed));
   out.rig.name = std::filesystem::path(path).stem().string();
@@ -317,7 +314,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   for (std::size_t n = 0; n < node_count; ++n) {
     const gltf_detail::Node& node = doc.nodes[n];
     if (node.mesh < 0 || node.skin < 0) continue;
-    const auto& primitives = doc.meshes[static_cast<std::size_t>(node.mesh)];
+    const auto& primitives = doc.meshes[node.mesh];
     for (std::size_t p = 0; p < primitives.size(); ++p) {
       const gltf_detail::Primitive& prim = primitives[p];
       if (prim.mode != gltf_detail::kTriangles) continue;
@@ -395,8 +392,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   double worst_sum_error = 0;
   std::size_t vertex_base = 0, corner_base = 0;
   for (const TrianglePrimitive& part : parts) {
-    const gltf_detail::Primitive& prim =
-        doc.meshes[static_cast<std::size_t>(part.mesh)][static_cast<std::size_t>(part.primitive)];
+    const gltf_detail::Primitive& prim = doc.meshes[part.mesh][part.primitive];
     const std::string where = pointer("meshes", static_cast<std::size_t>(part.mesh)) +
                               "/primitives/" + std::to_string(part.primitive);
     const std::size_t n = part.vertices;
@@ -407,7 +403,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
     // Positions, into the reference space.
     if (n > 0)
       gltf_detail::decode_floats(doc, part.positions, 3, mesh.positions[vertex_base].data(), 0, n);
-    const Mat4& to_ref = doc.to_ref[static_cast<std::size_t>(part.skin)];
+    const Mat4& to_ref = doc.to_ref[part.skin];
     const bool identity = to_ref == Mat4::Identity();
     for (std::size_t v = vertex_base; v < vertex_base + n; ++v) {
       Vec3f& p = mesh.positions[v];
@@ -440,7 +436,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
     }
 
     // The answer key: every JOINTS_k / WEIGHTS_k pair, merged by joint, renormalised.
-    const gltf_detail::Skin& skin = doc.skins[static_cast<std::size_t>(part.skin)];
+    const gltf_detail::Skin& skin = doc.skins[part.skin];
     const std::size_t sets = part.sets, lanes = 4 * sets;
     if (sets == 0) {
       without_weights.add(1, where);
@@ -483,7 +479,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
                         "vertex " + std::to_string(first + v) + " uses joint " +
                             std::to_string(local) + " of a skin with " +
                             std::to_string(skin.joints.size()) + " joints");
-          const int joint = doc.skeleton_of_node[static_cast<std::size_t>(skin.joints[local])];
+          const int joint = doc.skeleton_of_node[skin.joints[local]];
           auto same = std::find_if(merged.begin(), merged.end(),
                                    [&](const Influence& i) { return i.joint == joint; });
           if (same != merged.end()) {
@@ -516,7 +512,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
           }
           for (Influence& i : merged) {
             i.weight = static_cast<float>(i.weight / sum);
-            joint_has_weight[static_cast<std::size_t>(i.joint)] = 1;
+            joint_has_weight[i.joint] = 1;
             key.influences.push_back(i);
           }
         }
@@ -563,10 +559,7 @@ SkinnedFile read_skinned_gltf(const std::string& path) {
   for (std::size_t s = 0; s < skin_count; ++s) {
     std::size_t in_skin = 0;
     for (int node : doc.skins[s].joints)
-      in_skin += joint_has_weight[static_cast<std::size_t>(
-                     doc.skeleton_of_node[static_cast<std::size_t>(node)])]
-                     ? 0
-                     : 1;
+      in_skin += joint_has_weight[doc.skeleton_of_node[static_cast<std::size_t>(node)]] ? 0 : 1;
     if (in_skin)
       unused_skins.push_back(skin_label(doc.skins[s], s) + ": " + std::to_string(in_skin) + " of " +
                              std::to_string(doc.skins[s].joints.size()));

@@ -82,8 +82,7 @@ class BinaryChunk {
     for (const Piece& piece : pieces_) {
       if (piece.offset > at && std::fwrite(zeros, 1, piece.offset - at, file) != piece.offset - at)
         return false;
-      const unsigned char* data =
-          piece.owned >= 0 ? owned_[static_cast<std::size_t>(piece.owned)].data() : piece.data;
+      const unsigned char* data = piece.owned >= 0 ? owned_[piece.owned].data() : piece.data;
       if (piece.size && std::fwrite(data, 1, piece.size, file) != piece.size) return false;
       at = piece.offset + piece.size;
     }
@@ -221,7 +220,7 @@ SkinAttributes encode(const Weights& weights, std::size_t first, std::size_t cou
     double sum = 0;
     for (std::uint32_t i = weights.start[first + v]; i < weights.start[first + v + 1]; ++i) {
       const Influence& inf = weights.influences[i];
-      auto index = static_cast<std::uint32_t>(local[static_cast<std::size_t>(inf.joint)]);
+      auto index = static_cast<std::uint32_t>(local[inf.joint]);
       auto same = std::find_if(merged.begin(), merged.end(),
                                [&](const auto& m) { return m.first == index; });
       if (same != merged.end())
@@ -493,7 +492,7 @@ std::vector<Elements> elements_in_view(const Document& doc, std::size_t a, int v
   std::vector<Elements> out;
   const std::size_t element = element_size(doc, a);
   if (accessor.buffer_view == view) {
-    const std::size_t stride = doc.buffer_views[static_cast<std::size_t>(view)].byte_stride;
+    const std::size_t stride = doc.buffer_views[view].byte_stride;
     out.push_back({accessor.byte_offset, stride ? stride : element, element, accessor.count});
   }
   if (accessor.sparse && accessor.sparse_indices_view == view) {
@@ -579,8 +578,7 @@ void remove_replaced_and_lay_out(const Document& doc, json& out,
   for (std::size_t v = 0; v < input_views; ++v) {
     if (!scrubbed[v]) continue;
     const gltf_detail::BufferView& view = doc.buffer_views[v];
-    const unsigned char* source =
-        doc.buffers[static_cast<std::size_t>(view.buffer)].data + view.byte_offset;
+    const unsigned char* source = doc.buffers[view.buffer].data + view.byte_offset;
     std::vector<unsigned char>& copy = copies[v];
     reserve_big(copy, view.byte_length);
     copy.assign(source, source + view.byte_length);
@@ -605,8 +603,7 @@ void remove_replaced_and_lay_out(const Document& doc, json& out,
     views[v]["byteOffset"] =
         scrubbed[v]
             ? bin.own(std::move(copies[v]))
-            : bin.borrow(doc.buffers[static_cast<std::size_t>(view.buffer)].data + view.byte_offset,
-                         view.byte_length);
+            : bin.borrow(doc.buffers[view.buffer].data + view.byte_offset, view.byte_length);
   }
   remove_and_renumber(out, "bufferViews", removed_view, each_view_reference);
   place_new_views(out, added, bin);
@@ -634,9 +631,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
   std::vector<std::vector<int>> appended(skin_count);
   for (std::size_t s = 0; s < skin_count; ++s)
     for (std::size_t k = 0; k < doc.skins[s].joints.size(); ++k) {
-      int j = doc.skeleton_of_node[static_cast<std::size_t>(doc.skins[s].joints[k])];
-      if (local[s][static_cast<std::size_t>(j)] < 0)
-        local[s][static_cast<std::size_t>(j)] = static_cast<int>(k);
+      int j = doc.skeleton_of_node[doc.skins[s].joints[k]];
+      if (local[s][j] < 0) local[s][j] = static_cast<int>(k);
     }
   for (const SkinnedPrimitive& prim : file.primitives) {
     auto s = static_cast<std::size_t>(prim.skin);
@@ -675,9 +671,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
     json& joints = out["skins"][s]["joints"];
     for (int j : appended[s]) {
       // The joint's bind matrix in this skin's mesh space is inverse(to_ref) * bind; its inverse:
-      append_matrix(matrices,
-                    doc.joint_bind[static_cast<std::size_t>(j)].inverse() * doc.to_ref[s]);
-      joints.push_back(file.joint_node[static_cast<std::size_t>(j)]);
+      append_matrix(matrices, doc.joint_bind[j].inverse() * doc.to_ref[s]);
+      joints.push_back(file.joint_node[j]);
     }
     if (skin.inverse_bind_matrices >= 0)
       replaced.push_back(static_cast<std::size_t>(skin.inverse_bind_matrices));
@@ -691,7 +686,7 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
   std::vector<int> mesh_of_node(doc.nodes.size(), -1);
   for (const SkinnedPrimitive& prim : file.primitives) {
     auto node = static_cast<std::size_t>(prim.node);
-    auto& owner = mesh_owner[static_cast<std::size_t>(prim.mesh)];
+    auto& owner = mesh_owner[prim.mesh];
     if (mesh_of_node[node] < 0) {
       if (owner < 0 || owner == prim.node) {
         owner = prim.node;
@@ -704,8 +699,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
     }
     auto s = static_cast<std::size_t>(prim.skin);
     bool bytes = doc.skins[s].joints.size() + appended[s].size() <= 256;
-    json& attributes = out["meshes"][static_cast<std::size_t>(mesh_of_node[node])]["primitives"]
-                          [static_cast<std::size_t>(prim.primitive)]["attributes"];
+    json& attributes =
+        out["meshes"][mesh_of_node[node]]["primitives"][prim.primitive]["attributes"];
     set_skin_attributes(out, added, attributes,
                         encode(weights, prim.first_vertex, prim.vertex_count, local[s], bytes),
                         prim.vertex_count, replaced);
@@ -744,7 +739,7 @@ void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
   std::vector<int> roots;
   for (std::size_t j = 0; j < joint_count; ++j) {
     if (skeleton[j].parent >= 0)
-      children[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+      children[skeleton[j].parent].push_back(static_cast<int>(j));
     else
       roots.push_back(static_cast<int>(j));
   }
@@ -790,10 +785,8 @@ void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
   }
   const int position_view = add_view(out, added, std::move(positions), kArrayBuffer);
   const int position_accessor = add_accessor(out, position_view, kFloat, vertex_count, "VEC3");
-  out["accessors"][static_cast<std::size_t>(position_accessor)]["min"] = {low.x(), low.y(),
-                                                                          low.z()};
-  out["accessors"][static_cast<std::size_t>(position_accessor)]["max"] = {high.x(), high.y(),
-                                                                          high.z()};
+  out["accessors"][position_accessor]["min"] = {low.x(), low.y(), low.z()};
+  out["accessors"][position_accessor]["max"] = {high.x(), high.y(), high.z()};
 
   // Faces as triangle fans; 16-bit indices while they fit (65535 itself is reserved).
   std::size_t corners = 0;

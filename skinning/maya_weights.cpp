@@ -139,8 +139,7 @@ std::string maya_weights_xml(const Mesh& mesh, const Skeleton& skeleton, const W
                     fmt::format("weight on joint {}, which the skeleton ({} joints) lacks",
                                 inf.joint, skeleton.size()));
       if (inf.weight != 0.0f)
-        per_joint[static_cast<std::size_t>(inf.joint)].emplace_back(static_cast<std::uint32_t>(v),
-                                                                    inf.weight);
+        per_joint[inf.joint].emplace_back(static_cast<std::uint32_t>(v), inf.weight);
     }
 
   std::string out;

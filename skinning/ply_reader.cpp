@@ -307,7 +307,7 @@ class RecordingImporter : public OpenMesh::IO::BaseImporter {
   OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3f(0, 0, 0)); }
   void set_point(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& p) override {
     if (v.idx() >= 0 && static_cast<std::size_t>(v.idx()) < mesh_.positions.size())
-      mesh_.positions[static_cast<std::size_t>(v.idx())] = Vec3f(p[0], p[1], p[2]);
+      mesh_.positions[v.idx()] = Vec3f(p[0], p[1], p[2]);
   }
   OpenMesh::FaceHandle add_face(const VHandles& indices) override {
     if (mesh_.face_start.empty()) mesh_.face_start.push_back(0);

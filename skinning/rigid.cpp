@@ -17,8 +17,7 @@ namespace rigid_detail {
 Neighbours::Neighbours(const Skeleton& skeleton, const ChainSet& chains)
     : previous_(skeleton.size()), next_(skeleton.size()), children_(skeleton.size()) {
   for (std::size_t j = 0; j < skeleton.size(); ++j)
-    if (skeleton[j].parent >= 0)
-      children_[static_cast<std::size_t>(skeleton[j].parent)].push_back(static_cast<int>(j));
+    if (skeleton[j].parent >= 0) children_[skeleton[j].parent].push_back(static_cast<int>(j));
   std::size_t covered = 0;
   for (const Chain& chain : chains.chains()) covered += chain.joints.size();
   const bool use_chains = chains.size() > 0 && covered == skeleton.size();
@@ -141,7 +140,7 @@ std::vector<int> joints_per_vertex(const RigidInput& input,
   std::vector<int> out(mesh.vertex_count(), -1);
   for (std::size_t v = 0; v < out.size(); ++v) {
     const std::int32_t s = v < input.shells.shell_of.size() ? input.shells.shell_of[v] : -1;
-    if (s >= 0) out[v] = shells[static_cast<std::size_t>(s)].joint;
+    if (s >= 0) out[v] = shells[s].joint;
     if (out[v] < 0)
       out[v] = rigid_detail::nearest_deforming_joint(
           input.skeleton, rigid_detail::position(mesh, static_cast<std::uint32_t>(v)));

@@ -111,7 +111,7 @@ struct BoneModel {
 };
 
 Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim) {
-  const Mat3 r = skeleton[static_cast<std::size_t>(joint)].orientation.toRotationMatrix();
+  const Mat3 r = skeleton[joint].orientation.toRotationMatrix();
   return r.col(aim / 2) * (aim % 2 == 0 ? 1.0 : -1.0);
 }
 
@@ -128,7 +128,7 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
                       double model_size) {
   const std::size_t n = skeleton.size();
   const double eps = 1e-9 * model_size;
-  auto pos = [&](int j) -> const Vec3& { return skeleton[static_cast<std::size_t>(j)].position; };
+  auto pos = [&](int j) -> const Vec3& { return skeleton[j].position; };
   BoneModel m;
 
   // The aim axis: the signed local axis that points at the children of at least half the joints.
@@ -142,7 +142,7 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
       ++total;
       for (int k = 0; k < 6; ++k)
         if (aim_direction(skeleton, static_cast<int>(j), k).dot(d / len) >= kAimTolerance)
-          ++votes[static_cast<std::size_t>(k)];
+          ++votes[k];
     }
   if (total > 0) {
     const auto best = std::max_element(votes.begin(), votes.end());
@@ -151,8 +151,7 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
 
   std::vector<int> subtree(n, 1);
   for (std::size_t j = n; j-- > 0;)
-    if (skeleton[j].parent >= 0)
-      subtree[static_cast<std::size_t>(skeleton[j].parent)] += subtree[j];
+    if (skeleton[j].parent >= 0) subtree[skeleton[j].parent] += subtree[j];
 
   // Where each bone reaches.
   m.reaches.resize(n);
@@ -185,8 +184,7 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
       if (skeleton[ju].parent < 0) {
         int pick = kids.front();
         for (int c : kids)
-          if (subtree[static_cast<std::size_t>(c)] > subtree[static_cast<std::size_t>(pick)])
-            pick = c;
+          if (subtree[c] > subtree[pick]) pick = c;
         reach.push_back(pick);
       } else {
         reach = kids;
@@ -226,7 +224,7 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
     }
     const int parent = skeleton[ju].parent;
     if (parent >= 0) {
-      const std::vector<int>& r = m.reaches[static_cast<std::size_t>(parent)];
+      const std::vector<int>& r = m.reaches[parent];
       if (std::find(r.begin(), r.end(), j) == r.end()) {
         m.side_leaf[ju] = 1;
         continue;
@@ -245,9 +243,9 @@ BoneModel build_bones(const Skeleton& skeleton, const rigid_detail::Neighbours& 
   m.segments_of.resize(n);
   m.bone_length.assign(n, 0);
   auto add = [&](int o, const Vec3& a, const Vec3& b) {
-    m.segments_of[static_cast<std::size_t>(o)].push_back(m.segments.size());
+    m.segments_of[o].push_back(m.segments.size());
     m.segments.push_back({o, a, b, b - a, (b - a).squaredNorm()});
-    auto& len = m.bone_length[static_cast<std::size_t>(o)];
+    auto& len = m.bone_length[o];
     len = std::max(len, (b - a).norm());
   };
   for (std::size_t ju = 0; ju < n; ++ju) {
@@ -289,7 +287,7 @@ ShellFaces group_faces(const Mesh& mesh, const Shells& shells) {
   std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const std::int32_t s = shell_of_face(f);
-    if (s >= 0) g.faces[fill[static_cast<std::size_t>(s)]++] = static_cast<std::uint32_t>(f);
+    if (s >= 0) g.faces[fill[s]++] = static_cast<std::uint32_t>(f);
   }
   return g;
 }
@@ -392,8 +390,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
     rigid_detail::apply_threshold(out, options);
     return out;
   }
-  auto name = [&](int j) -> const std::string& { return skeleton[static_cast<std::size_t>(j)].id; };
-  auto jpos = [&](int j) -> const Vec3& { return skeleton[static_cast<std::size_t>(j)].position; };
+  auto name = [&](int j) -> const std::string& { return skeleton[j].id; };
+  auto jpos = [&](int j) -> const Vec3& { return skeleton[j].position; };
 
   // The model's size, as the referee measures it: the diagonal of every position's bounding box.
   Vec3 lo_all = Vec3::Constant(std::numeric_limits<double>::infinity()), hi_all = -lo_all;
@@ -490,18 +488,17 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       const double w = weights[i];
       for (std::size_t q = 0; q < nm; ++q) {
         const double best = bone_distance(bones, static_cast<std::size_t>(measure[q]), p);
-        sum[static_cast<std::size_t>(measure[q])] += w * best;
+        sum[measure[q]] += w * best;
         if (keep) distances[i * nm + q] = best;
       }
     }
-    for (int j : measure)
-      md[static_cast<std::size_t>(j)] = sum[static_cast<std::size_t>(j)] / total_weight;
+    for (int j : measure) md[j] = sum[j] / total_weight;
     auto better = [&](int x, int y) {
-      const double a = md[static_cast<std::size_t>(x)], b = md[static_cast<std::size_t>(y)];
+      const double a = md[x], b = md[y];
       return a < b || (a == b && x < y);
     };
     for (int j : measure)
-      if (allowed[static_cast<std::size_t>(j)]) d.order.push_back(j);
+      if (allowed[j]) d.order.push_back(j);
     std::sort(d.order.begin(), d.order.end(), better);
     int nearest = -1;
     for (int j : measure)
@@ -514,8 +511,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       continue;
     }
     if (d.order.size() > 3) d.order.resize(3);
-    for (int j : d.order) d.scores.push_back(md[static_cast<std::size_t>(j)]);
-    d.passed_over_score = md[static_cast<std::size_t>(nearest)];
+    for (int j : d.order) d.scores.push_back(md[j]);
+    d.passed_over_score = md[nearest];
     d.joint = d.order[0];
     d.second = d.order.size() > 1 ? d.order[1] : -1;
 
@@ -532,7 +529,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       const int c = d.order[t];
       const int p = chain.previous(c);
       if (p == c || !in_top(p)) continue;
-      const std::vector<int>& r = bones.reaches[static_cast<std::size_t>(p)];
+      const std::vector<int>& r = bones.reaches[p];
       if (std::find(r.begin(), r.end(), c) == r.end() || !inside(c)) continue;
       const double lp = (jpos(c) - jpos(p)).norm();
       const Vec3 axis = lp > 0 ? Vec3((jpos(c) - jpos(p)) / lp) : Vec3::Zero();
@@ -542,7 +539,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
         umin = std::min(umin, u);
         umax = std::max(umax, u);
       }
-      if (umax - umin > kHubSize * (lp + bones.bone_length[static_cast<std::size_t>(c)])) continue;
+      if (umax - umin > kHubSize * (lp + bones.bone_length[c])) continue;
       const double dist = (centroid - jpos(c)).norm();
       if (dist < hub_distance) {
         hub_distance = dist;
@@ -579,12 +576,11 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       d.confidence = 1;
     } else {
       d.share = near_winner / total_weight;
-      const double m1 = md[static_cast<std::size_t>(d.joint)],
-                   m2 = md[static_cast<std::size_t>(d.second)];
+      const double m1 = md[d.joint], m2 = md[d.second];
       const double ratio = m2 > 0 ? m1 / m2 : 1.0;
       d.confidence = std::clamp(2 * d.share - 1 + (1 - ratio), 0.0, 1.0);
     }
-    if (bones.branching_root[static_cast<std::size_t>(d.joint)] && d.second >= 0)
+    if (bones.branching_root[d.joint] && d.second >= 0)
       d.confidence = std::min(d.confidence, kRootCap), d.root_capped = true;
     if (nearest != d.joint) {
       d.kind = Kind::side;
@@ -679,17 +675,16 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   }
   std::array<long, 3> dims{1, 1, 1};
   for (int k = 0; k < 3 && shell_count > 0; ++k)
-    dims[static_cast<std::size_t>(k)] =
-        std::clamp(static_cast<long>((grid_hi[k] - grid_lo[k]) / cell) + 1, 1L, 1L << 10);
+    dims[k] = std::clamp(static_cast<long>((grid_hi[k] - grid_lo[k]) / cell) + 1, 1L, 1L << 10);
   auto cell_of = [&](double x, int k) {
     const long c = static_cast<long>(std::floor((x - grid_lo[k]) / cell));
-    return std::clamp(c, 0L, dims[static_cast<std::size_t>(k)] - 1);
+    return std::clamp(c, 0L, dims[k] - 1);
   };
   auto cell_range = [&](const Vec3& lo, const Vec3& hi) {
     std::array<long, 6> r{};
     for (int k = 0; k < 3; ++k) {
-      r[static_cast<std::size_t>(k)] = cell_of(lo[k] - tiny, k);
-      r[static_cast<std::size_t>(k + 3)] = cell_of(hi[k] + tiny, k);
+      r[k] = cell_of(lo[k] - tiny, k);
+      r[k + 3] = cell_of(hi[k] + tiny, k);
     }
     return r;
   };
@@ -805,7 +800,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   // to a side joint of that joint (an eye or look-at joint) that would otherwise move nothing, when
   // the side joint is nearer to it than its joint's bone.
   std::vector<char> used(n, 0);
-  for (const Decision& d : decisions) used[static_cast<std::size_t>(d.joint)] = 1;
+  for (const Decision& d : decisions) used[d.joint] = 1;
   std::vector<int> idle_side;
   for (std::size_t j = 0; j < n; ++j)
     if (bones.candidate[j] && bones.side_leaf[j] && !used[j] && skeleton[j].parent >= 0)
@@ -817,8 +812,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       Decision& d = decisions[s];
       if (d.kind != Kind::fit && d.kind != Kind::side) continue;
       bool has_idle_child = false;
-      for (int l : idle_side)
-        has_idle_child |= skeleton[static_cast<std::size_t>(l)].parent == d.joint;
+      for (int l : idle_side) has_idle_child |= skeleton[l].parent == d.joint;
       if (!has_idle_child) continue;
       int container = -1;
       bool innermost = true;
@@ -833,7 +827,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       int pick = -1;
       double pick_distance = inf;
       for (int l : idle_side) {
-        if (skeleton[static_cast<std::size_t>(l)].parent != d.joint) continue;
+        if (skeleton[l].parent != d.joint) continue;
         const double dl = (centre[s] - jpos(l)).norm();
         if (dl < bone && dl < pick_distance) {
           pick = l;
@@ -849,12 +843,12 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
       d.order.insert(d.order.begin(), pick);
       d.scores.insert(d.scores.begin(), pick_distance);
     }
-    for (const Decision& d : decisions) used[static_cast<std::size_t>(d.joint)] = 1;
+    for (const Decision& d : decisions) used[d.joint] = 1;
   }
   // A nearer side joint that was passed over and moves nothing may have been meant for this
   // shell: ask.
   for (Decision& d : decisions)
-    if (d.kind == Kind::side && !used[static_cast<std::size_t>(d.passed_over)])
+    if (d.kind == Kind::side && !used[d.passed_over])
       d.confidence = std::min(d.confidence, kSideCap);
 
   // Step 6: a piece that bridges larger pieces moving with two different joints (a collar between
@@ -987,8 +981,7 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   }
   for (std::size_t s = 0; s < shells.count(); ++s) {
     const Decision& d = decisions[s];
-    if (d.root_capped && d.joint == d.order.front() &&
-        bones.branching_root[static_cast<std::size_t>(d.joint)])
+    if (d.root_capped && d.joint == d.order.front() && bones.branching_root[d.joint])
       out[s].reason += fmt::format(
           "; {} is a branching root, and whether a root carries a piece is the rig's convention",
           name(d.joint));

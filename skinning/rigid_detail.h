@@ -17,11 +17,9 @@ namespace autorig::rigid_detail {
 class Neighbours {
  public:
   Neighbours(const Skeleton& skeleton, const ChainSet& chains);
-  int previous(int joint) const { return previous_[static_cast<std::size_t>(joint)]; }
-  int next(int joint) const { return next_[static_cast<std::size_t>(joint)]; }
-  const std::vector<int>& children(int joint) const {
-    return children_[static_cast<std::size_t>(joint)];
-  }
+  int previous(int joint) const { return previous_[joint]; }
+  int next(int joint) const { return next_[joint]; }
+  const std::vector<int>& children(int joint) const { return children_[joint]; }
 
  private:
   std::vector<int> previous_, next_;

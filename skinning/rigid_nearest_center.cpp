@@ -32,8 +32,7 @@ std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input,
     a.reason = fmt::format("the joint closest to the shell's centre ({} away",
                            short_number(near.first_distance));
     if (near.second >= 0)
-      a.reason += fmt::format("; next is {} at {}",
-                              input.skeleton[static_cast<std::size_t>(near.second)].id,
+      a.reason += fmt::format("; next is {} at {}", input.skeleton[near.second].id,
                               short_number(near.second_distance));
     a.reason += ")";
   }

@@ -38,14 +38,14 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
     if (next == j && !chain.children(j).empty()) {
       double best = std::numeric_limits<double>::infinity();
       for (int c : chain.children(j)) {
-        const double d = (skeleton[static_cast<std::size_t>(c)].position - centre).squaredNorm();
+        const double d = (skeleton[c].position - centre).squaredNorm();
         if (d < best) {
           best = d;
           next = c;
         }
       }
     }
-    const std::string& name = skeleton[static_cast<std::size_t>(j)].id;
+    const std::string& name = skeleton[j].id;
     if (prev == next) {
       const NearestTwo near = nearest_two(skeleton, centre);
       a.joint = j;
@@ -60,8 +60,8 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
           fmt::format("{} is the joint closest to the centre and has no chain direction", name);
       continue;
     }
-    const Vec3 pa = skeleton[static_cast<std::size_t>(prev)].position;
-    const Vec3 axis = skeleton[static_cast<std::size_t>(next)].position - pa;
+    const Vec3 pa = skeleton[prev].position;
+    const Vec3 axis = skeleton[next].position - pa;
     const double axis2 = axis.squaredNorm();
     std::uint32_t low = input.shells.members[input.shells.start[s]];
     double low_u = std::numeric_limits<double>::infinity();
@@ -84,8 +84,7 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
     a.confidence = distance_margin(near.first_distance, near.second_distance);
     a.reason =
         fmt::format("the joint closest to the shell's lowest vertex along {} -> {} (vertex {})",
-                    skeleton[static_cast<std::size_t>(prev)].id,
-                    skeleton[static_cast<std::size_t>(next)].id, low);
+                    skeleton[prev].id, skeleton[next].id, low);
   }
   apply_threshold(out, options);
   return out;

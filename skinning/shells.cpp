@@ -238,9 +238,7 @@ Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   out.members.resize(out.start.back());
   std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
   for (std::size_t v = 0; v < n; ++v)
-    if (out.shell_of[v] >= 0)
-      out.members[fill[static_cast<std::size_t>(out.shell_of[v])]++] =
-          static_cast<std::uint32_t>(v);
+    if (out.shell_of[v] >= 0) out.members[fill[out.shell_of[v]]++] = static_cast<std::uint32_t>(v);
   return out;
 }
 

@@ -34,8 +34,8 @@ ordered_json weights_to_json(const Skeleton& skeleton, const Weights& weights) {
     for (std::uint32_t i = weights.start[v]; i < weights.start[v + 1]; ++i) {
       const Influence& inf = weights.influences[i];
       if (inf.joint < 0 || static_cast<std::size_t>(inf.joint) >= skeleton.size()) continue;
-      vertices[static_cast<std::size_t>(inf.joint)].push_back(v);
-      values[static_cast<std::size_t>(inf.joint)].push_back(tidy(inf.weight));
+      vertices[inf.joint].push_back(v);
+      values[inf.joint].push_back(tidy(inf.weight));
     }
   ordered_json out;
   out["format"] = "autorig-weights";
@@ -60,7 +60,7 @@ ordered_json shell_report_to_json(const RigidInput& input,
   const Skeleton& skeleton = input.skeleton;
   auto name = [&](int j) -> ordered_json {
     if (j < 0 || static_cast<std::size_t>(j) >= skeleton.size()) return nullptr;
-    return skeleton[static_cast<std::size_t>(j)].id;
+    return skeleton[j].id;
   };
   std::size_t flagged = 0, overridden = 0, in_no_shell = 0;
   for (std::int32_t s : input.shells.shell_of) in_no_shell += s < 0;

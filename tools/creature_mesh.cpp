@@ -313,8 +313,8 @@ struct Bone {
 std::vector<Bone> bones_of(const Rig& rig) {
   std::vector<Bone> out;
   for (int j : bone_joints(rig)) {
-    const Vec3& a = rig.skeleton[static_cast<std::size_t>(j)].position;
-    const Vec3& b = rig.skeleton[static_cast<std::size_t>(rig.chains.next(j))].position;
+    const Vec3& a = rig.skeleton[j].position;
+    const Vec3& b = rig.skeleton[rig.chains.next(j)].position;
     out.push_back({j, a, b, (b - a).norm()});
   }
   return out;
@@ -329,9 +329,7 @@ std::vector<int> bone_joints(const Rig& rig) {
     if (rig.skeleton[i].parent < 0) continue;
     int next = rig.chains.next(j);
     if (next == j) continue;
-    if ((rig.skeleton[static_cast<std::size_t>(next)].position - rig.skeleton[i].position).norm() <
-        1e-6)
-      continue;
+    if ((rig.skeleton[next].position - rig.skeleton[i].position).norm() < 1e-6) continue;
     out.push_back(j);
   }
   return out;
@@ -344,7 +342,7 @@ CreatureMesh make_example_creature(const Rig& rig) {
   PieceWriter w(out);
   Dice dice(20260613u);
   for (const Bone& bone : bones_of(rig)) {
-    const std::string& id = rig.skeleton[static_cast<std::size_t>(bone.joint)].id;
+    const std::string& id = rig.skeleton[bone.joint].id;
     Frame f = frame_along(bone.start, (bone.end - bone.start) / bone.length);
     const double radius = piece_radius(id, bone.length);
     // The piece starts just past its joint and stops short of the next one.
@@ -420,7 +418,7 @@ CreatureMesh make_benchmark_creature(const Rig& rig, std::size_t target_vertices
     const std::size_t count = segments / bones.size() + (b < segments % bones.size() ? 1 : 0);
     if (count == 0) continue;
     const Bone& bone = bones[b];
-    const std::string& id = rig.skeleton[static_cast<std::size_t>(bone.joint)].id;
+    const std::string& id = rig.skeleton[bone.joint].id;
     Frame f = frame_along(bone.start, (bone.end - bone.start) / bone.length);
     const double radius = piece_radius(id, bone.length);
     const double step = 0.85 * bone.length / static_cast<double>(count);

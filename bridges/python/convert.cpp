@@ -305,7 +305,7 @@ std::vector<double> read_table(py::handle value, std::size_t columns, const std:
     if (!table && !flat) {
       std::string shape;
       for (py::ssize_t d = 0; d < info.ndim; ++d)
-        shape += (d ? ", " : "") + std::to_string(info.shape[static_cast<std::size_t>(d)]);
+        shape += (d ? ", " : "") + std::to_string(info.shape[d]);
       throw Error(file, what,
                   "expected an array of shape (n, " + std::to_string(columns) +
                       ") or a flat array of n*" + std::to_string(columns) +

@@ -200,10 +200,9 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
   const ParentsFirst sorted = parents_first(parent);
   if (!sorted.cycle.empty()) {
     std::string cycle;
-    for (int c : sorted.cycle) cycle += names[static_cast<std::size_t>(c)] + " -> ";
+    for (int c : sorted.cycle) cycle += names[c] + " -> ";
     throw Error(joints_input, "parents",
-                "the parents form a cycle: " + cycle +
-                    names[static_cast<std::size_t>(sorted.cycle.front())]);
+                "the parents form a cycle: " + cycle + names[sorted.cycle.front()]);
   }
   const std::vector<int>& order = sorted.order;
   const std::vector<int>& placed = sorted.place;
@@ -215,7 +214,7 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
     const std::string where = "joint " + std::to_string(j) + " ('" + names[u] + "')";
     Joint joint;
     joint.id = names[u];
-    joint.parent = parent[u] >= 0 ? placed[static_cast<std::size_t>(parent[u])] : -1;
+    joint.parent = parent[u] >= 0 ? placed[parent[u]] : -1;
     joint.position = Vec3(xyz[3 * u], xyz[3 * u + 1], xyz[3 * u + 2]);
     if (!joint.position.allFinite())
       throw Error(joints_input, where, "the position is not finite (NaN or infinity)");

@@ -113,7 +113,7 @@ TEST(MayaXmlOutput, SkinWritesTheJsonWeightsAsDeformerWeights) {
     for (int c = 0; c < 3; ++c) {
       double value = 0;
       in >> value;
-      EXPECT_NEAR(value, vertices[v][static_cast<std::size_t>(c)], 1e-4) << "vertex " << v;
+      EXPECT_NEAR(value, vertices[v][c], 1e-4) << "vertex " << v;
     }
   }
 

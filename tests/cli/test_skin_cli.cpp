@@ -145,8 +145,7 @@ std::string two_boxes_glb(const std::vector<VertexWeights>& weights) {
   text.append((4 - text.size() % 4) % 4, ' ');
   auto u32 = [](std::uint32_t v) {
     std::string s(4, '\0');
-    for (int i = 0; i < 4; ++i)
-      s[static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xFF);
+    for (int i = 0; i < 4; ++i) s[i] = static_cast<char>((v >> (8 * i)) & 0xFF);
     return s;
   };
   std::string glb =

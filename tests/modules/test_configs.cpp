@@ -18,12 +18,12 @@ Rig build_config(const std::string& name) {
 }
 
 Vec3 at(const Rig& rig, const std::string& id) {
-  return rig.skeleton[static_cast<std::size_t>(rig.skeleton.index(id))].position;
+  return rig.skeleton[rig.skeleton.index(id)].position;
 }
 
 std::string parent_of(const Rig& rig, const std::string& id) {
-  int parent = rig.skeleton[static_cast<std::size_t>(rig.skeleton.index(id))].parent;
-  return parent < 0 ? "" : rig.skeleton[static_cast<std::size_t>(parent)].id;
+  int parent = rig.skeleton[rig.skeleton.index(id)].parent;
+  return parent < 0 ? "" : rig.skeleton[parent].id;
 }
 
 // Every left joint has a right twin at the mirrored position.

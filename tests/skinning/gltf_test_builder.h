@@ -84,8 +84,8 @@ class Builder {
           low[c] = std::min(low[c], static_cast<double>(values[i * 3 + c]));
           high[c] = std::max(high[c], static_cast<double>(values[i * 3 + c]));
         }
-      doc["accessors"][static_cast<std::size_t>(a)]["min"] = low;
-      doc["accessors"][static_cast<std::size_t>(a)]["max"] = high;
+      doc["accessors"][a]["min"] = low;
+      doc["accessors"][a]["max"] = high;
     }
     return a;
   }

@@ -77,9 +77,7 @@ inline void add_sphere(Mesh& mesh, const Vec3& centre, double radius, int rings 
                                                   std::sin(th) * std::sin(ph))));
     }
   const std::uint32_t bottom = add_vertex(mesh, centre - Vec3(0, radius, 0));
-  auto at = [&](int r, int s) {
-    return ring[static_cast<std::size_t>((r - 1) * segments + (s % segments))];
-  };
+  auto at = [&](int r, int s) { return ring[(r - 1) * segments + (s % segments)]; };
   for (int s = 0; s < segments; ++s) mesh.add_face({top, at(1, s + 1), at(1, s)});
   for (int r = 1; r + 1 < rings; ++r)
     for (int s = 0; s < segments; ++s)
@@ -95,7 +93,7 @@ inline void add_dense_cap(Mesh& mesh, double y, double lo, double hi, int n) {
   for (int i = 0; i <= n; ++i)
     for (int k = 0; k <= n; ++k)
       v.push_back(add_vertex(mesh, Vec3(lo + (hi - lo) * i / n, y, lo + (hi - lo) * k / n)));
-  auto at = [&](int i, int k) { return v[static_cast<std::size_t>(i * (n + 1) + k)]; };
+  auto at = [&](int i, int k) { return v[i * (n + 1) + k]; };
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < n; ++k) {
       mesh.add_face({at(i, k), at(i + 1, k), at(i + 1, k + 1)});
@@ -136,10 +134,10 @@ struct StrategyRun {
   const autorig::Skeleton* skeleton = nullptr;
   std::string joint(std::size_t s) const {
     const int j = shell.at(s).joint;
-    return j < 0 ? "(none)" : (*skeleton)[static_cast<std::size_t>(j)].id;
+    return j < 0 ? "(none)" : (*skeleton)[j].id;
   }
   std::string candidate(std::size_t s, std::size_t k) const {
-    return (*skeleton)[static_cast<std::size_t>(shell.at(s).candidates.at(k))].id;
+    return (*skeleton)[shell.at(s).candidates.at(k)].id;
   }
 };
 

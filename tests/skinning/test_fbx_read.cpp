@@ -38,7 +38,7 @@ std::string dominant(const autorig::SkinnedFile& f, std::size_t v) {
       most = w.influences[i].weight;
       best = w.influences[i].joint;
     }
-  return best < 0 ? "" : f.rig.skeleton[static_cast<std::size_t>(best)].id;
+  return best < 0 ? "" : f.rig.skeleton[best].id;
 }
 
 std::string error_of(const std::string& path) {

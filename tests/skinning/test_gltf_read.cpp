@@ -126,10 +126,8 @@ TEST(GltfRead, SharedModelsHaveTheRefereesVerticesTrianglesAndJoints) {
     for (const RefereeJoint& want : {m.first, m.last}) {
       auto j = f.rig.skeleton.find(want.name);
       ASSERT_TRUE(j.has_value()) << want.name;
-      EXPECT_LT((f.rig.skeleton[static_cast<std::size_t>(*j)].position - want.bind).norm(), 1e-7)
-          << want.name;
-      EXPECT_EQ(f.rig.skeleton[static_cast<std::size_t>(*j)].parent < 0, want.parent < 0)
-          << want.name;
+      EXPECT_LT((f.rig.skeleton[*j].position - want.bind).norm(), 1e-7) << want.name;
+      EXPECT_EQ(f.rig.skeleton[*j].parent < 0, want.parent < 0) << want.name;
     }
     std::uint32_t covered = 0;
     for (const auto& p : f.primitives) {

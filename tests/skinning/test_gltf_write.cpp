@@ -592,7 +592,7 @@ TEST(GltfReskin, MoreThan256JointsAreWrittenAsShorts) {
   std::vector<int> all = {0, 1};
   std::vector<float> ibm(16 * 300, 0);
   for (int k = 0; k < 300; ++k)
-    for (int d = 0; d < 4; ++d) ibm[static_cast<std::size_t>(k * 16 + d * 5)] = 1;
+    for (int d = 0; d < 4; ++d) ibm[k * 16 + d * 5] = 1;
   for (int k = 2; k < 300; ++k) {
     int n = b.node({{"name", "extra" + std::to_string(k)}});
     b.doc["nodes"][0]["children"].push_back(n);
@@ -710,8 +710,8 @@ Builder strip_with(const std::vector<WeightSet>& sets) {
   b.node({{"name", "body"}, {"mesh", 0}, {"skin", 0}}, true);
 
   int input = b.accessor(kAnimationTimes, kFloat, "SCALAR");
-  b.doc["accessors"][static_cast<std::size_t>(input)]["min"] = {0};
-  b.doc["accessors"][static_cast<std::size_t>(input)]["max"] = {1};
+  b.doc["accessors"][input]["min"] = {0};
+  b.doc["accessors"][input]["max"] = {1};
   int output = b.accessor(kAnimationMoves, kFloat, "VEC3");
   b.add("animations",
         {{"name", "stretch"},
@@ -764,10 +764,10 @@ Builder interleaved_strip(const WeightSet& set, bool alias = false) {
     std::memcpy(vertices.data() + v * 32 + 16, set.weights.data() + v * 4, 16);
   }
   int view = b.view(vertices.data(), vertices.size(), 32);
-  b.doc["bufferViews"][static_cast<std::size_t>(view)]["target"] = 34962;
+  b.doc["bufferViews"][view]["target"] = 34962;
   int position = b.accessor_on(view, 0, kFloat, 4, "VEC3");
-  b.doc["accessors"][static_cast<std::size_t>(position)]["min"] = {0, 0, 0};
-  b.doc["accessors"][static_cast<std::size_t>(position)]["max"] = {1, 1, 0};
+  b.doc["accessors"][position]["min"] = {0, 0, 0};
+  b.doc["accessors"][position]["max"] = {1, 1, 0};
   json attributes = {{"POSITION", position},
                      {"JOINTS_0", b.accessor_on(view, 12, kUnsignedByte, 4, "VEC4")},
                      {"WEIGHTS_0", b.accessor_on(view, 16, kFloat, 4, "VEC4")}};

@@ -104,7 +104,7 @@ SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strat
 
 std::string joint_name(const Skeleton& skeleton, int joint) {
   if (joint < 0 || static_cast<std::size_t>(joint) >= skeleton.size()) return "(none)";
-  return skeleton[static_cast<std::size_t>(joint)].id;
+  return skeleton[joint].id;
 }
 
 std::string shell_label(const Mesh& mesh, const Shells& shells, std::size_t shell) {
