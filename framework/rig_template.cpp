@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "framework/registry.h"
 
 namespace autorig {
@@ -67,11 +68,7 @@ json parse_json_text(const std::string& text, const std::string& file) {
 }
 
 json read_json_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "", "cannot read the file (does it exist?)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_json_text(buffer.str(), path);
+  return parse_json_text(read_file(path), path);
 }
 
 namespace {

@@ -178,32 +178,4 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
   return rig;
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  if (ec)
-    throw OutputError(
-        path, "",
-        "cannot create the folder " + target.parent_path().string() + ": " + ec.message());
-  fs::path temp = target;
-  temp += fmt::format(".tmp{}", static_cast<long>(::getpid()));
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError(path, "", "cannot open the file for writing");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(temp, ec);
-      throw OutputError(path, "", "could not write the whole file (disk full?)");
-    }
-  }
-  fs::rename(temp, target, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    throw OutputError(path, "", "cannot move the finished file into place");
-  }
-}
-
 }  // namespace autorig

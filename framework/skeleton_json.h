@@ -16,8 +16,4 @@ std::string skeleton_to_text(const Rig& rig);  // the JSON above, indented, with
 // Reads a skeleton file back (for `autorig skin --rig SKELETON.json`).
 Rig rig_from_skeleton_json(const nlohmann::json& json, const std::string& file);
 
-// Writes `text` to `path` through a temporary file and a rename, so a failure leaves no partial
-// file. Creates missing parent folders. Throws Error when it cannot.
-void write_file_atomically(const std::string& path, const std::string& text);
-
 }  // namespace autorig

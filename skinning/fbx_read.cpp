@@ -38,9 +38,9 @@
 #include <Eigen/SVD>
 
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_io.h"
-#include "skinning/mesh_readers.h"
 #include "skinning/skinned_read_detail.h"
 
 // Debian's Assimp is built with its assertions on (ASSIMP_BUILD_DEBUG), and a failed one aborts
@@ -146,7 +146,7 @@ std::size_t triangle_count(const aiMesh& m) {
 }  // namespace
 
 SkinnedFile read_skinned_fbx(const std::string& path) {
-  const std::string bytes = mesh_readers::read_whole_file(path);
+  const std::string bytes = read_file(path);
   if (!looks_like_fbx(bytes))
     throw Error(path, "",
                 "not an FBX file: expected a binary FBX (starting \"Kaydara FBX Binary\") or an "

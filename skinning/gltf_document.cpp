@@ -17,9 +17,9 @@
 #include <Eigen/Geometry>
 
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
-#include "skinning/mesh_readers.h"
 
 namespace autorig::gltf_detail {
 
@@ -28,7 +28,7 @@ std::string pointer(const char* array, std::size_t index) {
 }
 
 FileBytes::FileBytes(const std::string& path) {
-  mesh_readers::require_regular_file(path);
+  require_regular_file(path);
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error(path, "", "cannot open the file for reading");
   struct stat st {};
@@ -341,9 +341,13 @@ std::unique_ptr<Document> load_document(const std::string& path) {
         if (uri.find("://") != std::string::npos || uri.front() == '/')
           f.fail(where + "/uri", "only relative file URIs are supported, not '" + uri + "'");
         std::string file_path = (std::filesystem::path(dir) / percent_decode(uri)).string();
-        std::ifstream in(file_path, std::ios::binary);
-        if (!in) f.fail(where + "/uri", "cannot open the buffer file " + file_path);
-        data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        std::string read;
+        try {
+          read = read_file(file_path);
+        } catch (const Error&) {
+          f.fail(where + "/uri", "cannot open the buffer file " + file_path);
+        }
+        data.assign(read.begin(), read.end());
       }
       if (data.size() < length)
         f.fail(where, "the buffer has " + std::to_string(data.size()) +

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "framework/builder.h"
+#include "framework/file_io.h"
 #include "skinning/mesh.h"
 #include "skinning/weights.h"
 
@@ -45,6 +46,8 @@ SkinnedFile read_skinned_fbx(const std::string& path);
 // other thing as it was: vertices, materials, textures, animations, morph targets, node names and
 // unskinned nodes.
 void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const std::string& path);
+// The same into an output the caller commits (several outputs placed together).
+void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, StagedFile& output);
 
 // Writes a new skinned .glb: the mesh as one skinned node, the rig's skeleton as nodes with
 // inverse bind matrices, JOINTS_0/WEIGHTS_0 from `weights`.

@@ -1,7 +1,7 @@
 // The glTF writers: write_reskinned_glb (the input document with new weights) and
-// write_skinned_glb (a new file for a Mesh and a Rig). Both write GLB through a temporary file and
-// a rename, so a failure leaves no file, and stream the binary chunk from where the bytes already
-// are (the input's buffers are not copied).
+// write_skinned_glb (a new file for a Mesh and a Rig). Both write GLB through a StagedFile
+// (framework/file_io.h), so a failure leaves no file, and stream the binary chunk from where the
+// bytes already are (the input's buffers are not copied).
 //
 // Re-skinning edits the input's JSON as it was written (gltf_document.h): each skinned triangle
 // primitive gets new JOINTS_0/WEIGHTS_0 accessors (and JOINTS_1/WEIGHTS_1 ... only when a vertex
@@ -36,12 +36,11 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
 #include "skinning/gltf_io.h"
@@ -75,19 +74,17 @@ class BinaryChunk {
   std::size_t size() const { return size_; }
   std::size_t padded_size() const { return (size_ + 3) & ~std::size_t{3}; }  // as in the GLB
 
-  // Writes every piece with its padding; false on a write error.
-  bool write(std::FILE* file) const {
+  // Writes every piece with its padding.
+  void write(StagedFile& out) const {
     static const unsigned char zeros[kViewAlignment] = {};
     std::size_t at = 0;
     for (const Piece& piece : pieces_) {
-      if (piece.offset > at && std::fwrite(zeros, 1, piece.offset - at, file) != piece.offset - at)
-        return false;
+      if (piece.offset > at) out.write(zeros, piece.offset - at);
       const unsigned char* data = piece.owned >= 0 ? owned_[piece.owned].data() : piece.data;
-      if (piece.size && std::fwrite(data, 1, piece.size, file) != piece.size) return false;
+      out.write(data, piece.size);
       at = piece.offset + piece.size;
     }
-    std::size_t padded = (at + 3) & ~std::size_t{3};
-    return padded == at || std::fwrite(zeros, 1, padded - at, file) == padded - at;
+    out.write(zeros, ((at + 3) & ~std::size_t{3}) - at);
   }
 
  private:
@@ -112,52 +109,30 @@ void put_u32(unsigned char* out, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) out[i] = static_cast<unsigned char>(v >> (8 * i));
 }
 
-// Writes a GLB (header, JSON chunk padded with spaces, BIN chunk padded with zeros) through a
-// temporary file in the same folder and a rename.
-void write_glb_atomically(const std::string& path, const json& document, const BinaryChunk& bin) {
+// Writes a GLB: the header, the JSON chunk padded with spaces, the BIN chunk padded with zeros.
+void write_glb(StagedFile& file, const json& document, const BinaryChunk& bin) {
   std::string text = document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   text.append((4 - text.size() % 4) % 4, ' ');
   const std::uint64_t bin_padded = (static_cast<std::uint64_t>(bin.size()) + 3) & ~std::uint64_t{3};
   const std::uint64_t total = 12 + 8 + text.size() + (bin.size() ? 8 + bin_padded : 0);
-  if (total > 0xFFFFFFFFull) throw OutputError(path, "", "the GLB would be larger than 4 GB");
-
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  if (ec)
-    throw OutputError(
-        path, "",
-        "cannot create the folder " + target.parent_path().string() + ": " + ec.message());
-  fs::path temp = target;
-  temp += ".tmp" + std::to_string(static_cast<long>(::getpid()));
-  std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (!file) throw OutputError(path, "", "cannot open the file for writing");
+  if (total > 0xFFFFFFFFull)
+    throw OutputError(file.path(), "", "the GLB would be larger than 4 GB");
   unsigned char header[20];
   std::memcpy(header, "glTF", 4);
   put_u32(header + 4, 2);
   put_u32(header + 8, static_cast<std::uint32_t>(total));
   put_u32(header + 12, static_cast<std::uint32_t>(text.size()));
   put_u32(header + 16, 0x4E4F534Au);  // "JSON"
-  bool ok = std::fwrite(header, 1, 20, file) == 20 &&
-            std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  if (ok && bin.size()) {
+  file.write(header, sizeof header);
+  file.write(text);
+  if (bin.size()) {
     unsigned char chunk[8];
     put_u32(chunk, static_cast<std::uint32_t>(bin_padded));
     put_u32(chunk + 4, 0x004E4942u);  // "BIN\0"
-    ok = std::fwrite(chunk, 1, 8, file) == 8 && bin.write(file);
+    file.write(chunk, sizeof chunk);
+    bin.write(file);
   }
-  ok = std::fflush(file) == 0 && ok;
-  ok = std::fclose(file) == 0 && ok;
-  if (!ok) {
-    fs::remove(temp, ec);
-    throw OutputError(path, "", "could not write the whole file (disk full?)");
-  }
-  fs::rename(temp, target, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    throw OutputError(path, "", "cannot move the finished file into place: " + ec.message());
-  }
+  file.close();
 }
 
 // Checks that `weights` has one valid entry list per vertex.
@@ -611,7 +586,8 @@ void remove_replaced_and_lay_out(const Document& doc, json& out,
 
 }  // namespace
 
-void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const std::string& path) {
+void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, StagedFile& output) {
+  const std::string& path = output.path();
   if (!file.document)
     throw Error(path, "",
                 "the skinned file has no document to rewrite (it was not read from glTF)");
@@ -715,11 +691,12 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const 
   buffer.erase("uri");
   buffer["byteLength"] = bin.padded_size();
   out["buffers"] = json::array({buffer});
-  write_glb_atomically(path, out, bin);
+  write_glb(output, out, bin);
 }
 
 void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
-                       const std::string& path) {
+                       StagedFile& output) {
+  const std::string& path = output.path();
   const Skeleton& skeleton = rig.skeleton;
   const std::size_t joint_count = skeleton.size(), vertex_count = mesh.vertex_count();
   if (joint_count == 0) throw Error(path, "", "the rig has no joints to write");
@@ -839,7 +816,20 @@ void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
   BinaryChunk bin;
   place_new_views(out, added, bin);
   out["buffers"] = json::array({{{"byteLength", bin.padded_size()}}});
-  write_glb_atomically(path, out, bin);
+  write_glb(output, out, bin);
+}
+
+void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, const std::string& path) {
+  StagedFile output(path);
+  write_reskinned_glb(file, weights, output);
+  output.commit();
+}
+
+void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
+                       const std::string& path) {
+  StagedFile output(path);
+  write_skinned_glb(mesh, rig, weights, output);
+  output.commit();
 }
 
 }  // namespace autorig

@@ -23,37 +23,11 @@
 #include <fstream>
 
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "skinning/gltf_io.h"
 #include "skinning/mesh_readers.h"
 
 namespace autorig {
-
-namespace mesh_readers {
-
-void require_regular_file(const std::string& path) {
-  std::error_code ec;
-  auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw Error(path, "", "cannot open the file: it does not exist");
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(path, "", "cannot open the file: it is not a regular file");
-}
-
-std::string read_whole_file(const std::string& path) {
-  require_regular_file(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "", "cannot open the file for reading");
-  in.seekg(0, std::ios::end);
-  std::streamoff size = in.tellg();
-  if (size < 0) throw Error(path, "", "cannot read the file");
-  in.seekg(0, std::ios::beg);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (size > 0) in.read(bytes.data(), size);
-  if (!in) throw Error(path, "", "cannot read the whole file");
-  return bytes;
-}
-
-}  // namespace mesh_readers
 
 namespace {
 
@@ -72,7 +46,7 @@ Mesh read_mesh(const std::string& path) {
   if (ext == ".gltf" || ext == ".glb") {
     mesh = read_skinned_gltf(path).mesh;
   } else if (ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply") {
-    std::string bytes = mesh_readers::read_whole_file(path);
+    std::string bytes = read_file(path);
     if (ext == ".obj")
       mesh = mesh_readers::read_obj(path, bytes);
     else if (ext == ".off")

@@ -14,11 +14,6 @@
 
 namespace autorig::mesh_readers {
 
-// Throws Error when `path` is missing or not a regular file (a folder, a device).
-void require_regular_file(const std::string& path);
-// The whole file as bytes. Throws Error when it is missing, not a regular file, or unreadable.
-std::string read_whole_file(const std::string& path);
-
 Mesh read_obj(const std::string& path, std::string_view text);
 Mesh read_off(const std::string& path, std::string_view text);
 Mesh read_stl(const std::string& path, std::string_view bytes);

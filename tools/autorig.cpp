@@ -29,9 +29,7 @@ int run(const Action& action) {
     return action();
   } catch (const UsageError& e) {
     return fail(std::string(e.what()) + " (see 'autorig --help')", exit_usage);
-  } catch (const OutputError& e) {
-    return fail(e.what(), exit_cannot_write);
-  } catch (const autorig::OutputError& e) {  // a library writer that could not write its file
+  } catch (const autorig::OutputError& e) {
     return fail(e.what(), exit_cannot_write);
   } catch (const autorig::Error& e) {
     return fail(e.what(), exit_invalid_input);

@@ -18,6 +18,7 @@
 
 #include "creature_mesh.h"
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "framework/rig_template.h"
 #include "framework/skeleton_json.h"
 #include "skinning/gltf_io.h"

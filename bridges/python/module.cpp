@@ -21,6 +21,7 @@
 #include "convert.h"
 #include "framework/builder.h"
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "framework/rig_template.h"
 #include "framework/skeleton_json.h"
 #include "skinning/gltf_io.h"

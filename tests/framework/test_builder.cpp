@@ -5,6 +5,7 @@
 
 #include "framework/builder.h"
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "framework/registry.h"
 #include "framework/skeleton_json.h"
 

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "framework/error.h"
-#include "framework/skeleton_json.h"
+#include "framework/file_io.h"
 
 namespace autorig::cli {
 
@@ -30,18 +30,14 @@ void write_output(const std::string& path, const std::string& text) {
     print(text);
     return;
   }
-  try {
-    write_file_atomically(path, text);
-  } catch (const std::exception& e) {
-    // Whatever went wrong (autorig::Error or a filesystem error), it is a failure to write.
-    throw OutputError(e.what());
-  }
+  write_file_atomically(path, text);
 }
 
 void print(const std::string& text) {
   std::cout << text;
   std::cout.flush();
-  if (!std::cout) throw OutputError("cannot write to standard output");
+  if (!std::cout)
+    throw OutputError("<standard output>", "", "cannot write (a closed pipe or a full disk?)");
 }
 
 }  // namespace autorig::cli

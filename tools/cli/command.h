@@ -34,12 +34,6 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Thrown when output cannot be written; main turns it into exit_cannot_write.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 // What the chosen subcommand runs once parsing succeeded; returns the exit code.
 using Action = std::function<int()>;
 
@@ -66,9 +60,10 @@ struct Input {
 Input load_input(const std::string& template_path, const std::string& guides_path);
 
 // Writes `text` to `path` through a temporary file and a rename ("-" writes to stdout). Throws
-// OutputError when it cannot, leaving no partial file behind.
+// autorig::OutputError (exit_cannot_write) when it cannot, leaving no partial file behind.
 void write_output(const std::string& path, const std::string& text);
-// Prints `text` to stdout; throws OutputError when stdout fails (a closed pipe, a full disk).
+// Prints `text` to stdout; throws autorig::OutputError when stdout fails (a closed pipe, a full
+// disk).
 void print(const std::string& text);
 
 }  // namespace autorig::cli

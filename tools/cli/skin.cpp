@@ -78,13 +78,12 @@ int run_reskin(const SkinArgs& args) {
   std::vector<std::pair<std::string, std::string>> written;
   if (!add_weights_output(outputs, written, a, file.mesh, file.rig.skeleton, result.weights)) {
     if (file.document) {
-      outputs.add(a.output_path, [&](const std::string& path) {
-        write_reskinned_glb(file, result.weights, path);
-      });
+      outputs.add(a.output_path,
+                  [&](StagedFile& out) { write_reskinned_glb(file, result.weights, out); });
       written.emplace_back("re-skinned glTF", a.output_path);
     } else {  // an FBX: nothing to re-write, a new glTF of its mesh and skeleton
-      outputs.add(a.output_path, [&](const std::string& path) {
-        write_skinned_glb(file.mesh, file.rig, result.weights, path);
+      outputs.add(a.output_path, [&](StagedFile& out) {
+        write_skinned_glb(file.mesh, file.rig, result.weights, out);
       });
       written.emplace_back("skinned glTF", a.output_path);
     }
@@ -111,9 +110,8 @@ int skin_rig_and_mesh(const RigAndMeshArgs& a) {
   OutputSet outputs;
   std::vector<std::pair<std::string, std::string>> written;
   if (!add_weights_output(outputs, written, a, mesh, rig.skeleton, result.weights)) {
-    outputs.add(a.output_path, [&](const std::string& path) {
-      write_skinned_glb(mesh, rig, result.weights, path);
-    });
+    outputs.add(a.output_path,
+                [&](StagedFile& out) { write_skinned_glb(mesh, rig, result.weights, out); });
     written.emplace_back("skinned glTF", a.output_path);
   }
   if (!a.report_path.empty()) {

@@ -1,16 +1,16 @@
 #include "cli/skin_stage.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "cli/command.h"
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "framework/rig_template.h"
 #include "framework/skeleton_json.h"
 #include "skinning/maya_weights.h"
@@ -23,14 +23,6 @@ namespace {
 
 // The flagged shells the summary lists before pointing at the report for the rest.
 constexpr std::size_t flagged_listed = 40;
-
-std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-  if (from.empty()) return text;
-  for (std::size_t at = text.find(from); at != std::string::npos;
-       at = text.find(from, at + to.size()))
-    text.replace(at, from.size(), to);
-  return text;
-}
 
 std::string strategy_help() {
   std::string help = "Rigid strategy (each shell goes, whole, to one joint); default: " +
@@ -157,7 +149,7 @@ void warn(const std::string& message) {
   std::cerr << "autorig: warning: " << message << std::endl;
 }
 
-void OutputSet::add(const std::string& path, std::function<void(const std::string&)> write) {
+void OutputSet::add(const std::string& path, std::function<void(StagedFile&)> write) {
   for (const Pending& p : pending_)
     if (fs::path(p.path).lexically_normal() == fs::path(path).lexically_normal())
       throw Error(path, "", "two outputs would go to the same file");
@@ -165,57 +157,24 @@ void OutputSet::add(const std::string& path, std::function<void(const std::strin
 }
 
 void OutputSet::add_text(const std::string& path, std::string text) {
-  add(path,
-      [text = std::move(text)](const std::string& temp) { write_file_atomically(temp, text); });
+  add(path, [text = std::move(text)](StagedFile& file) { file.write(text); });
 }
 
 void OutputSet::commit() {
-  std::vector<std::string> temps, placed;
-  auto clean_up = [&] {
-    std::error_code ignored;
-    for (const std::string& t : temps) fs::remove(t, ignored);
-    for (const std::string& p : placed) fs::remove(p, ignored);
-  };
-  // Messages name the output, not its temporary.
-  auto rename_temps = [&](std::string message) {
-    for (std::size_t i = 0; i < temps.size(); ++i)
-      message = replace_all(message, temps[i], pending_[i].path);
-    return message;
-  };
+  // Every output is written whole before the first is placed; a failure removes the temporaries
+  // (StagedFile's destructor) and the outputs already placed.
+  std::vector<std::unique_ptr<StagedFile>> staged;
+  for (const Pending& p : pending_) {
+    staged.push_back(std::make_unique<StagedFile>(p.path));
+    p.write(*staged.back());
+    staged.back()->close();
+  }
+  std::size_t placed = 0;
   try {
-    for (const Pending& p : pending_) {
-      fs::path target(p.path);
-      if (target.filename().empty()) throw OutputError(p.path + ": not a file name");
-      fs::path temp = target.parent_path() / ("." + target.filename().string() + ".autorig-" +
-                                              std::to_string(static_cast<long>(::getpid())));
-      temps.push_back(temp.string());
-      p.write(temp.string());
-    }
-    for (std::size_t i = 0; i < pending_.size(); ++i) {
-      std::error_code ec;
-      if (fs::is_directory(pending_[i].path, ec))
-        throw OutputError(pending_[i].path + ": is a folder, not a file");
-      fs::rename(temps[i], pending_[i].path, ec);
-      if (ec)
-        throw OutputError(pending_[i].path +
-                          ": cannot move the finished file into place: " + ec.message());
-      placed.push_back(pending_[i].path);
-    }
-  } catch (const autorig::OutputError& e) {
-    std::string message = rename_temps(e.what());
-    clean_up();
-    throw OutputError(message);
-  } catch (const Error& e) {
-    // Not the output's fault (the writer refused the data): the input's error, as it is.
-    clean_up();
-    throw Error(e.file() == "" ? "" : rename_temps(e.file()), e.pointer(), e.message(), e.line(),
-                e.column());
-  } catch (const fs::filesystem_error& e) {
-    std::string message = rename_temps(e.what());
-    clean_up();
-    throw OutputError(message);
+    for (; placed < staged.size(); ++placed) staged[placed]->commit();
   } catch (...) {
-    clean_up();
+    std::error_code ignored;
+    for (std::size_t i = 0; i < placed; ++i) fs::remove(pending_[i].path, ignored);
     throw;
   }
 }

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "framework/builder.h"
+#include "framework/file_io.h"
 #include "skinning/gltf_io.h"
 #include "skinning/overrides.h"
 #include "skinning/pipeline.h"
@@ -50,21 +51,21 @@ std::string skin_summary(const std::string& mesh_path, const Mesh& mesh, const R
 // Prints "autorig: warning: ..." on stderr.
 void warn(const std::string& message);
 
-// Several output files written together: each is first written to a temporary beside its target,
-// then all are renamed into place. If anything fails, every temporary (and every file already
-// renamed) is removed and the error is rethrown (autorig::OutputError and filesystem errors as
-// OutputError), so a failed command leaves no output.
+// Several output files written together: each is first written whole to its StagedFile
+// (framework/file_io.h), then all are renamed into place. If anything fails, every temporary and
+// every file already placed is removed and the error is rethrown, so a failed command leaves no
+// output.
 class OutputSet {
  public:
-  // `write` writes the output to the path it is given.
-  void add(const std::string& path, std::function<void(const std::string&)> write);
+  // `write` writes the output's bytes into the StagedFile it is given.
+  void add(const std::string& path, std::function<void(StagedFile&)> write);
   void add_text(const std::string& path, std::string text);
   void commit();
 
  private:
   struct Pending {
     std::string path;
-    std::function<void(const std::string&)> write;
+    std::function<void(StagedFile&)> write;
   };
   std::vector<Pending> pending_;
 };
