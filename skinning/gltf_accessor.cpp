@@ -12,14 +12,6 @@
 
 namespace autorig::gltf_detail {
 
-const Accessor& accessor(const Document& doc, int index) {
-  if (index < 0 || static_cast<std::size_t>(index) >= doc.accessors.size())
-    throw Error(doc.path, "", "accessor " + std::to_string(index) + " does not exist");
-  return doc.accessors[index];
-}
-
-namespace {
-
 int component_size(int type) {
   switch (type) {
     case kByte:
@@ -36,13 +28,21 @@ int component_size(int type) {
   }
 }
 
+const Accessor& accessor(const Document& doc, int index) {
+  if (index < 0 || static_cast<std::size_t>(index) >= doc.accessors.size())
+    throw Error(doc.path, "", "accessor " + std::to_string(index) + " does not exist");
+  return doc.accessors[index];
+}
+
+namespace {
+
 // The start of `count` elements of `element_size` bytes, `stride` apart, from byte `offset` of
 // bufferView `view`; checked to lie inside the view (which load_document checked to lie inside
 // its buffer).
 const unsigned char* locate(const Document& doc, const std::string& where, int view,
                             std::size_t offset, std::size_t count, std::size_t element_size,
                             std::size_t stride) {
-  const BufferView& bv = doc.buffer_views.at(static_cast<std::size_t>(view));
+  const BufferView& bv = doc.buffer_views.at(view);
   if (count > 0) {
     const std::size_t length = bv.byte_length;
     bool fits = offset <= length && element_size <= length - offset &&
@@ -67,7 +67,7 @@ T load(const unsigned char* p) {
 template <class T, class Out, class Convert>
 void copy_elements(const unsigned char* base, std::size_t stride, std::size_t count, int components,
                    Out* out, Convert convert) {
-  const auto n = static_cast<std::size_t>(components);
+  const std::size_t n = components;
   for (std::size_t i = 0; i < count; ++i) {
     const unsigned char* element = base + i * stride;
     for (std::size_t c = 0; c < n; ++c) out[i * n + c] = convert(load<T>(element + c * sizeof(T)));
@@ -150,7 +150,7 @@ template <class Out>
 void decode(const Document& doc, int index, int components, Out* out, std::size_t first,
             std::size_t count) {
   const Accessor& a = accessor(doc, index);
-  const std::string where = pointer("accessors", static_cast<std::size_t>(index));
+  const std::string where = pointer("accessors", index);
   const int size = component_size(a.component_type);
   if (a.components != components)
     throw Error(doc.path, where,
@@ -160,9 +160,8 @@ void decode(const Document& doc, int index, int components, Out* out, std::size_
     throw Error(doc.path, where,
                 "the accessor has " + std::to_string(a.count) + " elements, " +
                     std::to_string(first + count) + " are needed");
-  const std::size_t element_size =
-      static_cast<std::size_t>(components) * static_cast<std::size_t>(size);
-  const auto n = static_cast<std::size_t>(components);
+  const std::size_t element_size = components * size;
+  const std::size_t n = components;
 
   if (a.buffer_view >= 0) {
     const BufferView& bv = doc.buffer_views[a.buffer_view];
@@ -171,8 +170,7 @@ void decode(const Document& doc, int index, int components, Out* out, std::size_
       throw Error(doc.path, where,
                   "byteStride " + std::to_string(stride) + " is smaller than an element (" +
                       std::to_string(element_size) + " bytes)");
-    if (a.byte_offset % static_cast<std::size_t>(size) != 0 ||
-        stride % static_cast<std::size_t>(size) != 0)
+    if (a.byte_offset % size != 0 || stride % size != 0)
       throw Error(doc.path, where, "the accessor is not aligned to its component size");
     const unsigned char* base =
         locate(doc, where, a.buffer_view, a.byte_offset, a.count, element_size, stride);
@@ -190,7 +188,7 @@ void decode(const Document& doc, int index, int components, Out* out, std::size_
     const int index_type = a.sparse_indices_type;
     if (index_type != kUnsignedByte && index_type != kUnsignedShort && index_type != kUnsignedInt)
       throw Error(doc.path, sparse_where + "/indices", "sparse indices must be unsigned integers");
-    const auto index_size = static_cast<std::size_t>(component_size(index_type));
+    const std::size_t index_size = component_size(index_type);
     const unsigned char* indices =
         locate(doc, sparse_where + "/indices", a.sparse_indices_view, a.sparse_indices_offset,
                a.sparse_count, index_size, index_size);

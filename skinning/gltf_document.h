@@ -134,6 +134,8 @@ void decode_floats(const Document& doc, int index, int components, float* out, s
 // The same for unsigned integer accessors (indices, joints); other component types are an Error.
 void decode_uints(const Document& doc, int index, int components, std::uint32_t* out,
                   std::size_t first, std::size_t count);
+// Bytes of one component of a glTF component type; 0 for an unknown type.
+int component_size(int type);
 // The accessor, checked to exist.
 const Accessor& accessor(const Document& doc, int index);
 
