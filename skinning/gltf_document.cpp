@@ -36,7 +36,7 @@ FileBytes::FileBytes(const std::string& path) {
     ::close(fd);
     throw Error(path, "", "cannot read the file");
   }
-  size_ = static_cast<std::size_t>(st.st_size);
+  size_ = st.st_size;
   if (size_ > 0) {
     // Mapped and populated in one go: no copy, and none of the page faults a read would cost.
     void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
@@ -49,7 +49,7 @@ FileBytes::FileBytes(const std::string& path) {
       while (done < size_) {
         ssize_t n = ::read(fd, copy_.data() + done, size_ - done);
         if (n <= 0) break;
-        done += static_cast<std::size_t>(n);
+        done += n;
       }
       if (done != size_) {
         ::close(fd);
@@ -100,7 +100,7 @@ class Fields {
     auto it = parent.find(key);
     if (it == parent.end()) {
       if (fallback < 0) fail(where, std::string("'") + key + "' is required");
-      return static_cast<std::size_t>(fallback);
+      return fallback;
     }
     return whole(*it, where + "/" + key);
   }
@@ -156,8 +156,7 @@ class Fields {
  private:
   std::size_t whole(const json& value, const std::string& where) const {
     if (value.is_number_unsigned()) return value.get<std::size_t>();
-    if (value.is_number_integer() && value.get<long long>() >= 0)
-      return static_cast<std::size_t>(value.get<long long>());
+    if (value.is_number_integer() && value.get<long long>() >= 0) return value.get<long long>();
     if (value.is_number_float()) {
       double d = value.get<double>();
       if (d >= 0 && d < 9.0e15 && d == static_cast<double>(static_cast<long long>(d)))
@@ -252,52 +251,51 @@ std::string percent_decode(const std::string& uri) {
   return out;
 }
 
-}  // namespace
-
-std::unique_ptr<Document> load_document(const std::string& path) {
-  auto owner = std::make_unique<Document>();
-  Document& d = *owner;
-  d.path = path;
-  d.file = std::make_unique<FileBytes>(path);
-  const Bytes file = d.file->bytes();
-  Fields f(path);
-
-  // The container.
+// Where the JSON and the binary chunk are: the whole file for a .gltf; for a GLB, its JSON chunk
+// and its first BIN chunk (none: bin.data is null), every length checked against the file.
+struct Container {
+  bool glb = false;
   std::string_view json_text;
   Bytes bin;
-  bool glb = file.size >= 4 && std::memcmp(file.data, "glTF", 4) == 0;
-  if (glb) {
-    if (file.size < 20) f.fail("", "truncated GLB: shorter than its 20-byte header");
-    std::uint32_t version = le32(file.data + 4), length = le32(file.data + 8);
-    if (version != 2) f.fail("", "GLB version " + std::to_string(version) + " (expected 2)");
-    if (length > file.size)
-      f.fail("", "truncated GLB: its header says " + std::to_string(length) +
-                     " bytes, the file has " + std::to_string(file.size));
-    std::uint64_t json_length = le32(file.data + 12);
-    if (le32(file.data + 16) != 0x4E4F534Au) f.fail("", "the first GLB chunk is not JSON");
-    if (20 + json_length > length)
-      f.fail("", "truncated GLB: the JSON chunk runs past the end of the file");
-    json_text = std::string_view(reinterpret_cast<const char*>(file.data) + 20,
-                                 static_cast<std::size_t>(json_length));
-    for (std::uint64_t at = 20 + json_length; at < length;) {
-      if (at + 8 > length)
-        f.fail("", "truncated GLB: a chunk header runs past the end of the file");
-      std::uint64_t chunk = le32(file.data + at);
-      if (at + 8 + chunk > length)
-        f.fail("", "truncated GLB: a chunk runs past the end of the file");
-      if (le32(file.data + at + 4) == 0x004E4942u && !bin.data)
-        bin = {file.data + at + 8, static_cast<std::size_t>(chunk)};
-      at += 8 + chunk;
-    }
-  } else {
-    json_text = std::string_view(reinterpret_cast<const char*>(file.data), file.size);
+};
+
+Container read_container(const Fields& f, Bytes file) {
+  Container c;
+  c.glb = file.size >= 4 && std::memcmp(file.data, "glTF", 4) == 0;
+  if (!c.glb) {
+    c.json_text = std::string_view(reinterpret_cast<const char*>(file.data), file.size);
+    return c;
   }
-  // Tolerated though off-spec: a UTF-8 byte order mark, and a JSON chunk padded with NULs.
+  if (file.size < 20) f.fail("", "truncated GLB: shorter than its 20-byte header");
+  std::uint32_t version = le32(file.data + 4), length = le32(file.data + 8);
+  if (version != 2) f.fail("", "GLB version " + std::to_string(version) + " (expected 2)");
+  if (length > file.size)
+    f.fail("", "truncated GLB: its header says " + std::to_string(length) +
+                   " bytes, the file has " + std::to_string(file.size));
+  std::uint64_t json_length = le32(file.data + 12);
+  if (le32(file.data + 16) != 0x4E4F534Au) f.fail("", "the first GLB chunk is not JSON");
+  if (20 + json_length > length)
+    f.fail("", "truncated GLB: the JSON chunk runs past the end of the file");
+  c.json_text = std::string_view(reinterpret_cast<const char*>(file.data) + 20, json_length);
+  for (std::uint64_t at = 20 + json_length; at < length;) {
+    if (at + 8 > length) f.fail("", "truncated GLB: a chunk header runs past the end of the file");
+    std::uint64_t chunk = le32(file.data + at);
+    if (at + 8 + chunk > length) f.fail("", "truncated GLB: a chunk runs past the end of the file");
+    if (le32(file.data + at + 4) == 0x004E4942u && !c.bin.data) c.bin = {file.data + at + 8, chunk};
+    at += 8 + chunk;
+  }
+  return c;
+}
+
+// The JSON, which must be an object of asset version 2.x. Tolerated though off-spec: a UTF-8
+// byte order mark, and a JSON chunk padded with NULs.
+json parse_json(const std::string& path, const Fields& f, std::string_view json_text, bool glb) {
   if (json_text.substr(0, 3) == "\xEF\xBB\xBF") json_text.remove_prefix(3);
   while (!json_text.empty() && (json_text.back() == '\0' || json_text.back() == ' '))
     json_text.remove_suffix(1);
+  json doc;
   try {
-    d.doc = json::parse(json_text);
+    doc = json::parse(json_text);
   } catch (const json::parse_error& e) {
     int line = 0, column = 0;
     line_column(std::string(json_text), e.byte > 0 ? e.byte - 1 : 0, line, column);
@@ -306,14 +304,43 @@ std::unique_ptr<Document> load_document(const std::string& path) {
                     (glb ? "its JSON chunk is broken: " : "broken JSON: ") + e.what(),
                 line, column);
   }
-  if (!d.doc.is_object()) f.fail("", "not a valid glTF file: the JSON is not an object");
-  const json& asset = d.doc.contains("asset") ? f.object(d.doc["asset"], "/asset") : json::object();
+  if (!doc.is_object()) f.fail("", "not a valid glTF file: the JSON is not an object");
+  const json& asset = doc.contains("asset") ? f.object(doc["asset"], "/asset") : json::object();
   std::string version = f.string(asset, "version", "/asset");
   if (version.substr(0, 2) != "2.")
     f.fail("/asset/version", "not a valid glTF 2.0 file (asset.version is '" + version + "')");
+  return doc;
+}
 
-  // Buffers.
-  const std::string dir = std::filesystem::path(path).parent_path().string();
+// The bytes of a buffer's uri: a base64 data URI, or a file relative to the glTF's folder `dir`.
+std::vector<unsigned char> uri_bytes(const Fields& f, const std::string& uri,
+                                     const std::string& where, const std::string& dir) {
+  std::vector<unsigned char> data;
+  if (uri.rfind("data:", 0) == 0) {
+    std::size_t comma = uri.find(',');
+    if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
+      f.fail(where + "/uri", "a data URI must be base64");
+    bool ok = false;
+    data = decode_base64(std::string_view(uri).substr(comma + 1), ok);
+    if (!ok) f.fail(where + "/uri", "the data URI is not valid base64");
+    return data;
+  }
+  if (uri.find("://") != std::string::npos || uri.front() == '/')
+    f.fail(where + "/uri", "only relative file URIs are supported, not '" + uri + "'");
+  std::string file_path = (std::filesystem::path(dir) / percent_decode(uri)).string();
+  std::string read;
+  try {
+    read = read_file(file_path);
+  } catch (const Error&) {
+    f.fail(where + "/uri", "cannot open the buffer file " + file_path);
+  }
+  data.assign(read.begin(), read.end());
+  return data;
+}
+
+// Every buffer's bytes: the GLB's binary chunk in place, data URIs decoded, .bin files read.
+void load_buffers(Document& d, const Fields& f, const Container& c) {
+  const std::string dir = std::filesystem::path(d.path).parent_path().string();
   const json& buffers = f.array(d.doc, "buffers", "");
   for (std::size_t i = 0; i < buffers.size(); ++i) {
     const std::string where = pointer("buffers", i);
@@ -322,33 +349,14 @@ std::unique_ptr<Document> load_document(const std::string& path) {
     std::string uri = f.string(b, "uri", where);
     Bytes bytes;
     if (uri.empty()) {
-      if (!glb || i != 0 || !bin.data)
+      if (!c.glb || i != 0 || !c.bin.data)
         f.fail(where, "a buffer without uri needs the GLB's binary chunk");
-      if (length > bin.size)
+      if (length > c.bin.size)
         f.fail(where, "byteLength " + std::to_string(length) + " is more than the binary chunk's " +
-                          std::to_string(bin.size));
-      bytes = {bin.data, length};
+                          std::to_string(c.bin.size));
+      bytes = {c.bin.data, length};
     } else {
-      std::vector<unsigned char> data;
-      if (uri.rfind("data:", 0) == 0) {
-        std::size_t comma = uri.find(',');
-        if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
-          f.fail(where + "/uri", "a data URI must be base64");
-        bool ok = false;
-        data = decode_base64(std::string_view(uri).substr(comma + 1), ok);
-        if (!ok) f.fail(where + "/uri", "the data URI is not valid base64");
-      } else {
-        if (uri.find("://") != std::string::npos || uri.front() == '/')
-          f.fail(where + "/uri", "only relative file URIs are supported, not '" + uri + "'");
-        std::string file_path = (std::filesystem::path(dir) / percent_decode(uri)).string();
-        std::string read;
-        try {
-          read = read_file(file_path);
-        } catch (const Error&) {
-          f.fail(where + "/uri", "cannot open the buffer file " + file_path);
-        }
-        data.assign(read.begin(), read.end());
-      }
+      std::vector<unsigned char> data = uri_bytes(f, uri, where, dir);
       if (data.size() < length)
         f.fail(where, "the buffer has " + std::to_string(data.size()) +
                           " bytes, its byteLength says " + std::to_string(length));
@@ -358,8 +366,10 @@ std::unique_ptr<Document> load_document(const std::string& path) {
     d.buffers.push_back(bytes);
     d.buffer_has_uri.push_back(!uri.empty());
   }
+}
 
-  // Buffer views, inside their buffers.
+// Buffer views, inside their buffers.
+void load_buffer_views(Document& d, const Fields& f) {
   const json& views = f.array(d.doc, "bufferViews", "");
   for (std::size_t i = 0; i < views.size(); ++i) {
     const std::string where = pointer("bufferViews", i);
@@ -377,57 +387,86 @@ std::unique_ptr<Document> load_document(const std::string& path) {
                         " bytes)");
     d.buffer_views.push_back(view);
   }
+}
 
-  // Accessors.
-  auto check_view = [&](int view, const std::string& where) {
-    if (view >= 0 && static_cast<std::size_t>(view) >= d.buffer_views.size())
-      f.fail(where, "bufferView " + std::to_string(view) + " does not exist");
-  };
+void check_view(const Document& d, const Fields& f, int view, const std::string& where) {
+  if (view >= 0 && static_cast<std::size_t>(view) >= d.buffer_views.size())
+    f.fail(where, "bufferView " + std::to_string(view) + " does not exist");
+}
+
+// An accessor's "sparse" object `s`, at `sw`.
+void parse_sparse(const Document& d, const Fields& f, const json& s, const std::string& sw,
+                  Accessor& acc) {
+  acc.sparse = true;
+  acc.sparse_count = f.size(s, "count", sw, -1);
+  if (!s.contains("indices") || !s.contains("values"))
+    f.fail(sw, "'indices' and 'values' are required");
+  const json& si = f.object(s["indices"], sw + "/indices");
+  const json& sv = f.object(s["values"], sw + "/values");
+  acc.sparse_indices_view = f.index(si, "bufferView", sw + "/indices");
+  acc.sparse_indices_offset = f.size(si, "byteOffset", sw + "/indices", 0);
+  acc.sparse_indices_type = static_cast<int>(f.size(si, "componentType", sw + "/indices", -1));
+  acc.sparse_values_view = f.index(sv, "bufferView", sw + "/values");
+  acc.sparse_values_offset = f.size(sv, "byteOffset", sw + "/values", 0);
+  if (acc.sparse_indices_view < 0 || acc.sparse_values_view < 0)
+    f.fail(sw, "sparse data needs bufferViews");
+  check_view(d, f, acc.sparse_indices_view, sw + "/indices/bufferView");
+  check_view(d, f, acc.sparse_values_view, sw + "/values/bufferView");
+}
+
+Accessor parse_accessor(const Document& d, const Fields& f, const json& a,
+                        const std::string& where) {
+  Accessor acc;
+  acc.buffer_view = f.index(a, "bufferView", where);
+  check_view(d, f, acc.buffer_view, where + "/bufferView");
+  acc.byte_offset = f.size(a, "byteOffset", where, 0);
+  acc.count = f.size(a, "count", where, -1);
+  acc.component_type = static_cast<int>(f.size(a, "componentType", where, -1));
+  if (!valid_component_type(acc.component_type))
+    f.fail(where + "/componentType", "unknown componentType " + std::to_string(acc.component_type));
+  if (!a.contains("type") || !a["type"].is_string()) f.fail(where, "'type' is required");
+  acc.components = components_of(a["type"].get<std::string>());
+  if (acc.components == 0)
+    f.fail(where + "/type", "unknown accessor type '" + a["type"].get<std::string>() + "'");
+  acc.normalized = f.boolean(a, "normalized", where);
+  if (a.contains("sparse")) {
+    const std::string sw = where + "/sparse";
+    parse_sparse(d, f, f.object(a["sparse"], sw), sw, acc);
+  }
+  return acc;
+}
+
+void load_accessors(Document& d, const Fields& f) {
   const json& accessors = f.array(d.doc, "accessors", "");
   for (std::size_t i = 0; i < accessors.size(); ++i) {
     const std::string where = pointer("accessors", i);
-    const json& a = f.object(accessors[i], where);
-    Accessor acc;
-    acc.buffer_view = f.index(a, "bufferView", where);
-    check_view(acc.buffer_view, where + "/bufferView");
-    acc.byte_offset = f.size(a, "byteOffset", where, 0);
-    acc.count = f.size(a, "count", where, -1);
-    acc.component_type = static_cast<int>(f.size(a, "componentType", where, -1));
-    if (!valid_component_type(acc.component_type))
-      f.fail(where + "/componentType",
-             "unknown componentType " + std::to_string(acc.component_type));
-    if (!a.contains("type") || !a["type"].is_string()) f.fail(where, "'type' is required");
-    acc.components = components_of(a["type"].get<std::string>());
-    if (acc.components == 0)
-      f.fail(where + "/type", "unknown accessor type '" + a["type"].get<std::string>() + "'");
-    acc.normalized = f.boolean(a, "normalized", where);
-    if (a.contains("sparse")) {
-      const std::string sw = where + "/sparse";
-      const json& s = f.object(a["sparse"], sw);
-      acc.sparse = true;
-      acc.sparse_count = f.size(s, "count", sw, -1);
-      if (!s.contains("indices") || !s.contains("values"))
-        f.fail(sw, "'indices' and 'values' are required");
-      const json& si = f.object(s["indices"], sw + "/indices");
-      const json& sv = f.object(s["values"], sw + "/values");
-      acc.sparse_indices_view = f.index(si, "bufferView", sw + "/indices");
-      acc.sparse_indices_offset = f.size(si, "byteOffset", sw + "/indices", 0);
-      acc.sparse_indices_type = static_cast<int>(f.size(si, "componentType", sw + "/indices", -1));
-      acc.sparse_values_view = f.index(sv, "bufferView", sw + "/values");
-      acc.sparse_values_offset = f.size(sv, "byteOffset", sw + "/values", 0);
-      if (acc.sparse_indices_view < 0 || acc.sparse_values_view < 0)
-        f.fail(sw, "sparse data needs bufferViews");
-      check_view(acc.sparse_indices_view, sw + "/indices/bufferView");
-      check_view(acc.sparse_values_view, sw + "/values/bufferView");
-    }
-    d.accessors.push_back(acc);
+    d.accessors.push_back(parse_accessor(d, f, f.object(accessors[i], where), where));
   }
-  auto check_accessor = [&](int index, const std::string& where) {
-    if (index >= 0 && static_cast<std::size_t>(index) >= d.accessors.size())
-      f.fail(where, "accessor " + std::to_string(index) + " does not exist");
-  };
+}
 
-  // Meshes, skins, nodes.
+void check_accessor(const Document& d, const Fields& f, int index, const std::string& where) {
+  if (index >= 0 && static_cast<std::size_t>(index) >= d.accessors.size())
+    f.fail(where, "accessor " + std::to_string(index) + " does not exist");
+}
+
+Primitive parse_primitive(const Document& d, const Fields& f, const json& prim,
+                          const std::string& pw) {
+  Primitive primitive;
+  if (!prim.contains("attributes")) f.fail(pw, "'attributes' is required");
+  for (const auto& [key, value] : f.object(prim["attributes"], pw + "/attributes").items()) {
+    int index = f.index_value(value, pw + "/attributes/" + key);
+    check_accessor(d, f, index, pw + "/attributes/" + key);
+    primitive.attributes.emplace_back(key, index);
+  }
+  primitive.indices = f.index(prim, "indices", pw);
+  check_accessor(d, f, primitive.indices, pw + "/indices");
+  primitive.mode = static_cast<int>(f.size(prim, "mode", pw, kTriangles));
+  primitive.compressed = prim.contains("extensions") && prim["extensions"].is_object() &&
+                         prim["extensions"].contains("KHR_draco_mesh_compression");
+  return primitive;
+}
+
+void load_meshes(Document& d, const Fields& f) {
   const json& meshes = f.array(d.doc, "meshes", "");
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const std::string where = pointer("meshes", m);
@@ -436,24 +475,28 @@ std::unique_ptr<Document> load_document(const std::string& path) {
     std::vector<Primitive> out;
     for (std::size_t p = 0; p < prims.size(); ++p) {
       const std::string pw = where + "/primitives/" + std::to_string(p);
-      const json& prim = f.object(prims[p], pw);
-      Primitive primitive;
-      if (!prim.contains("attributes")) f.fail(pw, "'attributes' is required");
-      for (const auto& [key, value] : f.object(prim["attributes"], pw + "/attributes").items()) {
-        int index = f.index_value(value, pw + "/attributes/" + key);
-        check_accessor(index, pw + "/attributes/" + key);
-        primitive.attributes.emplace_back(key, index);
-      }
-      primitive.indices = f.index(prim, "indices", pw);
-      check_accessor(primitive.indices, pw + "/indices");
-      primitive.mode = static_cast<int>(f.size(prim, "mode", pw, kTriangles));
-      primitive.compressed = prim.contains("extensions") && prim["extensions"].is_object() &&
-                             prim["extensions"].contains("KHR_draco_mesh_compression");
-      out.push_back(std::move(primitive));
+      out.push_back(parse_primitive(d, f, f.object(prims[p], pw), pw));
     }
     d.meshes.push_back(std::move(out));
   }
-  const json& nodes = f.array(d.doc, "nodes", "");
+}
+
+// The node indices at parent[key] (an array), each below `node_count`.
+std::vector<int> node_list(const Fields& f, const json& parent, const char* key,
+                           const std::string& where, std::size_t node_count) {
+  std::vector<int> out;
+  const json& list = f.array(parent, key, where);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string at = where + "/" + key + "/" + std::to_string(k);
+    int n = f.index_value(list[k], at);
+    if (static_cast<std::size_t>(n) >= node_count)
+      f.fail(at, "node " + std::to_string(n) + " does not exist");
+    out.push_back(n);
+  }
+  return out;
+}
+
+void load_skins(Document& d, const Fields& f, std::size_t node_count) {
   const json& skins = f.array(d.doc, "skins", "");
   for (std::size_t s = 0; s < skins.size(); ++s) {
     const std::string where = pointer("skins", s);
@@ -461,17 +504,13 @@ std::unique_ptr<Document> load_document(const std::string& path) {
     Skin out;
     out.name = f.string(skin, "name", where);
     out.inverse_bind_matrices = f.index(skin, "inverseBindMatrices", where);
-    check_accessor(out.inverse_bind_matrices, where + "/inverseBindMatrices");
-    const json& joints = f.array(skin, "joints", where);
-    for (std::size_t k = 0; k < joints.size(); ++k) {
-      int n = f.index_value(joints[k], where + "/joints/" + std::to_string(k));
-      if (static_cast<std::size_t>(n) >= nodes.size())
-        f.fail(where + "/joints/" + std::to_string(k),
-               "node " + std::to_string(n) + " does not exist");
-      out.joints.push_back(n);
-    }
+    check_accessor(d, f, out.inverse_bind_matrices, where + "/inverseBindMatrices");
+    out.joints = node_list(f, skin, "joints", where, node_count);
     d.skins.push_back(std::move(out));
   }
+}
+
+void load_nodes(Document& d, const Fields& f, const json& nodes) {
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     const std::string where = pointer("nodes", n);
     const json& node = f.object(nodes[n], where);
@@ -483,17 +522,30 @@ std::unique_ptr<Document> load_document(const std::string& path) {
       f.fail(where + "/mesh", "mesh " + std::to_string(out.mesh) + " does not exist");
     if (out.skin >= 0 && static_cast<std::size_t>(out.skin) >= d.skins.size())
       f.fail(where + "/skin", "skin " + std::to_string(out.skin) + " does not exist");
-    const json& children = f.array(node, "children", where);
-    for (std::size_t c = 0; c < children.size(); ++c) {
-      int child = f.index_value(children[c], where + "/children/" + std::to_string(c));
-      if (static_cast<std::size_t>(child) >= nodes.size())
-        f.fail(where + "/children/" + std::to_string(c),
-               "node " + std::to_string(child) + " does not exist");
-      out.children.push_back(child);
-    }
+    out.children = node_list(f, node, "children", where, nodes.size());
     out.local = local_transform(f, node, where);
     d.nodes.push_back(std::move(out));
   }
+}
+
+}  // namespace
+
+std::unique_ptr<Document> load_document(const std::string& path) {
+  auto owner = std::make_unique<Document>();
+  Document& d = *owner;
+  d.path = path;
+  d.file = std::make_unique<FileBytes>(path);
+  const Fields f(path);
+  const Container container = read_container(f, d.file->bytes());
+  d.doc = parse_json(path, f, container.json_text, container.glb);
+  load_buffers(d, f, container);
+  load_buffer_views(d, f);
+  load_accessors(d, f);
+  load_meshes(d, f);
+  // The nodes array is checked before the skins, which name nodes, are read.
+  const json& nodes = f.array(d.doc, "nodes", "");
+  load_skins(d, f, nodes.size());
+  load_nodes(d, f, nodes);
   return owner;
 }
 
