@@ -1,17 +1,19 @@
-// PLY (ASCII, binary little and big endian) through OpenMesh's PLY reader, into an importer of
-// our own that records vertices and faces exactly as the reader passes them (no mesh topology,
-// so no face is refused and no vertex duplicated; see mesh_io.cpp for why). Before OpenMesh runs,
-// the header is parsed here and the body walked once against it, so that a wrong magic, a
-// truncated body or a bad ASCII number (which OpenMesh would read as 0) is an Error naming the
-// element and line; afterwards the counts OpenMesh delivered are checked against the header.
+// PLY (ASCII, binary little and big endian), read here in one pass: the header is parsed, then
+// the body walked element by element against it, keeping the vertices' x, y and z (of any scalar
+// type) and the faces' vertex lists (the first list property named vertex_indices or
+// vertex_index, of any count and index type) in the file's order and count, and skipping every
+// other property and element. Nothing is built from the faces, so no face is refused and no
+// vertex duplicated (mesh_io.cpp says why that matters). A wrong magic, a truncated body, a bad
+// ASCII number or a negative vertex index is an Error naming the element and the line. Float
+// positions are rounded to float as written (strtof's nearest float, not through double); face
+// indices must be of an integer type.
+#include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
-
-#include <OpenMesh/Core/IO/IOManager.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/System/omstream.hh>
 
 #include "skinning/mesh_readers.h"
 
@@ -21,13 +23,22 @@ namespace {
 
 enum class PlyFormat { ascii, binary_little_endian, binary_big_endian };
 
-struct PlyProperty {
-  std::string name;
+// A PLY scalar type.
+struct PlyScalar {
   int size = 0;          // bytes of one (binary) value
   bool integer = false;  // an integer type (its ASCII values must be whole numbers)
+  bool is_signed = false;
+};
+
+// What the reader keeps of a property.
+enum class PlyRole { skip, x, y, z, face_vertices };
+
+struct PlyProperty {
+  std::string name;
+  PlyScalar value;  // the value's type, or a list's items' type
   bool list = false;
-  int count_size = 0;  // bytes of a list's count
-  bool count_signed = false;
+  PlyScalar count;  // a list's count type
+  PlyRole role = PlyRole::skip;
 };
 
 struct PlyElement {
@@ -43,19 +54,115 @@ struct PlyHeader {
   int body_line = 0;     // line number of the body's first line (ASCII)
 };
 
-// Bytes of a PLY scalar type, 0 when unknown; `is_signed` for the integer types.
-int type_size(std::string_view type, bool& is_signed) {
-  is_signed = true;
-  if (type == "char" || type == "int8") return 1;
-  if (type == "short" || type == "int16") return 2;
-  if (type == "int" || type == "int32") return 4;
-  if (type == "float" || type == "float32") return 4;
-  if (type == "double" || type == "float64") return 8;
-  is_signed = false;
-  if (type == "uchar" || type == "uint8") return 1;
-  if (type == "ushort" || type == "uint16") return 2;
-  if (type == "uint" || type == "uint32") return 4;
-  return 0;
+// A PLY scalar type by name; size 0 when unknown.
+PlyScalar scalar_type(std::string_view type) {
+  if (type == "char" || type == "int8") return {1, true, true};
+  if (type == "short" || type == "int16") return {2, true, true};
+  if (type == "int" || type == "int32") return {4, true, true};
+  if (type == "float" || type == "float32") return {4, false, true};
+  if (type == "double" || type == "float64") return {8, false, true};
+  if (type == "uchar" || type == "uint8") return {1, true, false};
+  if (type == "ushort" || type == "uint16") return {2, true, false};
+  if (type == "uint" || type == "uint32") return {4, true, false};
+  return {};
+}
+
+// A header line that is wrong: an Error at its keyword.
+class HeaderLine {
+ public:
+  HeaderLine(const std::string& path, std::string_view line, std::string_view keyword, int number)
+      : path_(path), line_(line), keyword_(keyword), number_(number) {}
+  [[noreturn]] void fail(const std::string& what) const {
+    throw Error(path_, "", what, number_, column_of(line_, keyword_));
+  }
+
+ private:
+  const std::string& path_;
+  std::string_view line_, keyword_;
+  int number_;
+};
+
+PlyFormat parse_format(const HeaderLine& at, std::string_view rest) {
+  std::string_view format, version;
+  next_token(rest, format);
+  next_token(rest, version);
+  PlyFormat out = PlyFormat::ascii;
+  if (format == "ascii")
+    out = PlyFormat::ascii;
+  else if (format == "binary_little_endian")
+    out = PlyFormat::binary_little_endian;
+  else if (format == "binary_big_endian")
+    out = PlyFormat::binary_big_endian;
+  else
+    at.fail("unknown PLY format '" + std::string(format) +
+            "' (expected ascii, binary_little_endian or binary_big_endian)");
+  if (version != "1.0")
+    at.fail("unsupported PLY version '" + std::string(version) + "' (expected 1.0)");
+  return out;
+}
+
+PlyElement parse_element(const HeaderLine& at, std::string_view rest) {
+  std::string_view name, count;
+  PlyElement element;
+  if (!next_token(rest, name) || !next_token(rest, count) || !parse_integer(count, element.count) ||
+      element.count < 0 || element.count > 0x7FFFFFFFLL)
+    at.fail("expected 'element NAME COUNT'");
+  element.name = std::string(name);
+  return element;
+}
+
+PlyProperty parse_property(const HeaderLine& at, std::string_view rest) {
+  PlyProperty property;
+  std::string_view type, name;
+  next_token(rest, type);
+  if (type == "list") {
+    std::string_view count_type, item_type;
+    next_token(rest, count_type);
+    next_token(rest, item_type);
+    property.list = true;
+    property.count = scalar_type(count_type);
+    property.value = scalar_type(item_type);
+    if (property.count.size == 0 || !property.count.integer)
+      at.fail("a list count must be an integer type, found '" + std::string(count_type) + "'");
+    if (property.value.size == 0) at.fail("unknown PLY type '" + std::string(item_type) + "'");
+  } else {
+    property.value = scalar_type(type);
+    if (property.value.size == 0) at.fail("unknown PLY type '" + std::string(type) + "'");
+  }
+  if (!next_token(rest, name)) at.fail("a property needs a name");
+  property.name = std::string(name);
+  return property;
+}
+
+// Marks the properties the reader keeps, and checks that they are there: x, y and z in every
+// element "vertex", a vertex list in every element "face".
+void assign_roles(const std::string& path, PlyHeader& header) {
+  bool have_vertices = false;
+  for (const PlyElement& e : header.elements) have_vertices = have_vertices || e.name == "vertex";
+  if (!have_vertices) throw Error(path, "", "the PLY header has no 'element vertex'");
+  for (PlyElement& e : header.elements) {
+    if (e.name == "vertex") {
+      for (PlyProperty& p : e.properties)
+        if (!p.list && (p.name == "x" || p.name == "y" || p.name == "z"))
+          p.role = p.name == "x" ? PlyRole::x : p.name == "y" ? PlyRole::y : PlyRole::z;
+      for (PlyRole axis : {PlyRole::x, PlyRole::y, PlyRole::z}) {
+        bool found = false;
+        for (const PlyProperty& p : e.properties) found = found || p.role == axis;
+        if (!found)
+          throw Error(path, "element vertex",
+                      std::string("the vertices have no '") + "xyz"[static_cast<int>(axis) - 1] +
+                          "' property");
+      }
+    } else if (e.name == "face") {
+      PlyProperty* list = nullptr;
+      for (PlyProperty& p : e.properties)
+        if (!list && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) list = &p;
+      if (!list) throw Error(path, "element face", "the faces have no 'vertex_indices' list");
+      if (!list->value.integer)
+        throw Error(path, "element face", "the faces' vertex indices must be of an integer type");
+      list->role = PlyRole::face_vertices;
+    }
+  }
 }
 
 PlyHeader parse_header(const std::string& path, std::string_view bytes) {
@@ -65,71 +172,22 @@ PlyHeader parse_header(const std::string& path, std::string_view bytes) {
   if (!lines.next(line) || line != "ply")
     throw Error(path, "", "not a PLY file: expected 'ply' on the first line", 1, 1);
   bool have_format = false, ended = false;
-  while (lines.next(line)) {
-    int number = lines.line_number();
+  while (!ended && lines.next(line)) {
     std::string_view rest = line, keyword;
     if (!next_token(rest, keyword)) continue;
-    auto fail = [&](const std::string& what) {
-      throw Error(path, "", what, number, column_of(line, keyword));
-    };
+    const HeaderLine at(path, line, keyword, lines.line_number());
     if (keyword == "format") {
-      std::string_view format, version;
-      next_token(rest, format);
-      next_token(rest, version);
-      if (format == "ascii")
-        header.format = PlyFormat::ascii;
-      else if (format == "binary_little_endian")
-        header.format = PlyFormat::binary_little_endian;
-      else if (format == "binary_big_endian")
-        header.format = PlyFormat::binary_big_endian;
-      else
-        fail("unknown PLY format '" + std::string(format) +
-             "' (expected ascii, binary_little_endian or binary_big_endian)");
-      if (version != "1.0")
-        fail("unsupported PLY version '" + std::string(version) + "' (expected 1.0)");
+      header.format = parse_format(at, rest);
       have_format = true;
     } else if (keyword == "element") {
-      std::string_view name, count;
-      PlyElement element;
-      if (!next_token(rest, name) || !next_token(rest, count) ||
-          !parse_integer(count, element.count) || element.count < 0 || element.count > 0x7FFFFFFFLL)
-        fail("expected 'element NAME COUNT'");
-      element.name = std::string(name);
-      header.elements.push_back(std::move(element));
+      header.elements.push_back(parse_element(at, rest));
     } else if (keyword == "property") {
-      if (header.elements.empty()) fail("a property before any element");
-      PlyProperty property;
-      std::string_view type, name;
-      next_token(rest, type);
-      bool is_signed = false;
-      if (type == "list") {
-        std::string_view count_type, item_type;
-        next_token(rest, count_type);
-        next_token(rest, item_type);
-        property.list = true;
-        property.count_size = type_size(count_type, property.count_signed);
-        property.size = type_size(item_type, is_signed);
-        if (property.count_size == 0 || count_type == "float" || count_type == "double" ||
-            count_type == "float32" || count_type == "float64")
-          fail("a list count must be an integer type, found '" + std::string(count_type) + "'");
-        if (property.size == 0) fail("unknown PLY type '" + std::string(item_type) + "'");
-        property.integer =
-            item_type.find("float") == std::string_view::npos && item_type != "double";
-      } else {
-        property.size = type_size(type, is_signed);
-        if (property.size == 0) fail("unknown PLY type '" + std::string(type) + "'");
-        property.integer = type.find("float") == std::string_view::npos && type != "double";
-      }
-      if (!next_token(rest, name)) fail("a property needs a name");
-      property.name = std::string(name);
-      header.elements.back().properties.push_back(std::move(property));
+      if (header.elements.empty()) at.fail("a property before any element");
+      header.elements.back().properties.push_back(parse_property(at, rest));
     } else if (keyword == "end_header") {
       ended = true;
-      break;
-    } else if (keyword == "comment" || keyword == "obj_info") {
-      continue;
-    } else {
-      fail("unexpected '" + std::string(keyword) + "' in the PLY header");
+    } else if (keyword != "comment" && keyword != "obj_info") {
+      at.fail("unexpected '" + std::string(keyword) + "' in the PLY header");
     }
   }
   if (!ended)
@@ -137,25 +195,7 @@ PlyHeader parse_header(const std::string& path, std::string_view bytes) {
   if (!have_format) throw Error(path, "", "the PLY header has no 'format' line");
   header.body = lines.position();
   header.body_line = lines.line_number() + 1;
-
-  const PlyElement* vertex = nullptr;
-  for (const PlyElement& e : header.elements)
-    if (e.name == "vertex") vertex = &e;
-  if (!vertex) throw Error(path, "", "the PLY header has no 'element vertex'");
-  for (const char* axis : {"x", "y", "z"}) {
-    bool found = false;
-    for (const PlyProperty& p : vertex->properties) found = found || (p.name == axis && !p.list);
-    if (!found)
-      throw Error(path, "element vertex",
-                  std::string("the vertices have no '") + axis + "' property");
-  }
-  for (const PlyElement& e : header.elements) {
-    if (e.name != "face") continue;
-    bool found = false;
-    for (const PlyProperty& p : e.properties)
-      found = found || (p.list && (p.name == "vertex_indices" || p.name == "vertex_index"));
-    if (!found) throw Error(path, "element face", "the faces have no 'vertex_indices' list");
-  }
+  assign_roles(path, header);
   return header;
 }
 
@@ -163,274 +203,240 @@ std::string element_place(const PlyElement& element, long long index) {
   return element.name + " " + std::to_string(index);
 }
 
-// Walks an ASCII body: every value a number, every list as long as its count says.
-void check_ascii_body(const std::string& path, const PlyHeader& header, std::string_view bytes) {
-  std::string_view body = bytes.substr(header.body);
-  std::size_t pos = 0;
-  int line = header.body_line;
-  std::size_t line_start = 0;
-  auto next = [&](std::string_view& token) {
-    while (pos < body.size() && is_space(body[pos])) {
-      if (body[pos] == '\n') {
-        ++line;
-        line_start = pos + 1;
-      }
-      ++pos;
-    }
-    if (pos == body.size()) return false;
-    std::size_t start = pos;
-    while (pos < body.size() && !is_space(body[pos])) ++pos;
-    token = body.substr(start, pos - start);
-    return true;
-  };
-  auto column = [&](std::string_view token) {
-    return static_cast<int>(token.data() - body.data() - line_start) + 1;
-  };
-  std::string_view token;
-  for (const PlyElement& element : header.elements) {
-    for (long long i = 0; i < element.count; ++i) {
-      for (const PlyProperty& property : element.properties) {
-        long long items = 1;
-        if (property.list) {
-          if (!next(token))
-            throw Error(path, element_place(element, i),
-                        "the file is truncated: the header says " + std::to_string(element.count) +
-                            " " + element.name + " elements",
-                        line, 1);
-          if (!parse_integer(token, items) || items < 0 || items > 0xFFFFLL)
-            throw Error(path, element_place(element, i),
-                        "expected a list length, found '" + std::string(token) + "'", line,
-                        column(token));
-        }
-        for (long long k = 0; k < items; ++k) {
-          if (!next(token))
-            throw Error(path, element_place(element, i),
-                        "the file is truncated: the header says " + std::to_string(element.count) +
-                            " " + element.name + " elements",
-                        line, 1);
-          // OpenMesh reads ASCII values with operator>>, which stops at "nan", "inf" or a
-          // fraction in an integer: anything it would misread is refused here.
-          double value = 0;
-          long long whole = 0;
-          bool ok = property.integer ? parse_integer(token, whole) : parse_number(token, value);
-          if (!ok)
-            throw Error(path, element_place(element, i),
-                        std::string("expected ") + (property.integer ? "an integer" : "a number") +
-                            ", found '" + std::string(token) + "'",
-                        line, column(token));
-          if (!std::isfinite(value))
-            throw Error(path, element_place(element, i),
-                        "the value '" + std::string(token) + "' is not finite", line,
-                        column(token));
-        }
-      }
-    }
-  }
+std::string truncated(const PlyElement& element) {
+  return "the file is truncated: the header says " + std::to_string(element.count) + " " +
+         element.name + " elements";
 }
 
-long long read_count(const char* p, int size, bool is_signed, bool big_endian) {
-  unsigned char b[4] = {0, 0, 0, 0};
-  for (int i = 0; i < size; ++i)
-    b[i] = static_cast<unsigned char>(p[big_endian ? size - 1 - i : i]);
-  std::uint32_t u = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
-                    static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
-  if (!is_signed) return static_cast<long long>(u);
-  if (size == 1) return static_cast<signed char>(b[0]);
-  if (size == 2) return static_cast<std::int16_t>(static_cast<std::uint16_t>(u));
-  return static_cast<std::int32_t>(u);
-}
-
-// Walks a binary body: every element inside the file, list counts not negative.
-void check_binary_body(const std::string& path, const PlyHeader& header, std::string_view bytes) {
-  bool big = header.format == PlyFormat::binary_big_endian;
-  std::size_t pos = header.body;
-  for (const PlyElement& element : header.elements) {
-    bool fixed = true;
-    std::size_t fixed_size = 0;
-    for (const PlyProperty& p : element.properties) {
-      fixed = fixed && !p.list;
-      fixed_size += static_cast<std::size_t>(p.size);
-    }
-    if (fixed) {  // one size check for the whole element
-      std::uint64_t need =
-          static_cast<std::uint64_t>(fixed_size) * static_cast<std::uint64_t>(element.count);
-      if (need > bytes.size() - pos) {
-        long long whole =
-            fixed_size ? static_cast<long long>((bytes.size() - pos) / fixed_size) : 0;
-        throw Error(path, element_place(element, whole),
-                    "the file is truncated: the header says " + std::to_string(element.count) +
-                        " " + element.name + " elements");
-      }
-      pos += static_cast<std::size_t>(need);
-      continue;
-    }
-    for (long long i = 0; i < element.count; ++i) {
-      for (const PlyProperty& p : element.properties) {
-        std::size_t size = static_cast<std::size_t>(p.size);
-        if (p.list) {
-          auto count_size = static_cast<std::size_t>(p.count_size);
-          if (count_size > bytes.size() - pos)
-            throw Error(path, element_place(element, i),
-                        "the file is truncated: the header says " + std::to_string(element.count) +
-                            " " + element.name + " elements");
-          long long items = read_count(bytes.data() + pos, p.count_size, p.count_signed, big);
-          if (items < 0)
-            throw Error(path, element_place(element, i), "a list has a negative length");
-          pos += count_size;
-          size *= static_cast<std::size_t>(items);
-        }
-        if (size > bytes.size() - pos)
-          throw Error(path, element_place(element, i),
-                      "the file is truncated: the header says " + std::to_string(element.count) +
-                          " " + element.name + " elements");
-        pos += size;
-      }
-    }
-  }
-}
-
-// Records what the OpenMesh reader passes, in its order: nothing refused, nothing duplicated.
-class RecordingImporter : public OpenMesh::IO::BaseImporter {
+// The mesh as the body is walked: positions and faces appended as they come, and the first face
+// with a vertex index a Mesh cannot hold (negative, or past 32 bits), reported once the whole
+// body is known to be readable.
+class MeshBuilder {
  public:
-  explicit RecordingImporter(Mesh& mesh) : mesh_(mesh) {}
+  explicit MeshBuilder(Mesh& mesh) : mesh_(mesh) { mesh_.face_start.push_back(0); }
 
-  long long bad_face = -1, bad_index = 0;  // the first face with a negative index
+  void reserve_vertices(long long count) {
+    mesh_.positions.reserve(mesh_.positions.size() + count);
+  }
+  void start_vertex() { xyz_ = Vec3f::Zero(); }
+  void set_coordinate(PlyRole axis, float value) { xyz_[static_cast<int>(axis) - 1] = value; }
+  void end_vertex() { mesh_.positions.push_back(xyz_); }
 
-  OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
-    mesh_.positions.emplace_back(p[0], p[1], p[2]);
-    return OpenMesh::VertexHandle(static_cast<int>(mesh_.positions.size() - 1));
-  }
-  OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
-    return add_vertex(OpenMesh::Vec3f(static_cast<float>(p[0]), static_cast<float>(p[1]),
-                                      static_cast<float>(p[2])));
-  }
-  OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3f(0, 0, 0)); }
-  void set_point(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& p) override {
-    if (v.idx() >= 0 && static_cast<std::size_t>(v.idx()) < mesh_.positions.size())
-      mesh_.positions[v.idx()] = Vec3f(p[0], p[1], p[2]);
-  }
-  OpenMesh::FaceHandle add_face(const VHandles& indices) override {
-    if (mesh_.face_start.empty()) mesh_.face_start.push_back(0);
-    auto face = static_cast<long long>(mesh_.face_start.size() - 1);
-    for (OpenMesh::VertexHandle v : indices) {
-      // check_mesh reports indices past the end; a negative one cannot be stored, so say it here.
-      if (v.idx() < 0 && bad_face < 0) {
-        bad_face = face;
-        bad_index = v.idx();
-      }
-      mesh_.face_vertices.push_back(v.idx() < 0 ? 0u : static_cast<std::uint32_t>(v.idx()));
+  void add_index(long long index) {
+    if ((index < 0 || index > 0xFFFFFFFFLL) && bad_face_ < 0) {
+      bad_face_ = static_cast<long long>(mesh_.face_start.size() - 1);
+      bad_index_ = index;
     }
+    mesh_.face_vertices.push_back(
+        index < 0 || index > 0xFFFFFFFFLL ? 0u : static_cast<std::uint32_t>(index));
+  }
+  void end_face() {
     mesh_.face_start.push_back(static_cast<std::uint32_t>(mesh_.face_vertices.size()));
-    return OpenMesh::FaceHandle(static_cast<int>(face));
   }
-  void reserve(unsigned int vertices, unsigned int, unsigned int faces) override {
-    mesh_.positions.reserve(vertices);
-    mesh_.face_start.reserve(static_cast<std::size_t>(faces) + 1);
-    mesh_.face_vertices.reserve(static_cast<std::size_t>(faces) * 3);
-  }
-  std::size_t n_vertices() const override { return mesh_.positions.size(); }
-  std::size_t n_faces() const override { return mesh_.face_count(); }
-  std::size_t n_edges() const override { return 0; }
 
-  // Everything else the readers may report (normals, colours, texture coordinates, halfedge
-  // structure of .om files) is of no use to skinning.
-  OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override {
-    return OpenMesh::HalfedgeHandle();
+  void finish(const std::string& path) {
+    if (bad_face_ >= 0)
+      throw Error(path, "face " + std::to_string(bad_face_),
+                  "vertex index " + std::to_string(bad_index_) + " is out of range (the file has " +
+                      std::to_string(mesh_.positions.size()) + " vertices)");
+    if (mesh_.face_start.size() == 1) mesh_.face_start.clear();
   }
-  OpenMesh::FaceHandle add_face(OpenMesh::HalfedgeHandle) override {
-    return OpenMesh::FaceHandle();
-  }
-  void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
-                          const std::vector<OpenMesh::Vec2f>&) override {}
-  void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
-                          const std::vector<OpenMesh::Vec3f>&) override {}
-  void set_face_texindex(OpenMesh::FaceHandle, int) override {}
-  void set_halfedge(OpenMesh::VertexHandle, OpenMesh::HalfedgeHandle) override {}
-  void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4f&) override {}
-  void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec2f&) override {}
-  void set_status(OpenMesh::VertexHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_next(OpenMesh::HalfedgeHandle, OpenMesh::HalfedgeHandle) override {}
-  void set_face(OpenMesh::HalfedgeHandle, OpenMesh::FaceHandle) override {}
-  void request_face_texcoords2D() override {}
-  void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec2f&) override {}
-  void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec3f&) override {}
-  void set_status(OpenMesh::HalfedgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
-  void set_status(OpenMesh::EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
-  void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f&) override {}
-  void set_status(OpenMesh::FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void add_texture_information(int, std::string) override {}
 
  private:
   Mesh& mesh_;
+  Vec3f xyz_ = Vec3f::Zero();
+  long long bad_face_ = -1, bad_index_ = 0;
 };
 
-// Silences OpenMesh's own error stream while it reads: problems are ours to report.
-class QuietOpenMesh {
+// The whitespace-separated values of an ASCII body, with the line each is on.
+class AsciiValues {
  public:
-  QuietOpenMesh() : was_enabled_(::omerr().is_enabled()) { ::omerr().disable(); }
-  ~QuietOpenMesh() {
-    if (was_enabled_) ::omerr().enable();
+  AsciiValues(std::string_view body, int first_line) : body_(body), line_(first_line) {}
+
+  bool next(std::string_view& token) {
+    while (pos_ < body_.size() && is_space(body_[pos_])) {
+      if (body_[pos_] == '\n') {
+        ++line_;
+        line_start_ = pos_ + 1;
+      }
+      ++pos_;
+    }
+    if (pos_ == body_.size()) return false;
+    std::size_t start = pos_;
+    while (pos_ < body_.size() && !is_space(body_[pos_])) ++pos_;
+    token = body_.substr(start, pos_ - start);
+    return true;
   }
-  QuietOpenMesh(const QuietOpenMesh&) = delete;
-  QuietOpenMesh& operator=(const QuietOpenMesh&) = delete;
+  int line() const { return line_; }
+  int column(std::string_view token) const {
+    return static_cast<int>(token.data() - body_.data() - line_start_) + 1;
+  }
 
  private:
-  bool was_enabled_;
+  std::string_view body_;
+  std::size_t pos_ = 0, line_start_ = 0;
+  int line_;
 };
+
+// A float position from an ASCII token already known to be a finite number: the nearest float
+// to the text (as strtof gives), or the double rounded where the float range is passed.
+float ascii_float(std::string_view token, double as_double) {
+  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+  float value = 0;
+  auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (ec != std::errc() || end != token.data() + token.size()) return static_cast<float>(as_double);
+  return value;
+}
+
+// Walks an ASCII body: every value a number (an integer for integer types), every list as long as
+// its count says; keeps what the properties' roles say.
+void read_ascii_body(const std::string& path, const PlyHeader& header, std::string_view bytes,
+                     MeshBuilder& mesh) {
+  AsciiValues values(bytes.substr(header.body), header.body_line);
+  std::string_view token;
+  for (const PlyElement& element : header.elements) {
+    const bool vertex = element.name == "vertex";
+    // No more than the text can hold (6 bytes a vertex at least), whatever the header says.
+    if (vertex) mesh.reserve_vertices(std::min<long long>(element.count, bytes.size() / 6));
+    for (long long i = 0; i < element.count; ++i) {
+      auto fail = [&](const std::string& what, int column) {
+        throw Error(path, element_place(element, i), what, values.line(), column);
+      };
+      if (vertex) mesh.start_vertex();
+      for (const PlyProperty& property : element.properties) {
+        long long items = 1;
+        if (property.list) {
+          if (!values.next(token)) fail(truncated(element), 1);
+          if (!parse_integer(token, items) || items < 0 || items > 0xFFFFLL)
+            fail("expected a list length, found '" + std::string(token) + "'",
+                 values.column(token));
+        }
+        for (long long k = 0; k < items; ++k) {
+          if (!values.next(token)) fail(truncated(element), 1);
+          double value = 0;
+          long long whole = 0;
+          const bool integer = property.value.integer;
+          if (!(integer ? parse_integer(token, whole) : parse_number(token, value)))
+            fail(std::string("expected ") + (integer ? "an integer" : "a number") + ", found '" +
+                     std::string(token) + "'",
+                 values.column(token));
+          if (!std::isfinite(value))
+            fail("the value '" + std::string(token) + "' is not finite", values.column(token));
+          if (property.role == PlyRole::face_vertices)
+            mesh.add_index(whole);
+          else if (property.role != PlyRole::skip)
+            mesh.set_coordinate(property.role,
+                                integer ? static_cast<float>(whole) : ascii_float(token, value));
+        }
+        if (property.role == PlyRole::face_vertices) mesh.end_face();
+      }
+      if (vertex) mesh.end_vertex();
+    }
+  }
+}
+
+// One binary scalar at p, in the file's byte order, as a double (exact for every PLY integer).
+double binary_value(const char* p, PlyScalar type, bool big_endian) {
+  unsigned char b[8] = {};
+  for (int i = 0; i < type.size; ++i)
+    b[i] = static_cast<unsigned char>(p[big_endian ? type.size - 1 - i : i]);
+  std::uint64_t u = 0;
+  for (int i = type.size - 1; i >= 0; --i) u = u << 8 | b[i];
+  if (!type.integer) {
+    if (type.size == 4) {
+      float f = 0;
+      const auto bits = static_cast<std::uint32_t>(u);
+      std::memcpy(&f, &bits, 4);
+      return f;
+    }
+    double d = 0;
+    std::memcpy(&d, &u, 8);
+    return d;
+  }
+  if (!type.is_signed) return static_cast<double>(u);
+  if (type.size == 1) return static_cast<signed char>(u);
+  if (type.size == 2) return static_cast<std::int16_t>(u);
+  return static_cast<std::int32_t>(u);
+}
+
+bool has_list(const PlyElement& element) {
+  for (const PlyProperty& p : element.properties)
+    if (p.list) return true;
+  return false;
+}
+
+// Bytes of one element whose properties are all scalars.
+std::size_t scalar_bytes(const PlyElement& element) {
+  std::size_t size = 0;
+  for (const PlyProperty& p : element.properties) size += p.value.size;
+  return size;
+}
+
+// Walks a binary body: every element inside the file, list counts not negative; keeps what the
+// properties' roles say. An element without lists is checked against the file in one go.
+void read_binary_body(const std::string& path, const PlyHeader& header, std::string_view bytes,
+                      MeshBuilder& mesh) {
+  const bool big = header.format == PlyFormat::binary_big_endian;
+  std::size_t pos = header.body;
+  for (const PlyElement& element : header.elements) {
+    const bool vertex = element.name == "vertex";
+    if (!has_list(element)) {
+      const std::size_t size = scalar_bytes(element);
+      if (static_cast<std::uint64_t>(size) * element.count > bytes.size() - pos) {
+        const long long whole = size ? static_cast<long long>((bytes.size() - pos) / size) : 0;
+        throw Error(path, element_place(element, whole), truncated(element));
+      }
+      if (vertex) mesh.reserve_vertices(element.count);
+      if (!vertex) {  // nothing kept: skip the whole element
+        pos += size * element.count;
+        continue;
+      }
+    }
+    for (long long i = 0; i < element.count; ++i) {
+      auto need = [&](std::size_t size) {
+        if (size > bytes.size() - pos)
+          throw Error(path, element_place(element, i), truncated(element));
+      };
+      if (vertex) mesh.start_vertex();
+      for (const PlyProperty& p : element.properties) {
+        std::size_t items = 1;
+        if (p.list) {
+          need(p.count.size);
+          const double count = binary_value(bytes.data() + pos, p.count, big);
+          if (count < 0)
+            throw Error(path, element_place(element, i), "a list has a negative length");
+          pos += p.count.size;
+          items = static_cast<std::size_t>(count);
+        }
+        need(p.value.size * items);
+        if (p.role == PlyRole::face_vertices) {
+          for (std::size_t k = 0; k < items; ++k)
+            mesh.add_index(static_cast<long long>(
+                binary_value(bytes.data() + pos + k * p.value.size, p.value, big)));
+          mesh.end_face();
+        } else if (p.role != PlyRole::skip) {
+          mesh.set_coordinate(p.role,
+                              static_cast<float>(binary_value(bytes.data() + pos, p.value, big)));
+        }
+        pos += p.value.size * items;
+      }
+      if (vertex) mesh.end_vertex();
+    }
+  }
+}
 
 }  // namespace
 
 Mesh read_ply(const std::string& path, std::string_view bytes) {
-  PlyHeader header = parse_header(path, bytes);
-  if (header.format == PlyFormat::ascii)
-    check_ascii_body(path, header, bytes);
-  else
-    check_binary_body(path, header, bytes);
-
-  long long vertex_count = 0, face_count = 0;
-  for (const PlyElement& e : header.elements) {
-    if (e.name == "vertex") vertex_count = e.count;
-    if (e.name == "face") face_count = e.count;
-  }
-
+  const PlyHeader header = parse_header(path, bytes);
   Mesh mesh;
   mesh.file = path;
-  RecordingImporter importer(mesh);
-  OpenMesh::IO::Options options;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "", "cannot open the file for reading");
-  bool ok = false;
-  {
-    QuietOpenMesh quiet;
-    ok = OpenMesh::IO::IOManager().read(in, "ply", importer, options);
-  }
-  if (!ok) throw Error(path, "", "OpenMesh's PLY reader could not read the file");
-  if (static_cast<long long>(mesh.positions.size()) != vertex_count ||
-      static_cast<long long>(mesh.face_count()) != face_count)
-    throw Error(path, "",
-                "read " + std::to_string(mesh.positions.size()) + " vertices and " +
-                    std::to_string(mesh.face_count()) + " faces, the header says " +
-                    std::to_string(vertex_count) + " and " + std::to_string(face_count));
-  if (importer.bad_face >= 0)
-    throw Error(path, "face " + std::to_string(importer.bad_face),
-                "vertex index " + std::to_string(importer.bad_index) +
-                    " is out of range (the file has " + std::to_string(vertex_count) +
-                    " vertices)");
+  MeshBuilder builder(mesh);
+  if (header.format == PlyFormat::ascii)
+    read_ascii_body(path, header, bytes, builder);
+  else
+    read_binary_body(path, header, bytes, builder);
+  builder.finish(path);
   return mesh;
 }
 
