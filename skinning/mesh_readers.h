@@ -1,13 +1,15 @@
-// Internal to skinning/: the per-format mesh readers behind read_mesh (mesh_io.h) and the small
-// text-scanning helpers they share. Each reader keeps the file's vertices in the file's order and
-// count and throws Error naming the file and the line (or element) on a malformed file; read_mesh
-// runs check_mesh on the result.
+// Internal to skinning/: the per-format mesh readers behind read_mesh (mesh_io.h), the small
+// text-scanning helpers they share, and the MeshBuilder they fill. Each reader keeps the file's
+// vertices in the file's order and count and throws Error naming the file and the line (or element)
+// on a malformed file; read_mesh runs check_mesh on the result.
 #pragma once
 
 #include <charconv>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "framework/error.h"
 #include "skinning/mesh.h"
@@ -99,5 +101,51 @@ inline std::string_view strip_comment(std::string_view line) {
   std::size_t hash = line.find('#');
   return hash == std::string_view::npos ? line : line.substr(0, hash);
 }
+
+// A Mesh as a reader fills it, in the file's order: vertices (with the number of the object each
+// belongs to, for formats that have objects) and faces of any size, each ended by end_face().
+class MeshBuilder {
+ public:
+  explicit MeshBuilder(const std::string& path) {
+    mesh_.file = path;
+    mesh_.face_start.push_back(0);
+  }
+  void reserve_vertices(std::size_t count) { mesh_.positions.reserve(count); }
+  void reserve_faces(std::size_t count, std::size_t indices = 0) {
+    mesh_.face_start.reserve(count + 1);
+    mesh_.face_vertices.reserve(indices);
+  }
+  void add_vertex(const Vec3f& position) { mesh_.positions.push_back(position); }
+  void add_vertex(const Vec3f& position, std::uint32_t object) {
+    mesh_.positions.push_back(position);
+    object_of_vertex_.push_back(object);
+  }
+  void add_index(std::uint32_t vertex) { mesh_.face_vertices.push_back(vertex); }
+  void end_face() {
+    mesh_.face_start.push_back(static_cast<std::uint32_t>(mesh_.face_vertices.size()));
+  }
+  std::size_t vertex_count() const { return mesh_.positions.size(); }
+  std::size_t face_count() const { return mesh_.face_start.size() - 1; }
+  // Indices added since the last end_face().
+  std::size_t open_face_size() const {
+    return mesh_.face_vertices.size() - mesh_.face_start.back();
+  }
+
+  // The mesh; the vertices' objects only with `keep_objects` (else the file is one object).
+  Mesh finish(bool keep_objects) {
+    if (keep_objects) mesh_.object = std::move(object_of_vertex_);
+    if (mesh_.face_start.size() == 1) mesh_.face_start.clear();
+    return std::move(mesh_);
+  }
+
+ private:
+  Mesh mesh_;
+  std::vector<std::uint32_t> object_of_vertex_;
+};
+
+// Reads three numbers ("x y z") off the front of `rest`; false when fewer are left. A token that
+// is not a number is an Error at its place in `line`.
+bool read_xyz(std::string_view& rest, Vec3f& xyz, const std::string& path, std::string_view line,
+              int line_number);
 
 }  // namespace autorig::mesh_readers

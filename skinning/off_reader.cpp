@@ -58,12 +58,13 @@ long long count_token(const std::string& path, std::string_view line, std::strin
   return value;
 }
 
-}  // namespace
+// What the header says: the keyword's variant and the counts.
+struct OffHeader {
+  bool homogeneous = false;
+  long long vertex_count = 0, face_count = 0;
+};
 
-Mesh read_off(const std::string& path, std::string_view text) {
-  Mesh mesh;
-  mesh.file = path;
-  LineScanner lines(text);
+OffHeader read_off_header(const std::string& path, LineScanner& lines) {
   std::string_view line;
   if (!next_content_line(lines, line))
     throw Error(path, "", "the file is empty (expected an 'OFF' header)");
@@ -94,86 +95,100 @@ Mesh read_off(const std::string& path, std::string_view text) {
   std::string_view vertices_token, faces_token;
   if (!next_token(rest, vertices_token) || !next_token(rest, faces_token))
     throw Error(path, "", "expected the counts 'vertices faces edges'", lines.line_number(), 1);
-  long long vertex_count =
+  OffHeader header;
+  header.homogeneous = keyword.homogeneous;
+  header.vertex_count =
       count_token(path, counts_line, vertices_token, lines.line_number(), "vertices");
-  long long face_count = count_token(path, counts_line, faces_token, lines.line_number(), "faces");
+  header.face_count = count_token(path, counts_line, faces_token, lines.line_number(), "faces");
+  return header;
+}
 
+// Vertex v on `line`: x y z (or x y z w), then anything.
+Vec3f read_off_vertex(const std::string& path, std::string_view line, int line_number, long long v,
+                      bool homogeneous) {
+  std::string_view rest = line, token;
+  const int coordinates = homogeneous ? 4 : 3;
+  double xyzw[4] = {0, 0, 0, 1};
+  for (int c = 0; c < coordinates; ++c) {
+    if (!next_token(rest, token))
+      throw Error(path, "vertex " + std::to_string(v),
+                  "expected " + std::to_string(coordinates) + " coordinates", line_number, 1);
+    if (!parse_number(token, xyzw[c]))
+      throw Error(path, "vertex " + std::to_string(v),
+                  "expected a number, found '" + std::string(token) + "'", line_number,
+                  column_of(line, token));
+  }
+  if (homogeneous) {
+    if (xyzw[3] == 0)
+      throw Error(path, "vertex " + std::to_string(v),
+                  "a homogeneous coordinate w of 0 is a point at infinity", line_number, 1);
+    for (int c = 0; c < 3; ++c) xyzw[c] /= xyzw[3];
+  }
+  Vec3f p(static_cast<float>(xyzw[0]), static_cast<float>(xyzw[1]), static_cast<float>(xyzw[2]));
+  if (!p.allFinite())
+    throw Error(path, "vertex " + std::to_string(v), "the position is not finite (NaN or infinity)",
+                line_number, 1);
+  return p;
+}
+
+// Face f on `line`: "n i1 .. in", then anything.
+void read_off_face(const std::string& path, std::string_view line, int line_number, long long f,
+                   long long vertex_count, MeshBuilder& mesh) {
+  std::string_view rest = line, token;
+  next_token(rest, token);
+  const std::string place = "face " + std::to_string(f);
+  long long size = 0;
+  if (!parse_integer(token, size) || size < 0)
+    throw Error(path, place, "expected the face's vertex count, found '" + std::string(token) + "'",
+                line_number, column_of(line, token));
+  if (size < 3)
+    throw Error(path, place, "a face needs at least 3 vertices", line_number,
+                column_of(line, token));
+  for (long long i = 0; i < size; ++i) {
+    if (!next_token(rest, token))
+      throw Error(path, place, "expected " + std::to_string(size) + " vertex indices", line_number,
+                  1);
+    long long index = 0;
+    if (!parse_integer(token, index))
+      throw Error(path, place, "expected a vertex index, found '" + std::string(token) + "'",
+                  line_number, column_of(line, token));
+    if (index < 0 || index >= vertex_count)
+      throw Error(path, place,
+                  "vertex index " + std::to_string(index) + " is out of range (the file has " +
+                      std::to_string(vertex_count) + " vertices)",
+                  line_number, column_of(line, token));
+    mesh.add_index(static_cast<std::uint32_t>(index));
+  }
+  mesh.end_face();
+}
+
+}  // namespace
+
+Mesh read_off(const std::string& path, std::string_view text) {
+  LineScanner lines(text);
+  const OffHeader header = read_off_header(path, lines);
+  MeshBuilder mesh(path);
   // Reserve no more than the text can hold, so a lying header cannot make us allocate gigabytes.
-  mesh.positions.reserve(static_cast<std::size_t>(
-      std::min<long long>(vertex_count, static_cast<long long>(text.size() / 6))));
-  const int coordinates = keyword.homogeneous ? 4 : 3;
-  for (long long v = 0; v < vertex_count; ++v) {
+  mesh.reserve_vertices(std::min<long long>(header.vertex_count, text.size() / 6));
+  std::string_view line;
+  for (long long v = 0; v < header.vertex_count; ++v) {
     if (!next_content_line(lines, line))
       throw Error(path, "",
-                  "the file is truncated: the header says " + std::to_string(vertex_count) +
+                  "the file is truncated: the header says " + std::to_string(header.vertex_count) +
                       " vertices, it ends after " + std::to_string(v),
                   lines.line_number(), 1);
-    rest = line;
-    double xyzw[4] = {0, 0, 0, 1};
-    for (int c = 0; c < coordinates; ++c) {
-      if (!next_token(rest, token))
-        throw Error(path, "vertex " + std::to_string(v),
-                    "expected " + std::to_string(coordinates) + " coordinates", lines.line_number(),
-                    1);
-      if (!parse_number(token, xyzw[c]))
-        throw Error(path, "vertex " + std::to_string(v),
-                    "expected a number, found '" + std::string(token) + "'", lines.line_number(),
-                    column_of(line, token));
-    }
-    if (keyword.homogeneous) {
-      if (xyzw[3] == 0)
-        throw Error(path, "vertex " + std::to_string(v),
-                    "a homogeneous coordinate w of 0 is a point at infinity", lines.line_number(),
-                    1);
-      for (int c = 0; c < 3; ++c) xyzw[c] /= xyzw[3];
-    }
-    Vec3f p(static_cast<float>(xyzw[0]), static_cast<float>(xyzw[1]), static_cast<float>(xyzw[2]));
-    if (!p.allFinite())
-      throw Error(path, "vertex " + std::to_string(v),
-                  "the position is not finite (NaN or infinity)", lines.line_number(), 1);
-    mesh.positions.push_back(p);
+    mesh.add_vertex(read_off_vertex(path, line, lines.line_number(), v, header.homogeneous));
   }
-
-  mesh.face_start.reserve(static_cast<std::size_t>(std::min<long long>(
-                              face_count, static_cast<long long>(text.size() / 6))) +
-                          1);
-  mesh.face_start.push_back(0);
-  for (long long f = 0; f < face_count; ++f) {
+  mesh.reserve_faces(std::min<long long>(header.face_count, text.size() / 6));
+  for (long long f = 0; f < header.face_count; ++f) {
     if (!next_content_line(lines, line))
       throw Error(path, "",
-                  "the file is truncated: the header says " + std::to_string(face_count) +
+                  "the file is truncated: the header says " + std::to_string(header.face_count) +
                       " faces, it ends after " + std::to_string(f),
                   lines.line_number(), 1);
-    rest = line;
-    next_token(rest, token);
-    long long size = 0;
-    if (!parse_integer(token, size) || size < 0)
-      throw Error(path, "face " + std::to_string(f),
-                  "expected the face's vertex count, found '" + std::string(token) + "'",
-                  lines.line_number(), column_of(line, token));
-    if (size < 3)
-      throw Error(path, "face " + std::to_string(f), "a face needs at least 3 vertices",
-                  lines.line_number(), column_of(line, token));
-    for (long long i = 0; i < size; ++i) {
-      if (!next_token(rest, token))
-        throw Error(path, "face " + std::to_string(f),
-                    "expected " + std::to_string(size) + " vertex indices", lines.line_number(), 1);
-      long long index = 0;
-      if (!parse_integer(token, index))
-        throw Error(path, "face " + std::to_string(f),
-                    "expected a vertex index, found '" + std::string(token) + "'",
-                    lines.line_number(), column_of(line, token));
-      if (index < 0 || index >= vertex_count)
-        throw Error(path, "face " + std::to_string(f),
-                    "vertex index " + std::to_string(index) + " is out of range (the file has " +
-                        std::to_string(vertex_count) + " vertices)",
-                    lines.line_number(), column_of(line, token));
-      mesh.face_vertices.push_back(static_cast<std::uint32_t>(index));
-    }
-    mesh.face_start.push_back(static_cast<std::uint32_t>(mesh.face_vertices.size()));
+    read_off_face(path, line, lines.line_number(), f, header.vertex_count, mesh);
   }
-  if (mesh.face_start.size() == 1) mesh.face_start.clear();
-  return mesh;
+  return mesh.finish(false);
 }
 
 }  // namespace autorig::mesh_readers

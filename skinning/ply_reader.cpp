@@ -211,39 +211,36 @@ std::string truncated(const PlyElement& element) {
 // The mesh as the body is walked: positions and faces appended as they come, and the first face
 // with a vertex index a Mesh cannot hold (negative, or past 32 bits), reported once the whole
 // body is known to be readable.
-class MeshBuilder {
+class PlyMesh {
  public:
-  explicit MeshBuilder(Mesh& mesh) : mesh_(mesh) { mesh_.face_start.push_back(0); }
+  explicit PlyMesh(const std::string& path) : path_(path), mesh_(path) {}
 
-  void reserve_vertices(long long count) {
-    mesh_.positions.reserve(mesh_.positions.size() + count);
-  }
+  void reserve_vertices(long long count) { mesh_.reserve_vertices(mesh_.vertex_count() + count); }
   void start_vertex() { xyz_ = Vec3f::Zero(); }
   void set_coordinate(PlyRole axis, float value) { xyz_[static_cast<int>(axis) - 1] = value; }
-  void end_vertex() { mesh_.positions.push_back(xyz_); }
+  void end_vertex() { mesh_.add_vertex(xyz_); }
 
   void add_index(long long index) {
-    if ((index < 0 || index > 0xFFFFFFFFLL) && bad_face_ < 0) {
-      bad_face_ = static_cast<long long>(mesh_.face_start.size() - 1);
+    const bool fits = index >= 0 && index <= 0xFFFFFFFFLL;
+    if (!fits && bad_face_ < 0) {
+      bad_face_ = static_cast<long long>(mesh_.face_count());
       bad_index_ = index;
     }
-    mesh_.face_vertices.push_back(
-        index < 0 || index > 0xFFFFFFFFLL ? 0u : static_cast<std::uint32_t>(index));
+    mesh_.add_index(fits ? static_cast<std::uint32_t>(index) : 0u);
   }
-  void end_face() {
-    mesh_.face_start.push_back(static_cast<std::uint32_t>(mesh_.face_vertices.size()));
-  }
+  void end_face() { mesh_.end_face(); }
 
-  void finish(const std::string& path) {
+  Mesh finish() {
     if (bad_face_ >= 0)
-      throw Error(path, "face " + std::to_string(bad_face_),
+      throw Error(path_, "face " + std::to_string(bad_face_),
                   "vertex index " + std::to_string(bad_index_) + " is out of range (the file has " +
-                      std::to_string(mesh_.positions.size()) + " vertices)");
-    if (mesh_.face_start.size() == 1) mesh_.face_start.clear();
+                      std::to_string(mesh_.vertex_count()) + " vertices)");
+    return mesh_.finish(false);
   }
 
  private:
-  Mesh& mesh_;
+  const std::string& path_;
+  MeshBuilder mesh_;
   Vec3f xyz_ = Vec3f::Zero();
   long long bad_face_ = -1, bad_index_ = 0;
 };
@@ -291,7 +288,7 @@ float ascii_float(std::string_view token, double as_double) {
 // Walks an ASCII body: every value a number (an integer for integer types), every list as long as
 // its count says; keeps what the properties' roles say.
 void read_ascii_body(const std::string& path, const PlyHeader& header, std::string_view bytes,
-                     MeshBuilder& mesh) {
+                     PlyMesh& mesh) {
   AsciiValues values(bytes.substr(header.body), header.body_line);
   std::string_view token;
   for (const PlyElement& element : header.elements) {
@@ -375,7 +372,7 @@ std::size_t scalar_bytes(const PlyElement& element) {
 // Walks a binary body: every element inside the file, list counts not negative; keeps what the
 // properties' roles say. An element without lists is checked against the file in one go.
 void read_binary_body(const std::string& path, const PlyHeader& header, std::string_view bytes,
-                      MeshBuilder& mesh) {
+                      PlyMesh& mesh) {
   const bool big = header.format == PlyFormat::binary_big_endian;
   std::size_t pos = header.body;
   for (const PlyElement& element : header.elements) {
@@ -429,15 +426,12 @@ void read_binary_body(const std::string& path, const PlyHeader& header, std::str
 
 Mesh read_ply(const std::string& path, std::string_view bytes) {
   const PlyHeader header = parse_header(path, bytes);
-  Mesh mesh;
-  mesh.file = path;
-  MeshBuilder builder(mesh);
+  PlyMesh mesh(path);
   if (header.format == PlyFormat::ascii)
-    read_ascii_body(path, header, bytes, builder);
+    read_ascii_body(path, header, bytes, mesh);
   else
-    read_binary_body(path, header, bytes, builder);
-  builder.finish(path);
-  return mesh;
+    read_binary_body(path, header, bytes, mesh);
+  return mesh.finish();
 }
 
 }  // namespace autorig::mesh_readers

@@ -34,23 +34,21 @@ bool starts_with_solid(std::string_view bytes) {
   return bytes.substr(i, 5) == "solid";
 }
 
-void add_triangle_face(Mesh& mesh) {
-  auto first = static_cast<std::uint32_t>(mesh.positions.size() - 3);
-  mesh.face_vertices.push_back(first);
-  mesh.face_vertices.push_back(first + 1);
-  mesh.face_vertices.push_back(first + 2);
-  mesh.face_start.push_back(static_cast<std::uint32_t>(mesh.face_vertices.size()));
+// The facet of the last three vertices.
+void add_triangle_face(MeshBuilder& mesh) {
+  auto first = static_cast<std::uint32_t>(mesh.vertex_count() - 3);
+  mesh.add_index(first);
+  mesh.add_index(first + 1);
+  mesh.add_index(first + 2);
+  mesh.end_face();
 }
 
 Mesh read_binary_stl(const std::string& path, std::string_view bytes) {
   std::uint64_t facets = little_u32(bytes.data() + 80);
   if (facets > 0x55555554u) throw Error(path, "", "binary STL: too many facets");
-  Mesh mesh;
-  mesh.file = path;
-  mesh.positions.reserve(static_cast<std::size_t>(facets) * 3);
-  mesh.face_vertices.reserve(static_cast<std::size_t>(facets) * 3);
-  mesh.face_start.reserve(static_cast<std::size_t>(facets) + 1);
-  mesh.face_start.push_back(0);
+  MeshBuilder mesh(path);
+  mesh.reserve_vertices(facets * 3);
+  mesh.reserve_faces(facets, facets * 3);
   for (std::uint64_t f = 0; f < facets; ++f) {
     const char* record = bytes.data() + 84 + 50 * f;
     for (int corner = 0; corner < 3; ++corner) {
@@ -59,82 +57,107 @@ Mesh read_binary_stl(const std::string& path, std::string_view bytes) {
       if (!position.allFinite())
         throw Error(path, "facet " + std::to_string(f),
                     "a vertex position is not finite (NaN or infinity)");
-      mesh.positions.push_back(position);
+      mesh.add_vertex(position);
     }
     add_triangle_face(mesh);
   }
-  if (facets == 0) mesh.face_start.clear();
-  return mesh;
+  return mesh.finish(false);
 }
 
+// ASCII STL, a line at a time: "solid" .. "endsolid" around "facet" .. "endfacet" blocks of
+// "outer loop", three "vertex x y z" and "endloop".
+class AsciiStlReader {
+ public:
+  explicit AsciiStlReader(const std::string& path) : path_(path), mesh_(path) {}
+
+  void line(std::string_view line, int number) {
+    std::string_view rest = line, keyword;
+    if (!next_token(rest, keyword)) return;
+    const Place at{path_, line, keyword, number};
+    if (keyword == "solid" || keyword == "endsolid")
+      solid(at, keyword == "solid");
+    else if (keyword == "facet" || keyword == "endfacet")
+      facet(at, keyword == "facet");
+    else if (keyword == "outer" || keyword == "endloop") {
+      if (!in_facet_) at.fail("'" + std::string(keyword) + "' outside a facet");
+    } else if (keyword == "vertex")
+      vertex(at, rest);
+    else
+      at.fail("unexpected '" + std::string(keyword) +
+              "' (expected facet, vertex, endfacet or endsolid)");
+  }
+
+  Mesh finish(int last_line) {
+    if (in_facet_)
+      throw Error(path_, "", "the file is truncated: it ends inside the facet that starts here",
+                  facet_line_, 1);
+    if (in_solid_)
+      throw Error(path_, "", "the file is truncated: it ends before 'endsolid'", last_line, 1);
+    return mesh_.finish(solids_ > 1);
+  }
+
+ private:
+  // A line's keyword, for errors.
+  struct Place {
+    const std::string& path;
+    std::string_view line, keyword;
+    int number;
+    [[noreturn]] void fail(const std::string& what) const {
+      throw Error(path, "", what, number, column_of(line, keyword));
+    }
+  };
+
+  void solid(const Place& at, bool starts) {
+    if (starts) {
+      if (in_solid_) at.fail("'solid' inside a solid (missing 'endsolid')");
+      in_solid_ = true;
+      ++solids_;
+      return;
+    }
+    if (!in_solid_) at.fail("'endsolid' without 'solid'");
+    if (in_facet_) at.fail("'endsolid' inside a facet (missing 'endfacet')");
+    in_solid_ = false;
+  }
+
+  void facet(const Place& at, bool starts) {
+    if (starts) {
+      if (!in_solid_) at.fail("'facet' outside a solid");
+      if (in_facet_) at.fail("'facet' inside a facet (missing 'endfacet')");
+      in_facet_ = true;
+      corners_ = 0;
+      facet_line_ = at.number;
+      return;
+    }
+    if (!in_facet_) at.fail("'endfacet' without 'facet'");
+    if (corners_ != 3)
+      at.fail("a facet needs exactly 3 vertices, this one has " + std::to_string(corners_));
+    add_triangle_face(mesh_);
+    in_facet_ = false;
+  }
+
+  void vertex(const Place& at, std::string_view rest) {
+    if (!in_facet_) at.fail("'vertex' outside a facet");
+    if (++corners_ > 3) at.fail("a facet has more than 3 vertices");
+    Vec3f position;
+    if (!read_xyz(rest, position, path_, at.line, at.number))
+      at.fail("a vertex needs three coordinates");
+    if (!position.allFinite()) at.fail("the vertex position is not finite (NaN or infinity)");
+    mesh_.add_vertex(position, solids_ - 1);
+  }
+
+  const std::string& path_;
+  MeshBuilder mesh_;
+  std::uint32_t solids_ = 0;
+  bool in_solid_ = false, in_facet_ = false;
+  int corners_ = 0, facet_line_ = 0;
+};
+
 Mesh read_ascii_stl(const std::string& path, std::string_view text) {
-  Mesh mesh;
-  mesh.file = path;
-  mesh.face_start.push_back(0);
-  std::vector<std::uint32_t> object_of_vertex;
-  std::uint32_t solids = 0;
-  bool in_solid = false, in_facet = false;
-  int corners = 0, facet_line = 0;
+  AsciiStlReader reader(path);
   LineScanner lines(text);
   std::string_view line;
-  while (lines.next(line)) {
-    std::string_view rest = line, keyword;
-    if (!next_token(rest, keyword)) continue;
-    int number = lines.line_number();
-    auto fail = [&](const std::string& what) {
-      throw Error(path, "", what, number, column_of(line, keyword));
-    };
-    if (keyword == "solid") {
-      if (in_solid) fail("'solid' inside a solid (missing 'endsolid')");
-      in_solid = true;
-      ++solids;
-    } else if (keyword == "endsolid") {
-      if (!in_solid) fail("'endsolid' without 'solid'");
-      if (in_facet) fail("'endsolid' inside a facet (missing 'endfacet')");
-      in_solid = false;
-    } else if (keyword == "facet") {
-      if (!in_solid) fail("'facet' outside a solid");
-      if (in_facet) fail("'facet' inside a facet (missing 'endfacet')");
-      in_facet = true;
-      corners = 0;
-      facet_line = number;
-    } else if (keyword == "outer" || keyword == "endloop") {
-      if (!in_facet) fail("'" + std::string(keyword) + "' outside a facet");
-    } else if (keyword == "vertex") {
-      if (!in_facet) fail("'vertex' outside a facet");
-      if (++corners > 3) fail("a facet has more than 3 vertices");
-      float xyz[3];
-      for (float& c : xyz) {
-        std::string_view token;
-        if (!next_token(rest, token)) fail("a vertex needs three coordinates");
-        if (!parse_number(token, c))
-          throw Error(path, "", "expected a number, found '" + std::string(token) + "'", number,
-                      column_of(line, token));
-      }
-      Vec3f position(xyz[0], xyz[1], xyz[2]);
-      if (!position.allFinite()) fail("the vertex position is not finite (NaN or infinity)");
-      mesh.positions.push_back(position);
-      object_of_vertex.push_back(solids - 1);
-    } else if (keyword == "endfacet") {
-      if (!in_facet) fail("'endfacet' without 'facet'");
-      if (corners != 3)
-        fail("a facet needs exactly 3 vertices, this one has " + std::to_string(corners));
-      add_triangle_face(mesh);
-      in_facet = false;
-    } else {
-      fail("unexpected '" + std::string(keyword) +
-           "' (expected facet, vertex, endfacet or endsolid)");
-    }
-  }
-  if (in_facet)
-    throw Error(path, "", "the file is truncated: it ends inside the facet that starts here",
-                facet_line, 1);
-  if (in_solid)
-    throw Error(path, "", "the file is truncated: it ends before 'endsolid'", lines.line_number(),
-                1);
-  if (solids > 1) mesh.object = std::move(object_of_vertex);
-  if (mesh.face_start.size() == 1) mesh.face_start.clear();
-  return mesh;
+  while (lines.next(line)) reader.line(line, lines.line_number());
+  return reader.finish(lines.line_number());
 }
 
 }  // namespace
