@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -113,6 +114,42 @@ std::string binary_pieces_ply(bool big_endian) {
   return bytes;
 }
 
+// A PLY body written in one of the three formats: values are appended with their PLY type.
+class PlyBody {
+ public:
+  explicit PlyBody(std::string format) : format_(std::move(format)) {}
+  const std::string& format() const { return format_; }
+
+  template <class T>
+  PlyBody& value(T v) {
+    if (format_ == "ascii") {
+      if constexpr (sizeof(T) == 1)
+        text_ += std::to_string(static_cast<int>(v));
+      else
+        text_ += std::to_string(v);
+      text_ += ' ';
+    } else {
+      char raw[sizeof(T)];
+      std::memcpy(raw, &v, sizeof(T));
+      if (format_ == "binary_big_endian") std::reverse(raw, raw + sizeof(T));
+      text_.append(raw, sizeof(T));
+    }
+    return *this;
+  }
+  PlyBody& end_line() {
+    if (format_ == "ascii") text_ += '\n';
+    return *this;
+  }
+  const std::string& bytes() const { return text_; }
+
+ private:
+  std::string format_, text_;
+};
+
+const char* const kFormats[] = {"ascii", "binary_little_endian", "binary_big_endian"};
+
+const std::vector<Vec3f> square = {{0, 0, 0}, {1.5f, 0, 0}, {1.5f, 2.25f, 0}, {0, 2.25f, -0.125f}};
+
 // Reading `bytes` as a file of extension `ext` gives a mesh or an autorig::Error, never anything
 // else (and never a crash). Each try is a new file, removed after: rewriting one file over and
 // over is slow on ext4 (it flushes a file truncated and written again).
@@ -201,6 +238,123 @@ TEST(MeshIo, BinaryLittleEndianPlyKeepsEveryVertexAndEveryFace) {
 
 TEST(MeshIo, BinaryBigEndianPlyKeepsEveryVertexAndEveryFace) {
   expect_pieces(read_mesh(write_file("pieces_be.ply", binary_pieces_ply(true))));
+}
+
+// The PLY decoder: layouts a PLY may have, decoded alike in ASCII and both binary byte orders.
+TEST(PlyReader, DecodesPositionsAfterOtherPropertiesAndListsInsideTheVertex) {
+  // Extra properties before x and between the axes (one a list), positions of three types.
+  const std::string header_tail =
+      " 1.0\nelement vertex 4\nproperty short id\nproperty uchar red\nproperty double x\n"
+      "property list uchar float uv\nproperty float y\nproperty int8 flag\nproperty float64 z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const char* format : kFormats) {
+    PlyBody body(format);
+    for (std::size_t v = 0; v < square.size(); ++v) {
+      body.value(static_cast<std::int16_t>(v)).value(std::uint8_t{200});
+      body.value(static_cast<double>(square[v].x()));
+      body.value(std::uint8_t{2}).value(0.25f).value(0.75f);
+      body.value(square[v].y()).value(std::int8_t{-3});
+      body.value(static_cast<double>(square[v].z())).end_line();
+    }
+    body.value(std::uint8_t{3}).value(0).value(1).value(2).end_line();
+    body.value(std::uint8_t{3}).value(0).value(2).value(3).end_line();
+    Mesh mesh =
+        read_mesh(write_file(std::string("extras_") + format + ".ply",
+                             std::string("ply\nformat ") + format + header_tail + body.bytes()));
+    EXPECT_EQ(mesh.positions, square) << format;
+    EXPECT_EQ(faces_of(mesh), (std::vector<std::vector<std::uint32_t>>{{0, 1, 2}, {0, 2, 3}}))
+        << format;
+  }
+}
+
+TEST(PlyReader, ReadsAVertexIndexListWithSixteenBitCountsAndSkipsWhatFollows) {
+  // Faces as "vertex_index" with ushort counts and short indices, between other face properties,
+  // then an element the reader does not know.
+  const std::string header_tail =
+      " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty uchar flags\nproperty list uint16 int16 vertex_index\n"
+      "property list uchar uint corners\nelement edge 1\nproperty int vertex1\n"
+      "property int vertex2\nend_header\n";
+  for (const char* format : kFormats) {
+    PlyBody body(format);
+    for (const Vec3f& p : square) body.value(p.x()).value(p.y()).value(p.z()).end_line();
+    body.value(std::uint8_t{1}).value(std::uint16_t{4});
+    for (int v : {3, 2, 1, 0}) body.value(static_cast<std::int16_t>(v));
+    body.value(std::uint8_t{1}).value(7u).end_line();
+    body.value(std::uint8_t{1}).value(std::uint16_t{3});
+    for (int v : {0, 0, 1})
+      body.value(static_cast<std::int16_t>(v));  // degenerate, kept as written
+    body.value(std::uint8_t{0}).end_line();
+    body.value(0).value(1).end_line();
+    Mesh mesh =
+        read_mesh(write_file(std::string("vertex_index_") + format + ".ply",
+                             std::string("ply\nformat ") + format + header_tail + body.bytes()));
+    EXPECT_EQ(mesh.positions, square) << format;
+    EXPECT_EQ(faces_of(mesh), (std::vector<std::vector<std::uint32_t>>{{3, 2, 1, 0}, {0, 0, 1}}))
+        << format;
+  }
+}
+
+TEST(PlyReader, IntegerPositionsAreReadAsNumbers) {
+  const std::string header_tail =
+      " 1.0\nelement vertex 3\nproperty int x\nproperty ushort y\nproperty char z\n"
+      "element face 1\nproperty list uchar uint vertex_indices\nend_header\n";
+  for (const char* format : kFormats) {
+    PlyBody body(format);
+    body.value(-70000).value(std::uint16_t{0}).value(std::int8_t{-5}).end_line();
+    body.value(3).value(std::uint16_t{60000}).value(std::int8_t{0}).end_line();
+    body.value(0).value(std::uint16_t{1}).value(std::int8_t{127}).end_line();
+    body.value(std::uint8_t{3}).value(0u).value(1u).value(2u).end_line();
+    Mesh mesh =
+        read_mesh(write_file(std::string("integers_") + format + ".ply",
+                             std::string("ply\nformat ") + format + header_tail + body.bytes()));
+    EXPECT_EQ(mesh.positions, (std::vector<Vec3f>{{-70000, 0, -5}, {3, 60000, 0}, {0, 1, 127}}))
+        << format;
+  }
+}
+
+TEST(PlyReader, ANegativeVertexIndexIsAnErrorNamingTheFace) {
+  const std::string header_tail =
+      " 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const char* format : kFormats) {
+    PlyBody body(format);
+    for (float x : {0.0f, 1.0f, 2.0f}) body.value(x).value(0.0f).value(0.0f).end_line();
+    body.value(std::uint8_t{3}).value(0).value(1).value(2).end_line();
+    body.value(std::uint8_t{3}).value(0).value(-1).value(2).end_line();
+    std::string path =
+        write_file(std::string("negative_") + format + ".ply",
+                   std::string("ply\nformat ") + format + header_tail + body.bytes());
+    try {
+      read_mesh(path);
+      ADD_FAILURE() << format << ": read without an error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.pointer(), "face 1") << format;
+      EXPECT_NE(std::string(e.what()).find("vertex index -1 is out of range"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(PlyReader, FloatVertexIndicesAreRefused) {
+  std::string path = write_file(
+      "float_indices.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THROW(read_mesh(path), Error);
+}
+
+TEST(PlyReader, AsciiPositionsAreTheNearestFloatToTheText) {
+  // 0.1 and 1e-3 are not floats; the nearest float to the text is what a float parser gives.
+  std::string path = write_file(
+      "nearest.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0.1 +2.5 1e-3\n1 0 0\n0 1 0\n3 0 1 2\n");
+  Mesh mesh = read_mesh(path);
+  EXPECT_EQ(mesh.positions[0], Vec3f(0.1f, 2.5f, 1e-3f));
 }
 
 TEST(MeshIo, AsciiStlHasThreeVerticesPerFacetInFileOrder) {
