@@ -1,6 +1,6 @@
 // Mesh: the geometry the rigid-skin stage works on, as plain arrays (after meshoptimizer). Vertices
 // stay in the input file's order and count, so weights map back one to one; faces are polygons of
-// any size (3 or more indices), stored flat. Nothing here is OpenMesh's: readers convert into it.
+// any size (3 or more indices), stored flat, and every reader fills it directly.
 #pragma once
 
 #include <cstdint>

@@ -14,11 +14,13 @@ set -euo pipefail
 # Everything the project builds against or runs with, as Debian packages. The one list.
 PACKAGES=(
   cmake ninja-build g++
-  nlohmann-json3-dev libopenmesh-dev libfmt-dev libgtest-dev libcli11-dev
+  nlohmann-json3-dev libfmt-dev libgtest-dev libcli11-dev
   libeigen3-dev python3-numpy
   # FBX input (Assimp); the Python module (pybind11 against Debian's python3); the Blender bridge's
   # tests run Debian's Blender headless.
   libassimp-dev pybind11-dev python3-dev blender
+  # The house check of the formatting (tools/check_format.sh): this exact version formats the tree.
+  clang-format-14
 )
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
