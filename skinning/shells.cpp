@@ -97,6 +97,157 @@ class UnionFind {
   std::uint32_t* parent_;
 };
 
+// The referee's cell size: tolerance x the diagonal of every position's bounding box (1.0 for a
+// mesh of one point).
+double weld_cell_size(const Mesh& mesh, double relative_tolerance) {
+  Eigen::Vector3d lo = mesh.positions[0].cast<double>(), hi = lo;
+  for (const Vec3f& p : mesh.positions) {
+    Eigen::Vector3d d = p.cast<double>();
+    lo = lo.cwiseMin(d);
+    hi = hi.cwiseMax(d);
+  }
+  Eigen::Vector3d span = hi - lo;
+  double diag = std::sqrt(span.x() * span.x() + span.y() * span.y() + span.z() * span.z());
+  if (diag == 0) diag = 1.0;
+  return diag * relative_tolerance;
+}
+
+// Vertex v's weld cell (under RoundToNearest); throws for a position that cannot be welded.
+Cell weld_cell(const Mesh& mesh, double cell, std::size_t v) {
+  const Vec3f& p = mesh.positions[v];
+  Cell c{0, 0, 0, mesh.object_of(v)};
+  if (!quantise(static_cast<double>(p.x()), cell, c.x) ||
+      !quantise(static_cast<double>(p.y()), cell, c.y) ||
+      !quantise(static_cast<double>(p.z()), cell, c.z))
+    throw Error(mesh.file, "vertex " + std::to_string(v),
+                "the position is not finite or too far out to weld");
+  return c;
+}
+
+// The vertices partitioned by the top bits of their cell hash (one counting pass, one scatter:
+// not a sort), so that each part fits a small open-addressing table in cache. A record is the
+// hash's low half (the slot and a tag) and the vertex: two words of `records`. Within a part the
+// vertices keep their input order.
+struct Parts {
+  std::vector<std::uint32_t> start;  // part q has records start[q] .. start[q+1]
+  std::size_t largest = 0;           // the most records in one part
+};
+
+Parts partition_by_cell(const Mesh& mesh, double cell, std::vector<std::uint32_t>& records) {
+  const std::size_t n = mesh.vertex_count();
+  std::vector<std::uint64_t> hash;
+  reserve_big(hash, n);
+  hash.resize(n);
+  for (std::size_t v = 0; v < n; ++v) hash[v] = hash_cell(weld_cell(mesh, cell, v));
+  int part_bits = 0;
+  while (part_bits < 20 && (n >> part_bits) > 2048) ++part_bits;
+  const std::size_t parts = std::size_t{1} << part_bits;
+  auto part_of = [&](std::uint64_t h) { return part_bits ? h >> (64 - part_bits) : 0; };
+  Parts out;
+  out.start.assign(parts + 1, 0);
+  for (std::size_t v = 0; v < n; ++v) ++out.start[part_of(hash[v]) + 1];
+  for (std::size_t q = 0; q < parts; ++q) {
+    out.largest = std::max<std::size_t>(out.largest, out.start[q + 1]);
+    out.start[q + 1] += out.start[q];
+  }
+  std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
+  for (std::size_t v = 0; v < n; ++v) {
+    const std::uint32_t k = fill[part_of(hash[v])]++;
+    records[2 * k] = static_cast<std::uint32_t>(hash[v]);
+    records[2 * k + 1] = static_cast<std::uint32_t>(v);
+  }
+  return out;
+}
+
+// weld[v] for every vertex: the first vertex of its cell, found part by part in an
+// open-addressing table. Two vertices of one cell: bitwise-equal positions of one object (a seam
+// split) need no division; anything else compares cells.
+void weld_parts(const Mesh& mesh, double cell, const Parts& parts,
+                const std::vector<std::uint32_t>& records, std::vector<std::uint32_t>& weld) {
+  auto same_cell = [&](std::uint32_t a, std::uint32_t b) {
+    if (mesh.object_of(a) != mesh.object_of(b)) return false;
+    if (mesh.positions[a] == mesh.positions[b]) return true;
+    return weld_cell(mesh, cell, a) == weld_cell(mesh, cell, b);
+  };
+  std::size_t capacity = 16;
+  while (capacity < 2 * parts.largest) capacity *= 2;
+  const std::uint32_t empty = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> table_tag(capacity), table_vertex(capacity);  // a part's cells
+  for (std::size_t q = 0; q + 1 < parts.start.size(); ++q) {
+    std::fill(table_vertex.begin(), table_vertex.end(), empty);
+    for (std::uint32_t k = parts.start[q]; k < parts.start[q + 1]; ++k) {
+      const std::uint32_t tag = records[2 * k], v = records[2 * k + 1];
+      std::size_t i = tag & (capacity - 1);
+      while (table_vertex[i] != empty && !(table_tag[i] == tag && same_cell(table_vertex[i], v)))
+        i = (i + 1) & (capacity - 1);
+      if (table_vertex[i] == empty) {
+        table_vertex[i] = v;
+        table_tag[i] = tag;
+      }
+      weld[v] = table_vertex[i];
+    }
+  }
+}
+
+// Weld: every vertex's cell is hashed and the vertices partitioned by hash, so the first vertex
+// of a cell is the one every later vertex of that cell welds to. `scratch` (2 words a vertex)
+// holds the records.
+void weld_vertices(const Mesh& mesh, double relative_tolerance, std::vector<std::uint32_t>& scratch,
+                   std::vector<std::uint32_t>& weld) {
+  const double cell = weld_cell_size(mesh, relative_tolerance);
+  RoundToNearest rounding;
+  const Parts parts = partition_by_cell(mesh, cell, scratch);
+  weld_parts(mesh, cell, parts, scratch, weld);
+}
+
+// Components over faces, on each welded position's first vertex. A vertex belongs to a shell
+// only if a face uses it (the input vertex itself, not merely its welded twin), as in the
+// referee; shell_of marks the used ones with -2 until they are numbered.
+void unite_faces(const Mesh& mesh, Shells& out, UnionFind& sets) {
+  const std::size_t n = mesh.vertex_count();
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const std::uint32_t b = mesh.face_start[f], e = mesh.face_start[f + 1];
+    if (b == e) continue;
+    for (std::uint32_t k = b; k < e; ++k) {
+      const std::uint32_t v = mesh.face_vertices[k];
+      if (v >= n)
+        throw Error(mesh.file, "face " + std::to_string(f), "uses a vertex that does not exist");
+      out.shell_of[v] = -2;
+      if (k > b) sets.unite(out.weld[mesh.face_vertices[b]], out.weld[v]);
+    }
+  }
+}
+
+// Numbers the shells by their lowest input vertex and lists their members, ascending within a
+// shell. `label` (one word a vertex) is scratch, by union-find root.
+void number_shells(Shells& out, UnionFind& sets, std::uint32_t* label) {
+  const std::size_t n = out.shell_of.size();
+  const std::uint32_t empty = std::numeric_limits<std::uint32_t>::max();
+  std::fill(label, label + n, empty);
+  std::uint32_t shells = 0;
+  std::vector<std::uint32_t> count;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (out.shell_of[v] != -2) continue;
+    const std::uint32_t root = sets.find(out.weld[v]);
+    if (label[root] == empty) {
+      label[root] = shells++;
+      count.push_back(0);
+    }
+    out.shell_of[v] = static_cast<std::int32_t>(label[root]);
+    ++count[label[root]];
+  }
+  out.start.assign(shells + 1, 0);
+  for (std::size_t s = 0; s < count.size(); ++s) out.start[s + 1] = out.start[s] + count[s];
+}
+
+void list_members(Shells& out) {
+  reserve_big(out.members, out.start.back());
+  out.members.resize(out.start.back());
+  std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
+  for (std::size_t v = 0; v < out.shell_of.size(); ++v)
+    if (out.shell_of[v] >= 0) out.members[fill[out.shell_of[v]]++] = static_cast<std::uint32_t>(v);
+}
+
 }  // namespace
 
 Shells find_shells(const Mesh& mesh, double relative_tolerance) {
@@ -112,133 +263,17 @@ Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   out.weld.resize(n);
   out.start.assign(1, 0);
   if (n == 0) return out;
-
-  // The referee's cell size: tolerance x the diagonal of every position's bounding box.
-  Eigen::Vector3d lo = mesh.positions[0].cast<double>(), hi = lo;
-  for (const Vec3f& p : mesh.positions) {
-    Eigen::Vector3d d = p.cast<double>();
-    lo = lo.cwiseMin(d);
-    hi = hi.cwiseMax(d);
-  }
-  Eigen::Vector3d span = hi - lo;
-  double diag = std::sqrt(span.x() * span.x() + span.y() * span.y() + span.z() * span.z());
-  if (diag == 0) diag = 1.0;
-  const double cell = diag * relative_tolerance;
-
-  // Weld. Every vertex's cell is hashed; the vertices are then partitioned by the hash's top bits
-  // (one counting pass, one scatter: not a sort) so that each part fits a small open-addressing
-  // table in cache. Within a part the vertices keep their input order, so the first vertex of a
-  // cell is the one every later vertex of that cell welds to: weld[v] is that vertex.
-  RoundToNearest rounding;
-  auto cell_of = [&](std::size_t v) {
-    const Vec3f& p = mesh.positions[v];
-    Cell c{0, 0, 0, mesh.object_of(v)};
-    if (!quantise(static_cast<double>(p.x()), cell, c.x) ||
-        !quantise(static_cast<double>(p.y()), cell, c.y) ||
-        !quantise(static_cast<double>(p.z()), cell, c.z))
-      throw Error(mesh.file, "vertex " + std::to_string(v),
-                  "the position is not finite or too far out to weld");
-    return c;
-  };
-  // Each vertex's cell hash (kept until the scatter); a record is the hash's low half (the slot and
-  // a tag) and the vertex: two words of `scratch`, in which the parts are laid out. The same
-  // scratch buffer later holds the union-find and the shell labels.
+  // One scratch buffer of two words a vertex: the weld's records, then the union-find and the
+  // shell labels.
   std::vector<std::uint32_t> scratch;
   reserve_big(scratch, 2 * n);
   scratch.resize(2 * n);
-  std::vector<std::uint64_t> hash;
-  reserve_big(hash, n);
-  hash.resize(n);
-  for (std::size_t v = 0; v < n; ++v) hash[v] = hash_cell(cell_of(v));
-  int part_bits = 0;
-  while (part_bits < 20 && (n >> part_bits) > 2048) ++part_bits;
-  const std::size_t parts = std::size_t{1} << part_bits;
-  auto part_of = [&](std::uint64_t h) {
-    return part_bits ? static_cast<std::size_t>(h >> (64 - part_bits)) : 0;
-  };
-  std::vector<std::uint32_t> part_start(parts + 1, 0);
-  for (std::size_t v = 0; v < n; ++v) ++part_start[part_of(hash[v]) + 1];
-  std::size_t largest = 0;
-  for (std::size_t q = 0; q < parts; ++q) {
-    largest = std::max<std::size_t>(largest, part_start[q + 1]);
-    part_start[q + 1] += part_start[q];
-  }
-  {
-    std::vector<std::uint32_t> fill(part_start.begin(), part_start.end() - 1);
-    for (std::size_t v = 0; v < n; ++v) {
-      const std::uint32_t k = fill[part_of(hash[v])]++;
-      scratch[2 * k] = static_cast<std::uint32_t>(hash[v]);
-      scratch[2 * k + 1] = static_cast<std::uint32_t>(v);
-    }
-  }
-  hash = {};
-  // Two vertices of one cell: bitwise-equal positions of one object (a seam split) need no
-  // division; anything else compares cells.
-  auto same_cell = [&](std::uint32_t a, std::uint32_t b) {
-    if (mesh.object_of(a) != mesh.object_of(b)) return false;
-    if (mesh.positions[a] == mesh.positions[b]) return true;
-    return cell_of(a) == cell_of(b);
-  };
-  std::size_t capacity = 16;
-  while (capacity < 2 * largest) capacity *= 2;
-  const std::uint32_t empty = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> table_tag(capacity), table_vertex(capacity);  // a part's cells
-  for (std::size_t q = 0; q < parts; ++q) {
-    std::fill(table_vertex.begin(), table_vertex.end(), empty);
-    for (std::uint32_t k = part_start[q]; k < part_start[q + 1]; ++k) {
-      const std::uint32_t tag = scratch[2 * k], v = scratch[2 * k + 1];
-      std::size_t i = tag & (capacity - 1);
-      while (table_vertex[i] != empty && !(table_tag[i] == tag && same_cell(table_vertex[i], v)))
-        i = (i + 1) & (capacity - 1);
-      if (table_vertex[i] == empty) {
-        table_vertex[i] = v;
-        table_tag[i] = tag;
-      }
-      out.weld[v] = table_vertex[i];
-    }
-  }
-  table_tag = {};
-  table_vertex = {};
-
-  // Components over faces, on each welded position's first vertex. A vertex belongs to a shell
-  // only if a face uses it (the input vertex itself, not merely its welded twin), as in the
-  // referee; shell_of marks the used ones with -2 until they are numbered.
+  weld_vertices(mesh, relative_tolerance, scratch, out.weld);
   UnionFind sets(scratch.data(), n);
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const std::uint32_t b = mesh.face_start[f], e = mesh.face_start[f + 1];
-    if (b == e) continue;
-    for (std::uint32_t k = b; k < e; ++k) {
-      const std::uint32_t v = mesh.face_vertices[k];
-      if (v >= n)
-        throw Error(mesh.file, "face " + std::to_string(f), "uses a vertex that does not exist");
-      out.shell_of[v] = -2;
-      if (k > b) sets.unite(out.weld[mesh.face_vertices[b]], out.weld[v]);
-    }
-  }
-
-  // Number the shells by their lowest input vertex; members ascend within a shell.
-  std::uint32_t* label = scratch.data() + n;  // by union-find root
-  std::fill(label, label + n, empty);
-  std::uint32_t shells = 0;
-  std::vector<std::uint32_t> count;
-  for (std::size_t v = 0; v < n; ++v) {
-    if (out.shell_of[v] != -2) continue;
-    const std::uint32_t root = sets.find(out.weld[v]);
-    if (label[root] == empty) {
-      label[root] = shells++;
-      count.push_back(0);
-    }
-    out.shell_of[v] = static_cast<std::int32_t>(label[root]);
-    ++count[label[root]];
-  }
+  unite_faces(mesh, out, sets);
+  number_shells(out, sets, scratch.data() + n);
   scratch = {};
-  out.start.assign(static_cast<std::size_t>(shells) + 1, 0);
-  for (std::size_t s = 0; s < count.size(); ++s) out.start[s + 1] = out.start[s] + count[s];
-  reserve_big(out.members, out.start.back());
-  out.members.resize(out.start.back());
-  std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
-  for (std::size_t v = 0; v < n; ++v)
-    if (out.shell_of[v] >= 0) out.members[fill[out.shell_of[v]]++] = static_cast<std::uint32_t>(v);
+  list_members(out);
   return out;
 }
 
