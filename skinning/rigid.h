@@ -1,12 +1,11 @@
 // Rigid strategies: each shell goes, whole, to one joint. Every strategy takes the same plain
 // inputs and returns one assignment per shell; the CLI, the tests and the bridges call the same
-// functions. Strategies:
+// functions (docs/rigid-skinning.md describes each). Strategies:
 //   nearest_center - the seed's first idea: the joint closest to the shell's centre;
-//   u_direction    - the seed method (DESIGN.md "Rigid skinning"), exactly;
+//   u_direction    - the seed method, exactly (docs/rigid-skinning.md, "The seed strategies");
 //   bone_fit       - the default, the project's own: the bone that best explains the shell's
-//   surface,
-//                    with joint hubs, side joints and chain ends handled, and a confidence
-//                    (docs/rigid-skinning.md explains it).
+//                    surface, with joint hubs, side joints and chain ends handled, and a
+//                    confidence (docs/rigid-skinning.md, "The default: bone_fit").
 #pragma once
 
 #include <string>
@@ -23,8 +22,8 @@ struct ShellAssignment {
   int joint = -1;           // skeleton index
   double confidence = 1.0;  // 0 .. 1
   std::string reason;       // one line a rigger can read
-  std::vector<int>
-      candidates;  // the best joints, best first (at least the best two where there are two)
+  // The best joints, best first (at least the best two where there are two).
+  std::vector<int> candidates;
   // One per candidate: its distance to the shell in model units, lower is closer (bone_fit: the
   // area-weighted mean distance from the shell's surface to the joint's bone; the seed rules: the
   // distance from the point they measure from to the joint).

@@ -1,4 +1,4 @@
-// u_direction: the seed method, exactly (DESIGN.md "Rigid skinning"), with the referee's choices
+// u_direction: the seed method, exactly (docs/rigid-skinning.md), with the referee's choices
 // where a neighbour is missing:
 //   1. the centre is the mean of the shell's vertex positions;
 //   2. j = the joint closest to the centre; a = previous(j), b = next(j) along j's chain;

@@ -156,7 +156,7 @@ inline StrategyRun run(autorig::RigidStrategy strategy, const Mesh& mesh,
 
 // The shell holding input vertex v.
 inline std::size_t shell_at(const StrategyRun& r, std::uint32_t v) {
-  return static_cast<std::size_t>(r.shells.shell_of.at(v));
+  return r.shells.shell_of.at(v);
 }
 
 inline std::string shared_models() {
