@@ -117,6 +117,8 @@ std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const Rigid
   FitScratch scratch;
   for (std::size_t s = 0; s < decisions.size(); ++s)
     decisions[s] = fit_shell(m, s, scratch, centres[s], hubs);
+  // In this order: a hub's level replaces a capped fit's confidence, and step 4 follows only
+  // pieces that are sure after the hubs.
   cap_branching_roots(m.bones, decisions);
   decide_hubs(hubs, m.chain, decisions);
 
