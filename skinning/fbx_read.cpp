@@ -5,10 +5,9 @@
 //   already placed (its offset matrix against that mesh's), or, sharing none, through the node
 //   transforms (with a warning);
 // - joints: the union of the meshes' bones by node, mesh by mesh in the hierarchy's order; a
-// joint's
-//   bind matrix is the inverse of its offset matrix in the first mesh that lists it, mapped into
-//   the reference space; parents are the nearest ancestor node that is a joint; names the node
-//   names;
+//   joint's bind matrix is the inverse of its offset matrix in the first mesh that lists it,
+//   mapped into the reference space; parents are the nearest ancestor node that is a joint; names
+//   the node names;
 // - the mesh: every skinned mesh and every unskinned mesh hung under a joint, node by node (depth
 //   first); an unskinned mesh is placed by its joint's bind matrix and the node transforms from the
 //   joint down to it, and is rigidly bound to that joint in the answer key;
@@ -25,7 +24,6 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include <assimp/config.h>
@@ -39,9 +37,11 @@
 
 #include "framework/error.h"
 #include "framework/file_io.h"
+#include "skinning/answer_key.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_io.h"
 #include "skinning/skinned_read_detail.h"
+#include "skinning/skinned_skeleton.h"
 
 // Debian's Assimp is built with its assertions on (ASSIMP_BUILD_DEBUG), and a failed one aborts
 // the process: a corrupt FBX whose skin cluster names a control point the mesh lacks would kill
@@ -67,11 +67,15 @@ namespace {
 
 using skinned_read_detail::inverse_or_throw;
 using skinned_read_detail::list_names;
-using skinned_read_detail::rotation_of;
+using skinned_read_detail::SkinBinds;
+using skinned_read_detail::UnitedJoints;
 
 using Mat4 = Eigen::Matrix4d;
 
-constexpr double weight_sum_tolerance = 1e-6;  // as the glTF reader's
+// A vertex's weights (their sum in double) further than this from 1 are reported. FBX has no
+// validator to follow: this is a float weight's precision with room for a few (the glTF reader
+// uses the Khronos validator's tolerance instead).
+constexpr double weight_sum_tolerance = 1e-6;
 
 constexpr std::string_view binary_magic{"Kaydara FBX Binary  \0", 21};
 // A binary FBX ends with a footer whose last 16 bytes are these (the FBX SDK, Blender and Assimp
@@ -86,6 +90,51 @@ bool looks_like_fbx(std::string_view bytes) {
   std::string_view head = bytes.substr(0, 4096);
   if (head.find('\0') != std::string_view::npos) return false;
   return head.find("FBXHeaderExtension") != std::string_view::npos || head.rfind("; FBX", 0) == 0;
+}
+
+// Refuses what is no FBX, and a binary FBX cut short.
+void check_fbx_bytes(const std::string& bytes, const std::string& path) {
+  if (!looks_like_fbx(bytes))
+    throw Error(path, "",
+                "not an FBX file: expected a binary FBX (starting \"Kaydara FBX Binary\") or an "
+                "ASCII FBX (with an FBXHeaderExtension)");
+  if (bytes.substr(0, binary_magic.size()) == binary_magic &&
+      (bytes.size() < binary_magic.size() + binary_footer.size() ||
+       std::string_view(bytes).substr(bytes.size() - binary_footer.size()) != binary_footer))
+    throw Error(path, "",
+                "the FBX cannot be read: it is truncated (a binary FBX ends with its footer, and "
+                "these " +
+                    std::to_string(bytes.size()) + " bytes do not)");
+}
+
+// The scene as Assimp reads it (owned by `importer`), or an Error saying why not.
+const aiScene* import_scene(Assimp::Importer& importer, const std::string& bytes,
+                            const std::string& path) {
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);  // no $AssimpFbx$ nodes
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_ANIMATIONS, false);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_CAMERAS, false);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_LIGHTS, false);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_TEXTURES, false);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);  // keep every bone listed
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure;
+  const aiScene* scene = nullptr;
+  fbx_detail::failed_check.clear();
+  try {
+    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, "fbx");
+  } catch (const std::exception& e) {
+    throw Error(path, "", std::string("the FBX cannot be read: ") + e.what());
+  }
+  // Assimp marks a scene without meshes incomplete: say what is missing rather than "corrupt".
+  if (scene && scene->mRootNode && scene->mNumMeshes == 0)
+    throw Error(path, "", "the FBX has no mesh: expected a skinned mesh");
+  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+    std::string why =
+        fbx_detail::failed_check.empty() ? importer.GetErrorString() : fbx_detail::failed_check;
+    throw Error(path, "",
+                "the FBX cannot be read (truncated or corrupt?)" + (why.empty() ? "" : ": " + why));
+  }
+  return scene;
 }
 
 Mat4 to_eigen(const aiMatrix4x4& m) {
@@ -130,11 +179,22 @@ NodeTable flatten(const aiNode* root, const std::string& path) {
 }
 
 struct Part {
-  int node;       // in NodeTable
-  unsigned mesh;  // in aiScene::mMeshes
-  bool skinned;
-  int joint = -1;  // an unskinned part: the joint it hangs under (skeleton index after ordering)
+  int node;        // in NodeTable
+  unsigned mesh;   // in aiScene::mMeshes
+  int skin = -1;   // a skinned part: its place among the skinned parts (its SkinBinds)
+  int joint = -1;  // an unskinned part: the joint it hangs under (skeleton index)
   Mat4 to_ref = Mat4::Identity();
+  bool skinned() const { return skin >= 0; }
+};
+
+// What the steps after the skeleton need of the file.
+struct FbxScene {
+  const aiScene* scene;
+  NodeTable nodes;
+  std::string path;
+  std::string mesh_where(unsigned m) const {
+    return "mesh " + std::to_string(m) + " '" + name_of(scene->mMeshes[m]->mName) + "'";
+  }
 };
 
 std::size_t triangle_count(const aiMesh& m) {
@@ -143,351 +203,276 @@ std::size_t triangle_count(const aiMesh& m) {
   return n;
 }
 
-}  // namespace
-
-SkinnedFile read_skinned_fbx(const std::string& path) {
-  const std::string bytes = read_file(path);
-  if (!looks_like_fbx(bytes))
-    throw Error(path, "",
-                "not an FBX file: expected a binary FBX (starting \"Kaydara FBX Binary\") or an "
-                "ASCII FBX (with an FBXHeaderExtension)");
-
-  if (bytes.substr(0, binary_magic.size()) == binary_magic &&
-      (bytes.size() < binary_magic.size() + binary_footer.size() ||
-       std::string_view(bytes).substr(bytes.size() - binary_footer.size()) != binary_footer))
-    throw Error(path, "",
-                "the FBX cannot be read: it is truncated (a binary FBX ends with its footer, and "
-                "these " +
-                    std::to_string(bytes.size()) + " bytes do not)");
-
-  Assimp::Importer importer;
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);  // no $AssimpFbx$ nodes
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_ANIMATIONS, false);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_CAMERAS, false);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_LIGHTS, false);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_TEXTURES, false);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_REMOVE_EMPTY_BONES, false);  // keep every bone listed
-  const unsigned flags =
-      aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure;
-  const aiScene* scene = nullptr;
-  fbx_detail::failed_check.clear();
-  try {
-    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, "fbx");
-  } catch (const std::exception& e) {
-    throw Error(path, "", std::string("the FBX cannot be read: ") + e.what());
-  }
-  // Assimp marks a scene without meshes incomplete: say what is missing rather than "corrupt".
-  if (scene && scene->mRootNode && scene->mNumMeshes == 0)
-    throw Error(path, "", "the FBX has no mesh: expected a skinned mesh");
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-    std::string why =
-        fbx_detail::failed_check.empty() ? importer.GetErrorString() : fbx_detail::failed_check;
-    throw Error(path, "",
-                "the FBX cannot be read (truncated or corrupt?)" + (why.empty() ? "" : ": " + why));
-  }
-
-  SkinnedFile out;
-  const NodeTable nodes = flatten(scene->mRootNode, path);
-  const std::size_t node_count = nodes.node.size();
-  auto mesh_where = [&](unsigned m) {
-    return "mesh " + std::to_string(m) + " '" + name_of(scene->mMeshes[m]->mName) + "'";
-  };
-
-  // Every mesh instance, node by node; the skinned ones first decide the skeleton.
+// Every mesh instance, node by node; the skinned ones numbered in that order.
+std::vector<Part> mesh_parts(const FbxScene& fbx) {
   std::vector<Part> parts;
-  for (std::size_t n = 0; n < node_count; ++n)
-    for (unsigned k = 0; k < nodes.node[n]->mNumMeshes; ++k) {
-      const unsigned m = nodes.node[n]->mMeshes[k];
-      if (m >= scene->mNumMeshes) throw Error(path, "", "a node uses a mesh that does not exist");
-      parts.push_back({static_cast<int>(n), m, scene->mMeshes[m]->mNumBones > 0});
+  int skinned = 0;
+  for (std::size_t n = 0; n < fbx.nodes.node.size(); ++n)
+    for (unsigned k = 0; k < fbx.nodes.node[n]->mNumMeshes; ++k) {
+      const unsigned m = fbx.nodes.node[n]->mMeshes[k];
+      if (m >= fbx.scene->mNumMeshes)
+        throw Error(fbx.path, "", "a node uses a mesh that does not exist");
+      parts.push_back({static_cast<int>(n), m});
+      if (fbx.scene->mMeshes[m]->mNumBones > 0) parts.back().skin = skinned++;
     }
-  std::vector<std::size_t> skinned;
-  for (std::size_t p = 0; p < parts.size(); ++p)
-    if (parts[p].skinned) skinned.push_back(p);
-  if (skinned.empty())
-    throw Error(path, "",
+  if (skinned == 0)
+    throw Error(fbx.path, "",
                 "the FBX has no bones (no mesh is skinned): expected a skinned mesh to re-skin");
+  return parts;
+}
 
-  // Each skinned mesh's bones: their nodes and bind matrices in that mesh's space.
-  std::vector<std::unordered_map<int, Mat4>> bind(parts.size());
-  std::vector<std::vector<int>> bone_nodes(parts.size());  // per part, bone k's node
-  for (std::size_t p : skinned) {
-    const aiMesh& m = *scene->mMeshes[parts[p].mesh];
+// Each skinned mesh's bones: their nodes and bind matrices in that mesh's space (a node listed
+// twice keeps its first).
+std::vector<SkinBinds> read_bone_binds(const FbxScene& fbx, const std::vector<Part>& parts) {
+  std::vector<SkinBinds> skins;
+  for (const Part& part : parts) {
+    if (!part.skinned()) continue;
+    const aiMesh& m = *fbx.scene->mMeshes[part.mesh];
+    SkinBinds& binds = skins.emplace_back();
+    binds.where = fbx.mesh_where(part.mesh);
     for (unsigned b = 0; b < m.mNumBones; ++b) {
       const std::string bone = name_of(m.mBones[b]->mName);
-      auto found = nodes.by_name.find(bone);
-      if (found == nodes.by_name.end())
-        throw Error(path, mesh_where(parts[p].mesh),
-                    "bone '" + bone + "' has no node in the hierarchy");
-      bone_nodes[p].push_back(found->second);
-      bind[p].emplace(found->second,
-                      inverse_or_throw(to_eigen(m.mBones[b]->mOffsetMatrix), path,
-                                       mesh_where(parts[p].mesh) + " bone '" + bone + "'"));
+      auto found = fbx.nodes.by_name.find(bone);
+      if (found == fbx.nodes.by_name.end())
+        throw Error(fbx.path, binds.where, "bone '" + bone + "' has no node in the hierarchy");
+      binds.joint_nodes.push_back(found->second);
+      binds.bind.emplace(found->second,
+                         inverse_or_throw(to_eigen(m.mBones[b]->mOffsetMatrix), fbx.path,
+                                          binds.where + " bone '" + bone + "'"));
     }
   }
+  return skins;
+}
 
-  // to_ref: through a shared bone where there is one, else through the node transforms.
-  const std::size_t first = skinned.front();
-  std::vector<std::size_t> placed{first};
-  std::vector<bool> is_placed(parts.size(), false);
-  is_placed[first] = true;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t p : skinned) {
-      if (is_placed[p]) continue;
-      for (std::size_t r : std::vector<std::size_t>(placed)) {
-        auto shared = std::find_if(bone_nodes[p].begin(), bone_nodes[p].end(),
-                                   [&](int n) { return bind[r].count(n) > 0; });
-        if (shared == bone_nodes[p].end()) continue;
-        parts[p].to_ref = parts[r].to_ref * bind[r].at(*shared) *
-                          inverse_or_throw(bind[p].at(*shared), path, mesh_where(parts[p].mesh));
-        placed.push_back(p);
-        is_placed[p] = true;
-        changed = true;
-        break;
-      }
-    }
-  }
+// Every skinned part's to_ref: through a shared bone where there is one, else through the node
+// transforms (with a warning). Returns them per skin.
+std::vector<Mat4> align_meshes(const FbxScene& fbx, const std::vector<SkinBinds>& skins,
+                               std::vector<Part>& parts, SkinnedFile& out) {
+  const skinned_read_detail::SkinAlignment alignment =
+      skinned_read_detail::align_skins(skins, fbx.path);
+  std::vector<Mat4> to_ref = alignment.to_ref;
+  const Part& first =
+      *std::find_if(parts.begin(), parts.end(), [](const Part& p) { return p.skinned(); });
   const Mat4 ref_from_scene =
-      inverse_or_throw(nodes.global[parts[first].node], path,
-                       "node '" + name_of(nodes.node[parts[first].node]->mName) + "'");
-  for (std::size_t p : skinned)
-    if (!is_placed[p]) {
-      parts[p].to_ref = ref_from_scene * nodes.global[parts[p].node];
-      out.warnings.push_back(mesh_where(parts[p].mesh) +
+      inverse_or_throw(fbx.nodes.global[first.node], fbx.path,
+                       "node '" + name_of(fbx.nodes.node[first.node]->mName) + "'");
+  for (Part& part : parts) {
+    if (!part.skinned()) continue;
+    if (!alignment.aligned[part.skin]) {
+      to_ref[part.skin] = ref_from_scene * fbx.nodes.global[part.node];
+      out.warnings.push_back(fbx.mesh_where(part.mesh) +
                              " shares no bone with the first skinned mesh: placed by its node's "
                              "transform");
     }
-
-  // The joints: the union of the bones by node, in mesh order.
-  std::vector<int> union_nodes, union_of_node(node_count, -1);
-  std::vector<Mat4> union_bind;
-  for (std::size_t p : skinned)
-    for (int n : bone_nodes[p])
-      if (union_of_node[n] < 0) {
-        union_of_node[n] = static_cast<int>(union_nodes.size());
-        union_nodes.push_back(n);
-        union_bind.push_back(parts[p].to_ref * bind[p].at(n));
-      }
-  const std::size_t joint_count = union_nodes.size();
-  auto joint_above = [&](int n) {  // the nearest ancestor-or-self node that is a joint, or -1
-    while (n >= 0 && union_of_node[n] < 0) n = nodes.parent[n];
-    return n;
-  };
-  std::vector<int> union_parent(joint_count, -1);
-  for (std::size_t j = 0; j < joint_count; ++j) {
-    int p = joint_above(nodes.parent[union_nodes[j]]);
-    union_parent[j] = p >= 0 ? union_of_node[p] : -1;
+    part.to_ref = to_ref[part.skin];
   }
+  return to_ref;
+}
 
-  // Parents first: the union order, a joint listed before its parent moved after it (a node
-  // tree has no cycle).
-  const ParentsFirst sorted = parents_first(union_parent);
-  const std::vector<int>& order = sorted.order;
-  const std::vector<int>& skeleton_of_union = sorted.place;
-  std::unordered_set<std::string> taken, used_ids;
-  for (int n : union_nodes) taken.insert(name_of(nodes.node[n]->mName));
+// The skeleton: the union of the bones by node, in mesh order, parents first.
+JointsAsRig read_skeleton(const FbxScene& fbx, const UnitedJoints& joints, SkinnedFile& out) {
+  std::vector<std::string> node_names;
+  for (const aiNode* node : fbx.nodes.node) node_names.push_back(name_of(node->mName));
+  JointsAsRig built = skinned_read_detail::rig_of_joints(
+      joints, node_names, std::filesystem::path(fbx.path).stem().string(), fbx.path);
+  out.rig = built.rig;
+  out.joint_node.resize(joints.nodes.size());
+  for (std::size_t index = 0; index < joints.nodes.size(); ++index)
+    out.joint_node[index] = joints.nodes[built.input_of[index]];
   std::vector<std::string> renamed;
-  out.joint_node.resize(joint_count);
-  for (int u : order) {
-    const int n = union_nodes[u];
-    const std::string node_name = name_of(nodes.node[n]->mName);
-    std::string id = node_name.empty() ? "joint" + std::to_string(u) : node_name;
-    if (used_ids.count(id)) {
-      const std::string base = id;
-      int k = 2;
-      do id = base + "_" + std::to_string(k++);
-      while (used_ids.count(id) || taken.count(id));
-      renamed.push_back("'" + base + "' as '" + id + "'");
-    }
-    used_ids.insert(id);
-    Joint joint;
-    joint.id = id;
-    const int up = union_parent[u];
-    joint.parent = up >= 0 ? skeleton_of_union[up] : -1;
-    const Mat4& m = union_bind[u];
-    joint.position = m.block<3, 1>(0, 3);
-    joint.orientation = rotation_of(m);
-    const int index = out.rig.skeleton.add(std::move(joint));
-    out.joint_node[index] = n;
-  }
+  for (const RenamedJoint& r : built.renamed)
+    renamed.push_back("'" + r.name + "' as '" + r.unique + "'");
   if (!renamed.empty()) out.warnings.push_back("joint names made unique: " + list_names(renamed));
-  out.rig.name = std::filesystem::path(path).stem().string();
-  out.rig.chains = ChainSet(out.rig.skeleton, chains_from_hierarchy(out.rig.skeleton));
+  return built;
+}
 
-  // Unskinned meshes hang rigidly from the joint above them; others are left out.
+// The parts the mesh keeps: the skinned ones, and the unskinned ones under a joint, each placed
+// rigidly on the nearest joint above it; the others are left out with a warning.
+std::vector<Part> hang_unskinned_parts(const FbxScene& fbx, std::vector<Part> parts,
+                                       const UnitedJoints& joints, const JointsAsRig& built,
+                                       SkinnedFile& out) {
   std::vector<std::string> left_out;
   std::vector<Part> kept;
   for (Part& part : parts) {
-    if (!part.skinned) {
-      const int above = joint_above(part.node);
+    if (!part.skinned()) {
+      int above = part.node;  // the nearest ancestor-or-self node that is a joint
+      while (above >= 0 && joints.of_node[above] < 0) above = fbx.nodes.parent[above];
       if (above < 0) {
-        left_out.push_back(name_of(scene->mMeshes[part.mesh]->mName));
+        left_out.push_back(name_of(fbx.scene->mMeshes[part.mesh]->mName));
         continue;
       }
-      const int u = union_of_node[above];
-      part.joint = skeleton_of_union[u];
-      part.to_ref = union_bind[u] *
-                    inverse_or_throw(nodes.global[above], path,
+      const int u = joints.of_node[above];
+      part.joint = built.skeleton_of[u];
+      part.to_ref = joints.bind[u] *
+                    inverse_or_throw(fbx.nodes.global[above], fbx.path,
                                      "node '" + out.rig.skeleton[part.joint].id + "'") *
-                    nodes.global[part.node];
+                    fbx.nodes.global[part.node];
     }
     kept.push_back(part);
   }
   if (!left_out.empty())
     out.warnings.push_back(std::to_string(left_out.size()) +
                            " unskinned meshes under no bone left out: " + list_names(left_out));
+  return kept;
+}
 
-  // The mesh, every array allocated once.
+// The mesh's and the answer key's arrays, each allocated once for every part.
+void allocate(const FbxScene& fbx, const std::vector<Part>& kept, SkinnedFile& out) {
   std::size_t total_vertices = 0, total_triangles = 0, other_faces = 0;
   for (const Part& part : kept) {
-    const aiMesh& m = *scene->mMeshes[part.mesh];
+    const aiMesh& m = *fbx.scene->mMeshes[part.mesh];
     total_vertices += m.mNumVertices;
     const std::size_t triangles = triangle_count(m);
     total_triangles += triangles;
     other_faces += m.mNumFaces - triangles;
   }
   if (total_vertices >= 0xFFFFFFFFull || 3 * total_triangles >= 0xFFFFFFFFull)
-    throw Error(path, "", "the meshes have more than 4 billion vertices or indices");
+    throw Error(fbx.path, "", "the meshes have more than 4 billion vertices or indices");
   if (other_faces)
     out.warnings.push_back(std::to_string(other_faces) +
                            " point and line faces left out (vertices kept)");
-
   Mesh& mesh = out.mesh;
-  mesh.file = path;
+  mesh.file = fbx.path;
   reserve_big(mesh.positions, total_vertices);
   reserve_big(mesh.object, total_vertices);
   reserve_big(mesh.face_vertices, 3 * total_triangles);
   reserve_big(mesh.face_start, total_triangles + 1);
   mesh.face_start.push_back(0);
-  Weights& key = out.answer_key;
-  reserve_big(key.start, total_vertices + 1);
-  key.start.push_back(0);
+  reserve_big(out.answer_key.start, total_vertices + 1);
+}
 
-  std::vector<std::uint32_t> count;
-  std::vector<Influence> raw;
-  std::vector<std::uint32_t> raw_start;
-  std::vector<char> joint_has_weight(joint_count, 0);
-  std::size_t off_sum = 0, no_weight = 0, negative = 0, rigid_parts = 0;
-  double worst_sum_error = 0;
-  for (std::size_t p = 0; p < kept.size(); ++p) {
-    const Part& part = kept[p];
-    const aiMesh& m = *scene->mMeshes[part.mesh];
-    const std::string where = mesh_where(part.mesh);
-    const std::size_t n = m.mNumVertices, base = mesh.positions.size();
-    out.primitives.push_back({part.node, static_cast<int>(part.mesh), 0,
-                              part.skinned ? static_cast<int>(p) : -1,
-                              static_cast<std::uint32_t>(base), static_cast<std::uint32_t>(n)});
-    const bool identity = part.to_ref == Mat4::Identity();
-    const Eigen::Matrix3d linear = part.to_ref.topLeftCorner<3, 3>();
-    const Eigen::Vector3d shift = part.to_ref.block<3, 1>(0, 3);
-    for (std::size_t v = 0; v < n; ++v) {
-      const aiVector3D& a = m.mVertices[v];
-      Vec3f q(static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z));
-      if (!q.allFinite())
-        throw Error(path, where,
-                    "vertex " + std::to_string(v) + " has a position that is not finite");
-      if (!identity) q = (linear * q.cast<double>() + shift).cast<float>();
-      mesh.positions.push_back(q);
+// A part's positions (mapped into the reference space) and triangles.
+void read_part_mesh(const FbxScene& fbx, const Part& part, Mesh& mesh) {
+  const aiMesh& m = *fbx.scene->mMeshes[part.mesh];
+  const std::string where = fbx.mesh_where(part.mesh);
+  const std::size_t n = m.mNumVertices, base = mesh.positions.size();
+  const bool identity = part.to_ref == Mat4::Identity();
+  const Eigen::Matrix3d linear = part.to_ref.topLeftCorner<3, 3>();
+  const Eigen::Vector3d shift = part.to_ref.block<3, 1>(0, 3);
+  for (std::size_t v = 0; v < n; ++v) {
+    const aiVector3D& a = m.mVertices[v];
+    Vec3f q(static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z));
+    if (!q.allFinite())
+      throw Error(fbx.path, where,
+                  "vertex " + std::to_string(v) + " has a position that is not finite");
+    if (!identity) q = (linear * q.cast<double>() + shift).cast<float>();
+    mesh.positions.push_back(q);
+  }
+  mesh.object.insert(mesh.object.end(), n, static_cast<std::uint32_t>(part.node));
+  for (unsigned f = 0; f < m.mNumFaces; ++f) {
+    const aiFace& face = m.mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    for (unsigned c = 0; c < 3; ++c) {
+      if (face.mIndices[c] >= n)
+        throw Error(fbx.path, where,
+                    "face " + std::to_string(f) + " uses vertex " +
+                        std::to_string(face.mIndices[c]) + " of " + std::to_string(n));
+      mesh.face_vertices.push_back(static_cast<std::uint32_t>(base + face.mIndices[c]));
     }
-    mesh.object.insert(mesh.object.end(), n, static_cast<std::uint32_t>(part.node));
-    for (unsigned f = 0; f < m.mNumFaces; ++f) {
-      const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      for (unsigned c = 0; c < 3; ++c) {
-        if (face.mIndices[c] >= n)
-          throw Error(path, where,
-                      "face " + std::to_string(f) + " uses vertex " +
-                          std::to_string(face.mIndices[c]) + " of " + std::to_string(n));
-        mesh.face_vertices.push_back(static_cast<std::uint32_t>(base + face.mIndices[c]));
-      }
-      mesh.face_start.push_back(static_cast<std::uint32_t>(mesh.face_vertices.size()));
-    }
+    mesh.face_start.push_back(static_cast<std::uint32_t>(mesh.face_vertices.size()));
+  }
+}
 
-    if (!part.skinned) {  // rigid: every vertex on its joint
-      ++rigid_parts;
-      for (std::size_t v = 0; v < n; ++v) {
-        key.influences.push_back({part.joint, 1.0f});
-        key.start.push_back(static_cast<std::uint32_t>(key.influences.size()));
-      }
-      if (n) joint_has_weight[part.joint] = 1;
-      continue;
-    }
-
-    // The bones' vertex lists, regrouped per vertex (counted first), merged by joint.
-    count.assign(n + 1, 0);
-    for (unsigned b = 0; b < m.mNumBones; ++b) {
-      const aiBone& bone = *m.mBones[b];
-      for (unsigned w = 0; w < bone.mNumWeights; ++w) {
-        const aiVertexWeight& vw = bone.mWeights[w];
-        if (vw.mVertexId >= n)
-          throw Error(path, where,
-                      "bone '" + name_of(bone.mName) + "' weights vertex " +
-                          std::to_string(vw.mVertexId) + " of " + std::to_string(n));
-        if (!std::isfinite(vw.mWeight))
-          throw Error(path, where,
-                      "bone '" + name_of(bone.mName) + "' has a weight that is not finite");
-        if (vw.mWeight < 0) ++negative;
-        if (vw.mWeight > 0) ++count[vw.mVertexId + 1];
-      }
-    }
-    for (std::size_t v = 0; v < n; ++v) count[v + 1] += count[v];
-    raw_start.assign(count.begin(), count.end());
-    raw.resize(count[n]);
-    for (unsigned b = 0; b < m.mNumBones; ++b) {
-      const aiBone& bone = *m.mBones[b];
-      const int u = union_of_node[bone_nodes[p][b]];
-      const int joint = skeleton_of_union[u];
-      for (unsigned w = 0; w < bone.mNumWeights; ++w) {
-        const aiVertexWeight& vw = bone.mWeights[w];
-        if (vw.mWeight > 0) raw[count[vw.mVertexId]++] = {joint, static_cast<float>(vw.mWeight)};
-      }
-    }
-    for (std::size_t v = 0; v < n; ++v) {
-      const std::size_t first_influence = key.influences.size();
-      double sum = 0;
-      for (std::uint32_t i = raw_start[v]; i < raw_start[v + 1]; ++i) {
-        auto begin = key.influences.begin() + static_cast<std::ptrdiff_t>(first_influence);
-        auto same = std::find_if(begin, key.influences.end(),
-                                 [&](const Influence& x) { return x.joint == raw[i].joint; });
-        if (same != key.influences.end())
-          same->weight += raw[i].weight;
-        else
-          key.influences.push_back(raw[i]);
-        sum += raw[i].weight;
-      }
-      if (key.influences.size() == first_influence) {
-        ++no_weight;
-      } else {
-        const double error = std::abs(sum - 1.0);
-        if (error > weight_sum_tolerance) {
-          ++off_sum;
-          worst_sum_error = std::max(worst_sum_error, error);
-        }
-        for (std::size_t i = first_influence; i < key.influences.size(); ++i) {
-          key.influences[i].weight = static_cast<float>(key.influences[i].weight / sum);
-          joint_has_weight[key.influences[i].joint] = 1;
-        }
-      }
-      key.start.push_back(static_cast<std::uint32_t>(key.influences.size()));
+// A skinned part's answer key: the bones' vertex lists regrouped per vertex (counted first, each
+// vertex's weights in bone order), merged by joint and renormalised.
+void read_part_weights(const FbxScene& fbx, const Part& part, const SkinBinds& binds,
+                       const UnitedJoints& joints, const JointsAsRig& built, AnswerKey& key) {
+  const aiMesh& m = *fbx.scene->mMeshes[part.mesh];
+  const std::size_t n = m.mNumVertices;
+  std::vector<std::uint32_t> count(n + 1, 0);
+  for (unsigned b = 0; b < m.mNumBones; ++b) {
+    const aiBone& bone = *m.mBones[b];
+    for (unsigned w = 0; w < bone.mNumWeights; ++w) {
+      const aiVertexWeight& vw = bone.mWeights[w];
+      if (vw.mVertexId >= n)
+        throw Error(fbx.path, fbx.mesh_where(part.mesh),
+                    "bone '" + name_of(bone.mName) + "' weights vertex " +
+                        std::to_string(vw.mVertexId) + " of " + std::to_string(n));
+      if (!std::isfinite(vw.mWeight))
+        throw Error(fbx.path, fbx.mesh_where(part.mesh),
+                    "bone '" + name_of(bone.mName) + "' has a weight that is not finite");
+      ++count[vw.mVertexId + 1];
     }
   }
+  for (std::size_t v = 0; v < n; ++v) count[v + 1] += count[v];
+  const std::vector<std::uint32_t> start = count;
+  std::vector<Influence> raw(count[n]);
+  for (unsigned b = 0; b < m.mNumBones; ++b) {
+    const aiBone& bone = *m.mBones[b];
+    const int joint = built.skeleton_of[joints.of_node[binds.joint_nodes[b]]];
+    for (unsigned w = 0; w < bone.mNumWeights; ++w)
+      raw[count[bone.mWeights[w].mVertexId]++] = {joint,
+                                                  static_cast<float>(bone.mWeights[w].mWeight)};
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) key.add(raw[i].joint, raw[i].weight);
+    const double sum = key.end_vertex();
+    if (sum > 0) key.check_sum(std::abs(sum - 1.0), weight_sum_tolerance);
+  }
+}
+
+// The mesh and the answer key, part by part (an unskinned part rigidly on its joint), and the
+// warnings about the file's weights.
+void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
+                const std::vector<SkinBinds>& skins, const UnitedJoints& joints,
+                const JointsAsRig& built, SkinnedFile& out) {
+  allocate(fbx, kept, out);
+  AnswerKey key(out.answer_key, out.rig.skeleton.size());
+  std::size_t rigid_parts = 0;
+  for (std::size_t p = 0; p < kept.size(); ++p) {
+    const Part& part = kept[p];
+    const std::size_t n = fbx.scene->mMeshes[part.mesh]->mNumVertices;
+    out.primitives.push_back(
+        {part.node, static_cast<int>(part.mesh), 0, part.skinned() ? static_cast<int>(p) : -1,
+         static_cast<std::uint32_t>(out.mesh.positions.size()), static_cast<std::uint32_t>(n)});
+    read_part_mesh(fbx, part, out.mesh);
+    if (part.skinned()) {
+      read_part_weights(fbx, part, skins[part.skin], joints, built, key);
+      continue;
+    }
+    ++rigid_parts;
+    for (std::size_t v = 0; v < n; ++v) {
+      key.add(part.joint, 1.0f);
+      key.end_vertex();
+    }
+  }
+  const AnswerKeyRepairs& r = key.repairs();
   if (rigid_parts)
     out.warnings.push_back(std::to_string(rigid_parts) +
                            " unskinned meshes under bones bound rigidly to their bone");
-  if (off_sum)
-    out.warnings.push_back(std::to_string(off_sum) +
+  if (r.off_sum)
+    out.warnings.push_back(std::to_string(r.off_sum) +
                            " vertices have weights that do not sum to 1 (off by up to " +
-                           std::to_string(worst_sum_error) + "): renormalised");
-  if (negative) out.warnings.push_back(std::to_string(negative) + " negative weights taken as 0");
-  if (no_weight)
-    out.warnings.push_back(std::to_string(no_weight) + " vertices have no weight in the file");
+                           std::to_string(r.worst_sum_error) + "): renormalised");
+  if (r.negative)
+    out.warnings.push_back(std::to_string(r.negative) + " negative weights taken as 0");
+  if (r.unweighted)
+    out.warnings.push_back(std::to_string(r.unweighted) + " vertices have no weight in the file");
   std::vector<std::string> unused;
-  for (std::size_t j = 0; j < joint_count; ++j)
-    if (!joint_has_weight[j]) unused.push_back(out.rig.skeleton[j].id);
+  for (std::size_t j = 0; j < out.rig.skeleton.size(); ++j)
+    if (!key.joint_has_weight()[j]) unused.push_back(out.rig.skeleton[j].id);
   if (!unused.empty())
-    out.warnings.push_back(std::to_string(unused.size()) + " of " + std::to_string(joint_count) +
+    out.warnings.push_back(std::to_string(unused.size()) + " of " +
+                           std::to_string(out.rig.skeleton.size()) +
                            " joints carry no weight in the file: " + list_names(unused));
+}
+
+}  // namespace
+
+SkinnedFile read_skinned_fbx(const std::string& path) {
+  const std::string bytes = read_file(path);
+  check_fbx_bytes(bytes, path);
+  Assimp::Importer importer;
+  const aiScene* scene = import_scene(importer, bytes, path);
+  SkinnedFile out;
+  const FbxScene fbx{scene, flatten(scene->mRootNode, path), path};
+  std::vector<Part> parts = mesh_parts(fbx);
+  const std::vector<SkinBinds> skins = read_bone_binds(fbx, parts);
+  const std::vector<Mat4> to_ref = align_meshes(fbx, skins, parts, out);
+  const UnitedJoints joints = skinned_read_detail::unite_joints(skins, to_ref, fbx.nodes.parent);
+  const JointsAsRig built = read_skeleton(fbx, joints, out);
+  const std::vector<Part> kept = hang_unskinned_parts(fbx, std::move(parts), joints, built, out);
+  read_parts(fbx, kept, skins, joints, built, out);
   return out;
 }
 

@@ -106,14 +106,6 @@ struct Document {
   std::vector<Bytes> buffers;        // each buffer's bytes (byteLength of them)
   std::vector<bool> buffer_has_uri;  // a .bin file or data URI, not the GLB's own chunk
 
-  // Filled by the reader, used by the writer.
-  std::vector<Mat4> to_ref;           // per skin: its mesh (bind) space into the first skin's space
-  std::vector<Mat4> joint_bind;       // per skeleton joint: its bind matrix in that reference space
-  std::vector<int> skeleton_of_node;  // per node: skeleton index, or -1 for a node that is no joint
-  // Per skin without inverseBindMatrices: the ones the reader took (the inverses of the joints'
-  // world transforms, column-major floats, 16 a joint), for the writer to write; else empty.
-  std::vector<std::vector<float>> repaired_ibm;
-
   std::unique_ptr<FileBytes> file;
   std::vector<std::vector<unsigned char>> loaded;  // decoded data URIs and external buffers
 };

@@ -18,6 +18,10 @@
 
 namespace autorig {
 
+namespace gltf_detail {
+struct GltfSource;  // gltf_source.h
+}
+
 struct SkinnedPrimitive {
   int node = -1, mesh = -1, primitive = -1, skin = -1;
   std::uint32_t first_vertex = 0, vertex_count = 0;  // its range in SkinnedFile::mesh
@@ -30,7 +34,8 @@ struct SkinnedFile {
   Weights answer_key;           // the file's own weights by skeleton joint (for `eval` only)
   std::vector<SkinnedPrimitive> primitives;
   std::vector<std::string> warnings;  // repaired problems, one per kind, with count and place
-  std::shared_ptr<void> document;     // the parsed file, kept for re-writing it
+  // The parsed glTF and what the reader computed from it, kept for re-writing it; null for an FBX.
+  std::shared_ptr<const gltf_detail::GltfSource> document;
 };
 
 SkinnedFile read_skinned_gltf(const std::string& path);
@@ -53,5 +58,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
 // inverse bind matrices, JOINTS_0/WEIGHTS_0 from `weights`.
 void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
                        const std::string& path);
+// The same into an output the caller commits.
+void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
+                       StagedFile& output);
 
 }  // namespace autorig

@@ -44,6 +44,7 @@
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
 #include "skinning/gltf_io.h"
+#include "skinning/gltf_source.h"
 
 namespace autorig {
 
@@ -591,7 +592,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
   if (!file.document)
     throw Error(path, "",
                 "the skinned file has no document to rewrite (it was not read from glTF)");
-  const Document& doc = *std::static_pointer_cast<const Document>(file.document);
+  const Document& doc = *file.document->document;
+  const gltf_detail::ReskinState& state = file.document->state;
   const std::size_t joint_count = file.rig.skeleton.size();
   check_weights(weights, file.mesh.vertex_count(), joint_count, path);
 
@@ -607,7 +609,7 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
   std::vector<std::vector<int>> appended(skin_count);
   for (std::size_t s = 0; s < skin_count; ++s)
     for (std::size_t k = 0; k < doc.skins[s].joints.size(); ++k) {
-      int j = doc.skeleton_of_node[doc.skins[s].joints[k]];
+      int j = state.skeleton_of_node[doc.skins[s].joints[k]];
       if (local[s][j] < 0) local[s][j] = static_cast<int>(k);
     }
   for (const SkinnedPrimitive& prim : file.primitives) {
@@ -626,7 +628,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
       throw Error(path, gltf_detail::pointer("skins", s), "more than 65536 joints in one skin");
     // A skin without inverseBindMatrices gets the ones the reader took (gltf_read.cpp).
     static const std::vector<float> none;
-    const std::vector<float>& repaired = s < doc.repaired_ibm.size() ? doc.repaired_ibm[s] : none;
+    const std::vector<float>& repaired =
+        s < state.repaired_ibm.size() ? state.repaired_ibm[s] : none;
     if (appended[s].empty() && repaired.empty()) continue;
     std::vector<unsigned char> matrices;
     matrices.reserve(total * 64);
@@ -647,7 +650,7 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
     json& joints = out["skins"][s]["joints"];
     for (int j : appended[s]) {
       // The joint's bind matrix in this skin's mesh space is inverse(to_ref) * bind; its inverse:
-      append_matrix(matrices, doc.joint_bind[j].inverse() * doc.to_ref[s]);
+      append_matrix(matrices, state.joint_bind[j].inverse() * state.to_ref[s]);
       joints.push_back(file.joint_node[j]);
     }
     if (skin.inverse_bind_matrices >= 0)

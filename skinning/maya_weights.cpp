@@ -91,11 +91,18 @@ bool is_maya_node_name(const std::string& name) {
 }
 
 std::vector<std::string> maya_node_names(const Skeleton& skeleton) {
+  std::vector<std::string> ids;
+  ids.reserve(skeleton.size());
+  for (const Joint& joint : skeleton.joints()) ids.push_back(joint.id);
+  return maya_node_names(ids);
+}
+
+std::vector<std::string> maya_node_names(const std::vector<std::string>& ids) {
   std::vector<std::string> names;
-  names.reserve(skeleton.size());
+  names.reserve(ids.size());
   std::unordered_set<std::string> taken;
-  for (const Joint& joint : skeleton.joints()) {
-    std::string base = legal_name(joint.id), name = base;
+  for (const std::string& id : ids) {
+    std::string base = legal_name(id), name = base;
     for (int n = 1; taken.count(name); ++n) name = fmt::format("{}_{}", base, n);
     taken.insert(name);
     names.push_back(std::move(name));

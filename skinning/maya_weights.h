@@ -67,6 +67,8 @@ struct MayaWeightsOptions {
 
 // A Maya-legal name for every joint, in skeleton order, unique (see above).
 std::vector<std::string> maya_node_names(const Skeleton& skeleton);
+// The same for joint IDs given in order (the Python module's, for the Maya bridge).
+std::vector<std::string> maya_node_names(const std::vector<std::string>& ids);
 
 // The Maya-legal shape name for a mesh file: "out/brachur_mesh.obj" -> "brachur_meshShape".
 std::string maya_shape_name(const std::string& mesh_file);

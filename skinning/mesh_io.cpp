@@ -1,4 +1,4 @@
-// read_mesh: picks the reader by extension and checks what every reader guarantees.
+// read_mesh: picks the plain-geometry reader by extension and checks what every reader guarantees.
 //
 // Why most readers are our own and not OpenMesh's (OpenMesh 9.0, Debian 12), found by feeding its
 // readers small files through a recording OpenMesh::IO::BaseImporter:
@@ -24,7 +24,6 @@
 
 #include "framework/error.h"
 #include "framework/file_io.h"
-#include "skinning/gltf_io.h"
 #include "skinning/mesh_readers.h"
 
 namespace autorig {
@@ -42,24 +41,20 @@ std::string lower_extension(const std::string& path) {
 
 Mesh read_mesh(const std::string& path) {
   std::string ext = lower_extension(path);
-  Mesh mesh;
-  if (ext == ".gltf" || ext == ".glb") {
-    mesh = read_skinned_gltf(path).mesh;
-  } else if (ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply") {
-    std::string bytes = read_file(path);
-    if (ext == ".obj")
-      mesh = mesh_readers::read_obj(path, bytes);
-    else if (ext == ".off")
-      mesh = mesh_readers::read_off(path, bytes);
-    else if (ext == ".stl")
-      mesh = mesh_readers::read_stl(path, bytes);
-    else
-      mesh = mesh_readers::read_ply(path, bytes);
-  } else {
+  if (ext != ".obj" && ext != ".off" && ext != ".stl" && ext != ".ply")
     throw Error(
         path, "",
         "unknown mesh format '" + ext + "' (expected .obj, .ply, .off, .stl, .gltf or .glb)");
-  }
+  std::string bytes = read_file(path);
+  Mesh mesh;
+  if (ext == ".obj")
+    mesh = mesh_readers::read_obj(path, bytes);
+  else if (ext == ".off")
+    mesh = mesh_readers::read_off(path, bytes);
+  else if (ext == ".stl")
+    mesh = mesh_readers::read_stl(path, bytes);
+  else
+    mesh = mesh_readers::read_ply(path, bytes);
   mesh.file = path;
   check_mesh(mesh);
   return mesh;

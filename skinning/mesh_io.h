@@ -13,7 +13,8 @@
 
 namespace autorig {
 
-// Picks the reader by extension (.obj, .ply, .off, .stl; .gltf and .glb go to read_skinned_gltf).
+// Picks the reader by extension: .obj, .ply, .off or .stl; any other is an Error. Skinned files
+// (.gltf, .glb, .fbx) are read_input_mesh's (pipeline.h), which calls this for the others.
 Mesh read_mesh(const std::string& path);
 
 // Checks what every reader guarantees: finite positions, face indices in range, at least one face.

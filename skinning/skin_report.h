@@ -1,6 +1,7 @@
 // What the rigid-skin stage writes besides a .glb: sparse weights as JSON (per joint, vertex ->
 // weight, 0-based input vertex order) and the per-shell report (id, vertex count, centre, joint,
-// confidence, reason, candidates), both byte-identical for the same input.
+// confidence, reason, candidates), both byte-identical for the same input; and the summary a
+// rigger reads after a run (the CLI prints it, the Python module and the Maya bridge give it).
 #pragma once
 
 #include <string>
@@ -8,7 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framework/builder.h"
+#include "skinning/mesh.h"
+#include "skinning/pipeline.h"
 #include "skinning/rigid.h"
+#include "skinning/shells.h"
 #include "skinning/weights.h"
 
 namespace autorig {
@@ -17,5 +22,21 @@ nlohmann::ordered_json weights_to_json(const Skeleton& skeleton, const Weights& 
 nlohmann::ordered_json shell_report_to_json(const RigidInput& input,
                                             const std::vector<ShellAssignment>& shells,
                                             const std::string& strategy);
+
+// "shell 17 (64 welded vertices, centre [x, y, z])": how the summary and eval name a shell; the
+// centre and welded vertex count are an override's key, so a rigger can copy them into an overrides
+// file.
+std::string shell_label(const Mesh& mesh, const Shells& shells, std::size_t shell);
+// The joint's ID, or "(none)" for an index outside the skeleton (a shell without a joint).
+std::string joint_name(const Skeleton& skeleton, int joint);
+
+// The shells the summary lists one by one; it points at the report for the rest.
+constexpr std::size_t summary_flagged_listed = 40;
+
+// The summary every skinning command prints: the mesh (as `mesh_name` names it), shells and
+// strategy, then the flagged shells (id, joint, the best two candidates, the reason), the first
+// summary_flagged_listed of them.
+std::string skin_summary(const std::string& mesh_name, const Mesh& mesh, const Rig& rig,
+                         const RigidSkinResult& result);
 
 }  // namespace autorig

@@ -5,8 +5,9 @@
 //
 // Rigs come from a template (+ guides) or a skeleton file (load_rig), a skeleton dict, or joints a
 // DCC passes (names, parents, positions: chains come from the hierarchy, as for an imported glTF).
-// Meshes come from a file (read_mesh) or from positions and faces (lists, n-gons, or any buffer
-// such as a numpy array), always kept in the caller's vertex order and count.
+// Meshes come from a file (autorig.read_mesh, which is skinning's read_input_mesh: OBJ/PLY/OFF/STL
+// or a skinned file's meshes) or from positions and faces (lists, n-gons, or any buffer such as a
+// numpy array), always kept in the caller's vertex order and count.
 #include <algorithm>
 #include <cstring>
 #include <memory>
@@ -22,9 +23,11 @@
 #include "framework/builder.h"
 #include "framework/error.h"
 #include "framework/file_io.h"
+#include "framework/rig_from_joints.h"
 #include "framework/rig_template.h"
 #include "framework/skeleton_json.h"
 #include "skinning/gltf_io.h"
+#include "skinning/maya_weights.h"
 #include "skinning/mesh_io.h"
 #include "skinning/overrides.h"
 #include "skinning/pipeline.h"
@@ -163,8 +166,9 @@ std::vector<int> parents_from_python(py::handle parents, const std::vector<std::
   return out;
 }
 
-// A rig from joints a DCC passes. Joints listed before their parent are moved after it (keeping the
-// given order otherwise), the chains come from the hierarchy (chains_from_hierarchy).
+// A rig from joints a DCC passes, through framework/rig_from_joints.h: joints listed before their
+// parent are moved after it (keeping the given order otherwise), names must be unique, and the
+// chains come from the hierarchy.
 Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, py::handle positions,
                     py::handle orientations, py::handle deform, const std::string& name) {
   const std::size_t n = names.size();
@@ -197,48 +201,21 @@ Rig rig_from_python(const std::vector<std::string>& names, py::handle parents, p
     for (std::size_t j = 0; j < n; ++j) deforms[j] = py::bool_(seq[j]);
   }
 
-  // Parents first.
-  const ParentsFirst sorted = parents_first(parent);
-  if (!sorted.cycle.empty()) {
-    std::string cycle;
-    for (int c : sorted.cycle) cycle += names[c] + " -> ";
-    throw Error(joints_input, "parents",
-                "the parents form a cycle: " + cycle + names[sorted.cycle.front()]);
+  std::vector<GivenJoint> joints(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    joints[j].name = names[j];
+    joints[j].parent = parent[j];
+    joints[j].position = Vec3(xyz[3 * j], xyz[3 * j + 1], xyz[3 * j + 2]);
+    joints[j].deform = deforms[j];
+    if (q.empty()) continue;
+    Quat& orientation = joints[j].orientation;
+    orientation = Quat(q[4 * j + 3], q[4 * j], q[4 * j + 1], q[4 * j + 2]);
+    if (!orientation.coeffs().allFinite() || orientation.norm() < 1e-9)
+      throw Error(joints_input, "joint " + std::to_string(j) + " ('" + names[j] + "')",
+                  "expected a finite, non-zero quaternion [x, y, z, w]");
+    orientation.normalize();
   }
-  const std::vector<int>& order = sorted.order;
-  const std::vector<int>& placed = sorted.place;
-
-  Rig rig;
-  rig.name = name;
-  for (int j : order) {
-    const std::size_t u = static_cast<std::size_t>(j);
-    const std::string where = "joint " + std::to_string(j) + " ('" + names[u] + "')";
-    Joint joint;
-    joint.id = names[u];
-    joint.parent = parent[u] >= 0 ? placed[parent[u]] : -1;
-    joint.position = Vec3(xyz[3 * u], xyz[3 * u + 1], xyz[3 * u + 2]);
-    if (!joint.position.allFinite())
-      throw Error(joints_input, where, "the position is not finite (NaN or infinity)");
-    if (!q.empty()) {
-      joint.orientation = Quat(q[4 * u + 3], q[4 * u], q[4 * u + 1], q[4 * u + 2]);
-      if (!joint.orientation.coeffs().allFinite() || joint.orientation.norm() < 1e-9)
-        throw Error(joints_input, where, "expected a finite, non-zero quaternion [x, y, z, w]");
-      joint.orientation.normalize();
-    }
-    joint.deform = deforms[u];
-    try {
-      rig.skeleton.add(std::move(joint));
-    } catch (const Error& e) {
-      throw Error(joints_input, where, e.message());
-    }
-  }
-  try {
-    rig.skeleton.validate();
-    rig.chains = ChainSet(rig.skeleton, chains_from_hierarchy(rig.skeleton));
-  } catch (const Error& e) {
-    throw Error(joints_input, e.pointer(), e.message());
-  }
-  return rig;
+  return rig_from_joints(joints, name, joints_input, DuplicateNames::refuse).rig;
 }
 
 py::list joint_names(const Rig& rig) {
@@ -370,6 +347,12 @@ PYBIND11_MODULE(autorig, m) {
   m.def(
       "default_strategy", [] { return default_rigid_strategy(); },
       "The name of the default strategy.");
+  m.def(
+      "maya_node_names", [](const std::vector<std::string>& ids) { return maya_node_names(ids); },
+      py::arg("ids"),
+      "Maya-legal, unique node names for joint IDs, in order: the names `autorig skin -o W.xml` "
+      "writes (letters, digits and '_' from the UTF-8 bytes, '_' before a leading digit, _1, _2 "
+      "... after a name already taken).");
 
   // ---- Mesh
   py::class_<PyMesh>(
@@ -631,6 +614,11 @@ chains come from the hierarchy, as for an imported glTF.)");
       .def(
           "skeleton", [](const PySkin& s) { return to_python(skeleton_to_json(*s.rig)); },
           "the skeleton as a dict equal to what `--skeleton` writes")
+      .def(
+          "summary",
+          [](const PySkin& s) { return skin_summary(s.mesh->file, *s.mesh, *s.rig, *s.result); },
+          "the summary `autorig skin` prints (the mesh named as Mesh.file): counts, strategy and "
+          "the first shells flagged for review")
       .def_property_readonly("shell_joints",
                              [](const PySkin& s) {
                                std::vector<std::int32_t> out;

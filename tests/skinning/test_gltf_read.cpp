@@ -13,7 +13,7 @@
 #include "framework/error.h"
 #include "gltf_test_builder.h"
 #include "skinning/gltf_io.h"
-#include "skinning/mesh_io.h"
+#include "skinning/pipeline.h"
 
 namespace fs = std::filesystem;
 using autorig::Error;
@@ -204,8 +204,9 @@ TEST(GltfRead, ADataUriGltfReadsLikeTheGlb) {
   EXPECT_EQ(glb.rig.skeleton.size(), text.rig.skeleton.size());
 }
 
-TEST(GltfRead, ReadMeshGivesTheSkinnedMeshOfAGlb) {
-  autorig::Mesh mesh = autorig::read_mesh(two_bones().write_glb("as_mesh.glb"));
+TEST(GltfRead, ReadInputMeshGivesTheSkinnedMeshOfAGlb) {
+  std::vector<std::string> warnings;
+  autorig::Mesh mesh = autorig::read_input_mesh(two_bones().write_glb("as_mesh.glb"), warnings);
   EXPECT_EQ(mesh.vertex_count(), 4u);
   EXPECT_EQ(mesh.face_count(), 2u);
 }

@@ -21,9 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The flagged shells the summary lists before pointing at the report for the rest.
-constexpr std::size_t flagged_listed = 40;
-
 std::string strategy_help() {
   std::string help = "Rigid strategy (each shell goes, whole, to one joint); default: " +
                      default_rigid_strategy() + ".";
@@ -92,57 +89,6 @@ SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strat
   options.strategy = strategy.strategy;
   options.review_threshold = strategy.review_threshold;
   return rigid_skin(mesh, rig, options, overrides ? &*overrides : nullptr);
-}
-
-std::string joint_name(const Skeleton& skeleton, int joint) {
-  if (joint < 0 || static_cast<std::size_t>(joint) >= skeleton.size()) return "(none)";
-  return skeleton[joint].id;
-}
-
-std::string shell_label(const Mesh& mesh, const Shells& shells, std::size_t shell) {
-  ShellKey key = shell_key(mesh, shells, shell);
-  return fmt::format("shell {} ({} welded vertices, centre [{:.6g}, {:.6g}, {:.6g}])", shell,
-                     key.welded_vertices, key.center.x(), key.center.y(), key.center.z());
-}
-
-std::string skin_summary(const std::string& mesh_path, const Mesh& mesh, const Rig& rig,
-                         const SkinResult& result) {
-  const Skeleton& skeleton = rig.skeleton;
-  std::size_t flagged = 0, overridden = 0;
-  for (const ShellAssignment& a : result.assignments) {
-    flagged += a.flagged ? 1 : 0;
-    overridden += a.overridden ? 1 : 0;
-  }
-  std::string out =
-      fmt::format("skinned {}: {} vertices, {} shells, {} joints{}, strategy {}\n", mesh_path,
-                  mesh.vertex_count(), result.shells.count(), skeleton.size(),
-                  rig.name.empty() ? "" : " (" + rig.name + ")", result.strategy);
-  if (overridden > 0)
-    out += fmt::format("{} shell{} set by overrides\n", overridden, overridden == 1 ? "" : "s");
-  if (flagged == 0) {
-    out += "no shell flagged for review\n";
-    return out;
-  }
-  out += fmt::format("{} shell{} flagged for review:\n", flagged, flagged == 1 ? "" : "s");
-  std::size_t listed = 0;
-  for (std::size_t s = 0; s < result.assignments.size(); ++s) {
-    const ShellAssignment& a = result.assignments[s];
-    if (!a.flagged) continue;
-    if (listed++ == flagged_listed) {
-      out += fmt::format("  ... and {} more (the report lists every shell)\n",
-                         flagged - flagged_listed);
-      break;
-    }
-    std::vector<std::string> candidates;
-    for (std::size_t c = 0; c < a.candidates.size() && c < 2; ++c)
-      candidates.push_back(joint_name(skeleton, a.candidates[c]));
-    out += fmt::format(
-        "  {}: {} (confidence {:.2f}); candidates {}{}\n", shell_label(mesh, result.shells, s),
-        joint_name(skeleton, a.joint), a.confidence,
-        candidates.empty() ? std::string("none") : fmt::format("{}", fmt::join(candidates, ", ")),
-        a.reason.empty() ? "" : ": " + a.reason);
-  }
-  return out;
 }
 
 void warn(const std::string& message) {

@@ -1,7 +1,8 @@
-// What the skinning subcommands (skin, rig, eval, shells) share: reading a rig (template or
-// skeleton file) and a mesh (OBJ/PLY/OFF/STL or a glTF's mesh), running the rigid-skin stage
-// (shells, strategy, overrides, per-vertex joints), the summary a rigger reads, warnings, and
-// writing several outputs so that either all of them appear or none does.
+// What the skinning subcommands (skin, rig, eval, shells) share: their strategy options, running
+// the rigid-skin stage with the CLI's options (shells, strategy, overrides, per-vertex joints),
+// warnings, and writing several outputs so that either all of them appear or none does. They read
+// a rig with load_rig (framework/builder.h) and a mesh with read_input_mesh (skinning/pipeline.h),
+// and print skin_summary (skinning/skin_report.h).
 #pragma once
 
 #include <functional>
@@ -18,6 +19,7 @@
 #include "skinning/pipeline.h"
 #include "skinning/rigid.h"
 #include "skinning/shells.h"
+#include "skinning/skin_report.h"
 #include "skinning/weights.h"
 
 namespace autorig::cli {
@@ -29,24 +31,11 @@ struct StrategyArgs {
 };
 void add_strategy_options(CLI::App* sub, StrategyArgs& args);
 
-// load_rig (framework/builder.h) reads a rig; read_input_mesh (skinning/pipeline.h) a mesh.
-
 // skinning's rigid_skin with the CLI's options: the overrides file is read first, so a broken one
 // fails before any work is done.
 using SkinResult = RigidSkinResult;
 SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strategy,
                      const std::string& overrides_path);
-
-// "shell 17 (64 welded vertices, centre [x, y, z])": how the summary and eval name a shell; the
-// centre and welded vertex count are an override's key, so a rigger can copy them into an overrides
-// file.
-std::string shell_label(const Mesh& mesh, const Shells& shells, std::size_t shell);
-std::string joint_name(const Skeleton& skeleton, int joint);
-
-// The summary every skinning command prints: the mesh, shells and strategy, then the flagged shells
-// (id, joint, the best two candidates, the reason).
-std::string skin_summary(const std::string& mesh_path, const Mesh& mesh, const Rig& rig,
-                         const SkinResult& result);
 
 // Prints "autorig: warning: ..." on stderr.
 void warn(const std::string& message);
@@ -72,8 +61,7 @@ class OutputSet {
 
 // The one job of `autorig skin --rig ... --mesh ...` and `autorig rig`: a rig (template or skeleton
 // file) and a mesh in, a new skinned .glb (or the weights as .json, or as Maya's deformerWeights
-// .xml), the report and the skeleton
-// file out. Returns the exit code.
+// .xml), the report and the skeleton file out. Returns the exit code.
 struct RigAndMeshArgs {
   std::string rig_path, guides_path, mesh_path;
   std::string output_path, report_path, skeleton_path, overrides_path;
@@ -85,9 +73,8 @@ struct RigAndMeshArgs {
 void add_maya_options(CLI::App* sub, RigAndMeshArgs& args);
 int skin_rig_and_mesh(const RigAndMeshArgs& args);
 
-// Checks an output option's file name: one of `extensions` (".glb", ".json" ...).
+// Checks an output option's file name: one of `extensions` (".glb", ".json" ...), compared as
+// has_extension (skinning/pipeline.h) does.
 CLI::Validator output_extension(const std::vector<std::string>& extensions);
-
-// has_extension ("out/a.glb" ends with ".glb") is skinning/pipeline.h's.
 
 }  // namespace autorig::cli

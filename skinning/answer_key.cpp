@@ -1,0 +1,50 @@
+#include "skinning/answer_key.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace autorig {
+
+AnswerKey::AnswerKey(Weights& key, std::size_t joint_count)
+    : key_(key), joint_has_weight_(joint_count, 0) {
+  key_.start.push_back(0);
+}
+
+void AnswerKey::add(int joint, float weight) {
+  if (weight < 0) ++repairs_.negative;
+  if (!(weight > 0)) return;
+  auto begin = key_.influences.begin() + static_cast<std::ptrdiff_t>(first_);
+  auto same = std::find_if(begin, key_.influences.end(),
+                           [&](const Influence& i) { return i.joint == joint; });
+  if (same != key_.influences.end()) {
+    same->weight += weight;
+    repeats_ = true;
+  } else {
+    key_.influences.push_back({joint, weight});
+  }
+  sum_ += weight;
+}
+
+double AnswerKey::end_vertex() {
+  const double sum = sum_;
+  if (repeats_) ++repairs_.repeated;
+  if (key_.influences.size() == first_) ++repairs_.unweighted;
+  for (std::size_t i = first_; i < key_.influences.size(); ++i) {
+    Influence& influence = key_.influences[i];
+    influence.weight = static_cast<float>(influence.weight / sum);
+    joint_has_weight_[influence.joint] = 1;
+  }
+  key_.start.push_back(static_cast<std::uint32_t>(key_.influences.size()));
+  first_ = key_.influences.size();
+  sum_ = 0;
+  repeats_ = false;
+  return sum;
+}
+
+void AnswerKey::check_sum(double error, double tolerance) {
+  if (!(error > tolerance)) return;
+  ++repairs_.off_sum;
+  repairs_.worst_sum_error = std::max(repairs_.worst_sum_error, error);
+}
+
+}  // namespace autorig

@@ -1,0 +1,51 @@
+// The answer key of a skinned file (SkinnedFile::answer_key): the file's own weights, normalised
+// the one way both skinned readers need. A vertex's weights are given as the file lists them;
+// weights at or below 0 are dropped (a negative one counted), a joint named twice has its weights
+// added up, and what is left is divided by its sum, so every vertex with a weight sums to 1. Only
+// `eval` reads the key; nothing that re-skins does.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "skinning/weights.h"
+
+namespace autorig {
+
+// What the normalisation repaired, for the readers' warnings.
+struct AnswerKeyRepairs {
+  std::size_t negative = 0;    // negative weights, taken as 0
+  std::size_t repeated = 0;    // vertices that name one joint twice
+  std::size_t unweighted = 0;  // vertices with no weight above 0 (they get no influence)
+  std::size_t off_sum = 0;     // vertices whose weights the reader found off 1 (check_sum)
+  double worst_sum_error = 0;  // the largest such error
+};
+
+class AnswerKey {
+ public:
+  // Appends to `key`, which must be empty (start gets its leading 0 here).
+  AnswerKey(Weights& key, std::size_t joint_count);
+
+  // One weight of the current vertex, in the file's order.
+  void add(int joint, float weight);
+  // Ends the current vertex: its weights merged by joint and renormalised. Returns the sum they
+  // had (in double, in the order given), or 0 for a vertex left without weight.
+  double end_vertex();
+  // Counts a vertex whose weights are `error` off 1 when that exceeds `tolerance` (each reader
+  // measures the error its own way).
+  void check_sum(double error, double tolerance);
+
+  const AnswerKeyRepairs& repairs() const { return repairs_; }
+  // Per skeleton joint: whether any vertex of the key has a weight on it.
+  const std::vector<char>& joint_has_weight() const { return joint_has_weight_; }
+
+ private:
+  Weights& key_;
+  std::vector<char> joint_has_weight_;
+  AnswerKeyRepairs repairs_;
+  std::size_t first_ = 0;  // the current vertex's first influence in key_.influences
+  double sum_ = 0;
+  bool repeats_ = false;
+};
+
+}  // namespace autorig
