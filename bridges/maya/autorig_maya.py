@@ -11,11 +11,12 @@ What it does, in order:
    (MFnMesh.getPoints, world space) and faces (MFnMesh.getVertices) in Maya's own vertex order;
 2. runs autorig on them: through the ``autorig`` Python module (bridges/python) when Maya's
    Python can import it (``load_rig``, then ``rigid_skin`` on the points and faces, whose
-   ``weights()``, ``skeleton()`` and ``report()`` are the CLI's JSON documents), otherwise through
-   the ``autorig`` CLI (``autorig rig TEMPLATE --mesh tmp.obj -o tmp.json --skeleton
-   tmp.skeleton.json --report tmp.report.json``), reading the files it writes. Either way the mesh
-   keeps Maya's vertex order, so weight i is Maya's vertex i, and autorig's summary (with the
-   shells flagged for review) is printed;
+   ``weights()``, ``skeleton()``, ``report()`` and ``summary()`` are the CLI's, and
+   ``maya_node_names`` for the joints' names), otherwise through the ``autorig`` CLI (``autorig rig
+   TEMPLATE --mesh tmp.obj -o tmp.xml --skeleton tmp.skeleton.json --report tmp.report.json``),
+   reading the files it writes (the weights and the joints' Maya names from its deformerWeights
+   XML) and the summary it prints. Either way the mesh keeps Maya's vertex order, so weight i is
+   Maya's vertex i, and autorig's summary (with the shells flagged for review) is printed;
 3. creates the skeleton's joints (parents first, at their bind positions, the bind orientation as
    jointOrient), one skinCluster over all of them, and sets every weight in one
    ``MFnSkinCluster.setWeights(dagPath, components, influenceIndices, weights, normalize)`` call
@@ -23,9 +24,10 @@ What it does, in order:
    order), not vertex by vertex.
 
 The functions before the "Maya" section import nothing from Maya and are tested without it
-(tests/bridges/maya). Joint names follow the rule autorig's deformerWeights writer uses
-(skinning/maya_weights.h), so ``autorig skin ... -o weights.xml`` loads onto this skinCluster with
-``deformerWeights -import``.
+(tests/bridges/maya). Joint names are the ones autorig's deformerWeights writer gives
+(skinning/maya_weights.h), from the module or from the XML the CLI wrote, so ``autorig skin ...
+-o weights.xml`` loads onto this skinCluster with ``deformerWeights -import``. Nothing of autorig
+is re-implemented here: names and the summary come from autorig itself.
 """
 
 import json
@@ -34,13 +36,13 @@ import os
 import shutil
 import subprocess
 import tempfile
+import xml.etree.ElementTree as ElementTree
 
 __all__ = [
     "AutorigError",
-    "maya_node_name",
-    "maya_node_names",
     "write_obj",
     "read_weights_json",
+    "read_deformer_weights",
     "read_skeleton_json",
     "joint_plan",
     "quaternion_to_euler_xyz",
@@ -48,49 +50,12 @@ __all__ = [
     "find_autorig_cli",
     "skin_with_cli",
     "skin_with_module",
-    "skin_summary",
     "rig_selected",
 ]
 
 
 class AutorigError(RuntimeError):
     """autorig refused the input or failed; the message is autorig's own."""
-
-
-# ---------------------------------------------------------------------------------------------
-# Names
-
-
-def _legal(text):
-    # Byte by byte over UTF-8, as the C++ writer does, so "é" is "__" in both.
-    out = "".join(chr(b) if (chr(b).isascii() and (chr(b).isalnum() or b == 0x5F)) else "_"
-                  for b in text.encode("utf-8"))
-    if not out or not (out[0].isalpha() or out[0] == "_"):
-        out = "_" + out
-    return out
-
-
-def maya_node_name(text):
-    """A Maya-legal node name: letters, digits and '_', not starting with a digit."""
-    return _legal(text)
-
-
-def maya_node_names(ids):
-    """Maya-legal, unique names for joint IDs, in order: the rule of skinning/maya_weights.h
-    (other characters become '_', a leading digit gets '_' in front, a name already taken gets
-    _1, _2 ... appended)."""
-    taken = set()
-    out = []
-    for joint_id in ids:
-        base = _legal(joint_id)
-        name = base
-        n = 1
-        while name in taken:
-            name = "%s_%d" % (base, n)
-            n += 1
-        taken.add(name)
-        out.append(name)
-    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -151,6 +116,38 @@ def read_weights_json(path_or_data):
     return {"vertex_count": n, "joints": joints}
 
 
+def read_deformer_weights(path, skeleton_joints):
+    """The deformerWeights XML ``autorig rig ... -o FILE.xml`` writes (skinning/maya_weights.h),
+    for the skeleton it was written with (read_skeleton_json's joints): ``(weights, names)``, the
+    weights as read_weights_json gives them (by joint ID, in the file's joint order) and each
+    skeleton joint's Maya name (its ``<weights source>``; ``layer`` is its skeleton index). The
+    file holds a weight to 6 decimals, which for rigid weights (0 or 1) is exact."""
+    root = ElementTree.parse(path).getroot()
+    shape = root.find("shape")
+    if root.tag != "deformerWeight" or shape is None:
+        raise AutorigError("%s: not a deformerWeights file" % path)
+    n = int(shape.attrib["size"])
+    elements = root.findall("weights")
+    if len(elements) != len(skeleton_joints):
+        raise AutorigError("%s: %d influences for a skeleton of %d joints"
+                           % (path, len(elements), len(skeleton_joints)))
+    names = [None] * len(skeleton_joints)
+    joints = [None] * len(skeleton_joints)
+    for element in elements:
+        layer = int(element.attrib["layer"])
+        if layer < 0 or layer >= len(skeleton_joints) or names[layer] is not None:
+            raise AutorigError("%s: influence layer %d is not one per skeleton joint" % (path, layer))
+        names[layer] = element.attrib["source"]
+        per_vertex = {}
+        for point in element.findall("point"):
+            v = int(point.attrib["index"])
+            if v < 0 or v >= n:
+                raise AutorigError("%s: vertex %d outside 0..%d" % (path, v, n - 1))
+            per_vertex[v] = float(point.attrib["value"])
+        joints[layer] = (skeleton_joints[layer]["id"], per_vertex)
+    return {"vertex_count": n, "joints": joints}, names
+
+
 def read_skeleton_json(path_or_data):
     """The skeleton file (``"format": "autorig-skeleton"``): its joints as dicts with id, parent
     (None for a root), position [x, y, z] (world) and local rotation [x, y, z, w], in the file's
@@ -206,12 +203,15 @@ def quaternion_to_euler_xyz(q):
     return tuple(math.degrees(a) for a in (rx, ry, rz))
 
 
-def joint_plan(skeleton_joints):
+def joint_plan(skeleton_joints, names):
     """The joints to create, parents before children: a list of dicts with ``id``, ``name`` (the
-    Maya name, see maya_node_names), ``parent`` (the parent's Maya name or None), ``position``
-    (world) and ``orient`` (jointOrient in degrees, from the local rotation). The skeleton file
-    is already parents-first; any order is accepted, and a missing parent or a cycle is an
-    error."""
+    Maya name: ``names`` gives one per skeleton joint, in the file's order, as autorig's
+    maya_node_names or its deformerWeights XML give them), ``parent`` (the parent's Maya name or
+    None), ``position`` (world) and ``orient`` (jointOrient in degrees, from the local rotation).
+    The skeleton file is already parents-first; any order is accepted, and a missing parent or a
+    cycle is an error."""
+    if len(names) != len(skeleton_joints):
+        raise AutorigError("%d names for %d joints" % (len(names), len(skeleton_joints)))
     by_id = {}
     for j in skeleton_joints:
         if j["id"] in by_id:
@@ -237,8 +237,7 @@ def joint_plan(skeleton_joints):
 
     for j in skeleton_joints:
         place(j["id"])
-    # Names from the file's order, so that they equal the deformerWeights writer's.
-    names = dict(zip((j["id"] for j in skeleton_joints), maya_node_names([j["id"] for j in skeleton_joints])))
+    names = dict(zip((j["id"] for j in skeleton_joints), names))
     return [{
         "id": j["id"],
         "name": names[j["id"]],
@@ -296,9 +295,10 @@ def find_autorig_cli(explicit=None):
 
 def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy=None,
                   review_threshold=None, overrides=None, autorig_cli=None, work_dir=None):
-    """Runs ``autorig rig`` on the mesh; returns (weights, skeleton joints, summary text, report):
-    the weights and skeleton as read_weights_json and read_skeleton_json give them, what autorig
-    printed, and the report file's content. Files go to a temporary folder (or `work_dir`, kept
+    """Runs ``autorig rig`` on the mesh; returns (weights, skeleton joints, joint names, summary
+    text, report): the weights and names from the deformerWeights XML it writes
+    (read_deformer_weights), the skeleton as read_skeleton_json gives it, what autorig printed, and
+    the report file's content. Files go to a temporary folder (or `work_dir`, kept
     for inspection). A failure raises AutorigError with the CLI's message (without its
     "autorig: error: " prefix, so that it reads as the module's)."""
     exe = find_autorig_cli(autorig_cli)
@@ -308,7 +308,7 @@ def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy
         if not own_dir:
             os.makedirs(folder, exist_ok=True)
         mesh = os.path.join(folder, "mesh.obj")
-        weights_path = os.path.join(folder, "mesh.weights.json")
+        weights_path = os.path.join(folder, "mesh.weights.xml")
         skeleton_path = os.path.join(folder, "mesh.skeleton.json")
         report_path = os.path.join(folder, "mesh.report.json")
         write_obj(mesh, points, face_counts, face_connects)
@@ -329,11 +329,12 @@ def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy
             errors = [l[len(prefix):] for l in run.stderr.splitlines() if l.startswith(prefix)]
             raise AutorigError("\n".join(errors) or run.stderr.strip()
                                or "autorig exited with %d" % run.returncode)
-        weights = read_weights_json(weights_path)
+        skeleton = read_skeleton_json(skeleton_path)
+        weights, names = read_deformer_weights(weights_path, skeleton)
         if weights["vertex_count"] != len(points):
             raise AutorigError("autorig returned weights for %d vertices, the mesh has %d"
                                % (weights["vertex_count"], len(points)))
-        return weights, read_skeleton_json(skeleton_path), run.stdout + run.stderr, _load(report_path)
+        return weights, skeleton, names, run.stdout + run.stderr, _load(report_path)
     finally:
         if own_dir:
             shutil.rmtree(folder, ignore_errors=True)
@@ -343,10 +344,10 @@ def skin_with_module(autorig_module, points, face_counts, face_connects, rig, gu
                      strategy=None, review_threshold=None, overrides=None, name=None):
     """The same through the ``autorig`` Python module: ``load_rig(rig, guides)``, then
     ``rigid_skin(points, face_connects, rig, face_sizes=face_counts, ...)`` in Maya's vertex order.
-    Returns (weights, skeleton joints, summary text, report): the result's weights(), skeleton()
-    and report() are the CLI's JSON documents; the summary is skin_summary() of the report with the
-    CLI's warnings for overrides that matched no shell. ``name`` names the mesh in messages and
-    the report."""
+    Returns (weights, skeleton joints, joint names, summary text, report): the result's weights(),
+    skeleton() and report() are the CLI's JSON documents, the names the module's maya_node_names,
+    and the summary the result's summary() with the CLI's warnings for overrides that matched no
+    shell. ``name`` names the mesh in messages and the report."""
     options = {"face_sizes": list(face_counts)}
     if strategy:
         options["strategy"] = strategy
@@ -361,47 +362,11 @@ def skin_with_module(autorig_module, points, face_counts, face_connects, rig, gu
         result = autorig_module.rigid_skin(points, list(face_connects), loaded, **options)
     except autorig_module.Error as e:  # str(e) is the CLI's message
         raise AutorigError(str(e)) from e
-    skeleton = result.skeleton()
-    report = result.report()
-    summary = skin_summary(report, skeleton.get("name", ""))
+    skeleton = read_skeleton_json(result.skeleton())
+    names = autorig_module.maya_node_names([j["id"] for j in skeleton])
+    summary = result.summary()
     summary += "".join("autorig: warning: %s\n" % m for m in result.unmatched_overrides)
-    return read_weights_json(result.weights()), read_skeleton_json(skeleton), summary, report
-
-
-FLAGGED_LISTED = 40  # the flagged shells the summary lists (tools/cli/skin_stage.cpp's flagged_listed)
-
-
-def skin_summary(report, rig_name=""):
-    """autorig's summary of a run, as ``autorig rig`` prints it before the files it wrote, from the
-    report (``"format": "autorig-shell-report"``): the counts, the strategy, and the shells flagged
-    for review (the first FLAGGED_LISTED) with their joint, confidence, two best candidates and reason."""
-    s = report["summary"]
-
-    def plural(n):
-        return "" if n == 1 else "s"
-
-    lines = ["skinned %s: %d vertices, %d shells, %d joints%s, strategy %s"
-             % (report["mesh"], s["vertices"], s["shells"], s["joints"],
-                " (%s)" % rig_name if rig_name else "", report["strategy"])]
-    if s["overridden"]:
-        lines.append("%d shell%s set by overrides" % (s["overridden"], plural(s["overridden"])))
-    flagged = report["flagged"]
-    if not flagged:
-        lines.append("no shell flagged for review")
-    else:
-        lines.append("%d shell%s flagged for review:" % (len(flagged), plural(len(flagged))))
-        for listed, f in enumerate(flagged):
-            if listed == FLAGGED_LISTED:
-                lines.append("  ... and %d more (the report lists every shell)"
-                             % (len(flagged) - FLAGGED_LISTED))
-                break
-            candidates = ", ".join(c or "(none)" for c in f["candidates"]) or "none"
-            lines.append("  shell %d (%d welded vertices, centre [%.6g, %.6g, %.6g]): %s (confidence %.2f);"
-                         " candidates %s%s"
-                         % (f["id"], f["welded_vertices"], f["center"][0], f["center"][1], f["center"][2],
-                            f["joint"] or "(none)", f["confidence"], candidates,
-                            ": " + f["reason"] if f["reason"] else ""))
-    return "\n".join(lines) + "\n"
+    return read_weights_json(result.weights()), skeleton, names, summary, result.report()
 
 
 def _import_autorig():
@@ -511,14 +476,14 @@ def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrid
     if use_module and module is None:
         raise AutorigError("the autorig Python module is not importable in this Python")
     if module is not None:
-        weights, skeleton, summary, report = skin_with_module(
+        weights, skeleton, names, summary, report = skin_with_module(
             module, points, counts, connects, rig, guides, strategy, review_threshold, overrides,
             name=shape.fullPathName())
     else:
-        weights, skeleton, summary, report = skin_with_cli(
+        weights, skeleton, names, summary, report = skin_with_cli(
             points, counts, connects, rig, guides, strategy, review_threshold, overrides, autorig_cli,
             work_dir)
-    plan = joint_plan(skeleton)
+    plan = joint_plan(skeleton, names)
     # One undo step removes the joints and the skinCluster (and with it the weights set through
     # the API, which is not undoable by itself).
     cmds.undoInfo(openChunk=True, chunkName="autorig_maya.rig_selected")

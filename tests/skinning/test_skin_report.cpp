@@ -91,3 +91,77 @@ TEST(ShellReport, TheSameInputGivesTheSameText) {
   };
   EXPECT_EQ(text(), text());
 }
+
+namespace {
+
+// `count` boxes of 8 vertices along x (box k from (10k, 0, 0) to (10k + 1, 2, 4)), each a shell,
+// skinned to chain3 with every shell but the last `count - flagged` flagged.
+struct SummaryCase {
+  Mesh mesh;
+  autorig::Rig rig;
+  autorig::RigidSkinResult result;
+};
+
+SummaryCase summary_case(std::size_t count, std::size_t flagged, const std::string& rig_name) {
+  SummaryCase c;
+  c.mesh.file = "|m|mShape";
+  for (std::size_t k = 0; k < count; ++k)
+    add_box(c.mesh, Vec3(10.0 * static_cast<double>(k), 0, 0),
+            Vec3(10.0 * static_cast<double>(k) + 1, 2, 4));
+  c.rig.name = rig_name;
+  c.rig.skeleton = chain3();
+  c.rig.chains = hierarchy_chains(c.rig.skeleton);
+  c.result.strategy = "bone_fit";
+  c.result.shells = autorig::find_shells(c.mesh);
+  c.result.assignments.resize(c.result.shells.count());
+  for (std::size_t k = 0; k < c.result.assignments.size(); ++k) {
+    autorig::ShellAssignment& a = c.result.assignments[k];
+    a.joint = 0;
+    a.candidates = {0, 1, 2};
+    a.confidence = 0.125;
+    a.reason = "near tie";
+    a.flagged = k < flagged;
+  }
+  return c;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1)
+    out.push_back(text.substr(begin, end - begin));
+  return out;
+}
+
+}  // namespace
+
+TEST(SkinSummary, ListsTheFirstFortyFlaggedShellsWithTheirKeysJointsAndCandidates) {
+  SummaryCase c = summary_case(50, 42, "brachur");
+  c.result.assignments[1].joint = -1;  // a shell without a joint or candidates
+  c.result.assignments[1].candidates.clear();
+  c.result.assignments[1].reason.clear();
+  c.result.assignments[45].overridden = true;
+  const std::string text = autorig::skin_summary(c.mesh.file, c.mesh, c.rig, c.result);
+  const std::vector<std::string> lines = lines_of(text);
+  ASSERT_EQ(lines.size(), 3u + autorig::summary_flagged_listed + 1u) << text;
+  EXPECT_EQ(lines[0],
+            "skinned |m|mShape: 400 vertices, 50 shells, 3 joints (brachur), strategy "
+            "bone_fit");
+  EXPECT_EQ(lines[1], "1 shell set by overrides");
+  EXPECT_EQ(lines[2], "42 shells flagged for review:");
+  EXPECT_EQ(lines[3],
+            "  shell 0 (8 welded vertices, centre [0.5, 1, 2]): A (confidence 0.12); candidates "
+            "A, B: near tie");
+  EXPECT_EQ(lines[4],
+            "  shell 1 (8 welded vertices, centre [10.5, 1, 2]): (none) (confidence 0.12); "
+            "candidates none");
+  EXPECT_EQ(lines.back(), "  ... and 2 more (the report lists every shell)");
+  EXPECT_EQ(autorig::summary_flagged_listed, 40u);
+}
+
+TEST(SkinSummary, WithoutARigNameAndNothingFlaggedIsTwoLines) {
+  const SummaryCase c = summary_case(50, 0, "");
+  EXPECT_EQ(autorig::skin_summary(c.mesh.file, c.mesh, c.rig, c.result),
+            "skinned |m|mShape: 400 vertices, 50 shells, 3 joints, strategy bone_fit\n"
+            "no shell flagged for review\n");
+}

@@ -1,7 +1,7 @@
 """`autorig skin ... -o OUT.xml` read with Python's own XML parser (xml.etree) against the structure
 skinning/maya_weights.h documents: the elements and their attributes, every vertex in <shape> in
-the mesh's order, one <weights> per joint named as the bridge names its joints, and the same
-weights as the CLI's .json output."""
+the mesh's order, one <weights> per joint in skeleton order, and the same weights as the CLI's
+.json output, as the bridge's read_deformer_weights (its CLI path) reads them."""
 import os
 import unittest
 import xml.etree.ElementTree as ET
@@ -65,7 +65,8 @@ class DeformerWeightsXml(unittest.TestCase):
                 self.assertAlmostEqual(g, w, places=5)
 
     def test_one_weights_element_per_joint_named_like_the_bridges_joints(self):
-        plan = am.joint_plan(self.skeleton)
+        _, names = am.read_deformer_weights(os.path.join(self.dir, "body.xml"), self.skeleton)
+        plan = am.joint_plan(self.skeleton, names)
         name_of = {p["id"]: p["name"] for p in plan}
         elements = self.root.findall("weights")
         self.assertEqual([w.attrib["source"] for w in elements], [name_of[j["id"]] for j in self.skeleton])
@@ -77,13 +78,15 @@ class DeformerWeightsXml(unittest.TestCase):
         for w in self.root.findall("weights"):
             for p in w.findall("point"):
                 from_xml.setdefault(int(p.attrib["index"]), {})[w.attrib["source"]] = float(p.attrib["value"])
-        name_of = {p["id"]: p["name"] for p in am.joint_plan(self.skeleton)}
+        weights, names = am.read_deformer_weights(os.path.join(self.dir, "body.xml"), self.skeleton)
+        name_of = {p["id"]: p["name"] for p in am.joint_plan(self.skeleton, names)}
         from_json = {}
         for joint_id, per_vertex in self.weights["joints"]:
             for v, value in per_vertex.items():
                 from_json.setdefault(v, {})[name_of[joint_id]] = value
         self.assertEqual(sorted(from_xml), list(range(len(self.points))))
         self.assertEqual(from_xml, from_json)
+        self.assertEqual(weights, self.weights, "the bridge reads the XML as the JSON says")
 
 
 if __name__ == "__main__":

@@ -64,7 +64,8 @@ class CliPath(unittest.TestCase):
         self.assertEqual(len(joints), len(skeleton))
         self.assertEqual(len(self.calls_named("cmds.joint")), len(skeleton))
         created_at = {n.name: i for i, n in enumerate(joints)}
-        names = dict(zip([j["id"] for j in skeleton], am.maya_node_names([j["id"] for j in skeleton])))
+        _, xml_names = am.read_deformer_weights(os.path.join(self.dir, "bridge", "mesh.weights.xml"), skeleton)
+        names = dict(zip([j["id"] for j in skeleton], xml_names))
         for j in skeleton:
             node = _scene.scene.find(names[j["id"]])
             self.assertEqual(self.result["joints"][j["id"]], node.path)

@@ -49,7 +49,7 @@ def sparse_index(position, count):
 def without_written_files(text, folder):
     """The CLI's output without the "  weights -> FILE" lines of the files it wrote in `folder`."""
     return "".join(l for l in text.splitlines(True) if not l.rstrip("\n").endswith(tuple(
-        os.path.join(folder, f) for f in ("mesh.weights.json", "mesh.report.json", "mesh.skeleton.json"))))
+        os.path.join(folder, f) for f in ("mesh.weights.xml", "mesh.report.json", "mesh.skeleton.json"))))
 
 
 class ThroughTheModule(unittest.TestCase):

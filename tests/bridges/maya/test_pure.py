@@ -1,7 +1,8 @@
-"""The Maya bridge's parts that need no Maya: names, the OBJ in Maya's vertex order, reading the
-CLI's weights and skeleton files, the joint plan (parents first), jointOrient from a quaternion,
-the dense weight array in the skinCluster's influence order, and the summary's cases that
-test_module.py's runs against the CLI do not reach."""
+"""The Maya bridge's parts that need no Maya: the OBJ in Maya's vertex order, reading the CLI's
+weights and skeleton files, the joint plan (parents first, with the names autorig gives),
+jointOrient from a quaternion, and the dense weight array in the skinCluster's influence order.
+The joint names and the summary are autorig's own (the module's maya_node_names and
+SkinResult.summary, tested in tests/bridges/python and tests/skinning)."""
 import json
 import math
 import os
@@ -10,14 +11,6 @@ import unittest
 
 import support  # noqa: F401  (puts bridges/maya on the path)
 import autorig_maya as am
-
-
-class Names(unittest.TestCase):
-    def test_the_rule_of_the_deformer_weights_writer(self):
-        # The same cases as tests/skinning/test_maya_weights.cpp.
-        self.assertEqual(am.maya_node_names(["arm.L", "arm_L", "2nd joint", "arm-L", "ok_C_1"]),
-                         ["arm_L", "arm_L_1", "_2nd_joint", "arm_L_2", "ok_C_1"])
-        self.assertEqual(am.maya_node_name("épaule"), "__paule")  # UTF-8 bytes, as in C++
 
 
 class WriteObj(unittest.TestCase):
@@ -151,7 +144,7 @@ class JointPlan(unittest.TestCase):
     def test_parents_first_with_maya_names(self):
         joints = [joint("hand.L", "arm.L", (3, 0, 0)), joint("arm.L", "root", (1, 0, 0)),
                   joint("root", None), joint("tail", "root", (0, -1, 0))]
-        plan = am.joint_plan(joints)
+        plan = am.joint_plan(joints, ["hand_L", "arm_L", "root", "tail"])
         order = [p["id"] for p in plan]
         self.assertEqual(sorted(order), sorted(j["id"] for j in joints))
         for p in plan:
@@ -166,14 +159,17 @@ class JointPlan(unittest.TestCase):
         self.assertEqual(by_id["tail"]["orient"], (0.0, 0.0, 0.0))
 
     def test_names_follow_the_files_order_like_the_xml_writer(self):
-        # "a.b" comes first in the file, so it keeps "a_b" even though "a_b" is placed first.
-        plan = am.joint_plan([joint("a.b", "a_b"), joint("a_b", None)])
+        # The names are given in the file's order ("a.b" first keeps "a_b", as maya_node_names
+        # gives them), though "a_b" is placed first.
+        plan = am.joint_plan([joint("a.b", "a_b"), joint("a_b", None)], ["a_b", "a_b_1"])
         self.assertEqual([(p["id"], p["name"]) for p in plan], [("a_b", "a_b_1"), ("a.b", "a_b")])
 
     def test_refuses_missing_parents_cycles_and_duplicates(self):
         for bad in ([joint("a", "nobody")], [joint("a", "b"), joint("b", "a")], [joint("a", None), joint("a", None)]):
             with self.assertRaises(am.AutorigError):
-                am.joint_plan(bad)
+                am.joint_plan(bad, [j["id"] for j in bad])
+        with self.assertRaises(am.AutorigError):
+            am.joint_plan([joint("a", None)], ["a", "b"])  # a name per joint
 
 
 class DenseWeights(unittest.TestCase):
@@ -197,39 +193,6 @@ class DenseWeights(unittest.TestCase):
         with self.assertRaises(am.AutorigError) as e:
             am.dense_weights(am.read_weights_json(data), ["root_C", "a", "b"])
         self.assertIn("first: 3", str(e.exception))
-
-
-class Summary(unittest.TestCase):
-    """skin_summary() where no test mesh takes the CLI (tools/cli/skin_stage.cpp's skin_summary):
-    more than 40 flagged shells, a shell without a joint or candidates, one override."""
-
-    def report(self, flagged):
-        return {"format": "autorig-shell-report", "mesh": "|m|mShape", "strategy": "bone_fit",
-                "summary": {"vertices": 400, "vertices_in_no_shell": 0, "shells": 50, "flagged": len(flagged),
-                            "overridden": 1, "joints": 3},
-                "flagged": flagged, "shells": []}
-
-    def test_lists_the_first_40_flagged_shells(self):
-        flagged = [{"id": k, "joint": "a", "candidates": ["a", "b"], "confidence": 0.125, "welded_vertices": 8,
-                    "center": [0.5, 1e-7, 1234567.0], "reason": "near tie"} for k in range(42)]
-        flagged[1].update(joint=None, candidates=[], reason="")
-        lines = am.skin_summary(self.report(flagged), "brachur").splitlines()
-        self.assertEqual(lines[:5], [
-            "skinned |m|mShape: 400 vertices, 50 shells, 3 joints (brachur), strategy bone_fit",
-            "1 shell set by overrides",
-            "42 shells flagged for review:",
-            "  shell 0 (8 welded vertices, centre [0.5, 1e-07, 1.23457e+06]): a (confidence 0.12); candidates a, b: near tie",
-            "  shell 1 (8 welded vertices, centre [0.5, 1e-07, 1.23457e+06]): (none) (confidence 0.12); candidates none",
-        ])
-        self.assertEqual(len(lines), 3 + 40 + 1)
-        self.assertEqual(lines[-1], "  ... and 2 more (the report lists every shell)")
-
-    def test_no_rig_name_and_nothing_flagged(self):
-        report = self.report([])
-        report["summary"]["overridden"] = 0
-        self.assertEqual(am.skin_summary(report),
-                         "skinned |m|mShape: 400 vertices, 50 shells, 3 joints, strategy bone_fit\n"
-                         "no shell flagged for review\n")
 
 
 if __name__ == "__main__":

@@ -248,6 +248,24 @@ class TestMeshes(unittest.TestCase):
                          "<mesh>: at face_sizes: the face sizes add up to 5 indices, but 4 were given")
 
 
+class TestMayaNamesAndSummary(unittest.TestCase):
+    def test_maya_node_names_are_the_deformer_weights_writers(self):
+        # The same cases as tests/skinning/test_maya_weights.cpp; bytes of UTF-8, as in C++.
+        self.assertEqual(autorig.maya_node_names(["arm.L", "arm_L", "2nd joint", "arm-L", "ok_C_1"]),
+                         ["arm_L", "arm_L_1", "_2nd_joint", "arm_L_2", "ok_C_1"])
+        self.assertEqual(autorig.maya_node_names(["épaule"]), ["__paule"])
+        # In the order given: the first keeps the plain name.
+        self.assertEqual(autorig.maya_node_names(["a.b", "a_b"]), ["a_b", "a_b_1"])
+
+    def test_summary_names_the_mesh_and_counts(self):
+        # Its every line against the CLI's is tests/bridges/maya's test_module; here the first.
+        rig = biped()
+        r = autorig.rigid_skin(autorig.read_mesh(support.PIECES_OBJ), rig)
+        self.assertTrue(r.summary().startswith(
+            "skinned %s: 16 vertices, %d shells, %d joints (%s), strategy %s\n"
+            % (support.PIECES_OBJ, len(r.shells), len(rig), rig.name, r.strategy)), r.summary())
+
+
 class TestStrategiesAndOverrides(unittest.TestCase):
     def test_every_strategy(self):
         names = [s["name"] for s in autorig.strategies()]
