@@ -29,6 +29,7 @@
 #include "skinning/gltf_compact.h"
 #include "skinning/gltf_document.h"
 #include "skinning/gltf_io.h"
+#include "skinning/gltf_source.h"
 #include "skinning/gltf_weights_encode.h"
 
 namespace autorig {
@@ -52,8 +53,8 @@ struct SkinJoints {
   std::vector<std::vector<int>> appended;
 };
 
-SkinJoints skin_joints(const Document& doc, const SkinnedFile& file, const Weights& weights,
-                       std::size_t joint_count) {
+SkinJoints skin_joints(const Document& doc, const gltf_detail::ReskinState& state,
+                       const SkinnedFile& file, const Weights& weights, std::size_t joint_count) {
   const std::size_t skin_count = doc.skins.size();
   SkinJoints out{std::vector<std::vector<int>>(skin_count, std::vector<int>(joint_count, -1)),
                  std::vector<std::vector<int>>(skin_count)};
@@ -61,7 +62,7 @@ SkinJoints skin_joints(const Document& doc, const SkinnedFile& file, const Weigh
   std::vector<std::vector<int>>& appended = out.appended;
   for (std::size_t s = 0; s < skin_count; ++s)
     for (std::size_t k = 0; k < doc.skins[s].joints.size(); ++k) {
-      int j = doc.skeleton_of_node[doc.skins[s].joints[k]];
+      int j = state.skeleton_of_node[doc.skins[s].joints[k]];
       if (local[s][j] < 0) local[s][j] = static_cast<int>(k);
     }
   for (const SkinnedPrimitive& prim : file.primitives) {
@@ -101,9 +102,9 @@ std::vector<unsigned char> kept_inverse_binds(const Document& doc, std::size_t s
 
 // Appends each skin's new joints to it, and gives a new inverseBindMatrices accessor to a skin
 // that gained joints or had none; the accessors replaced are added to `replaced`.
-void extend_skins(const Document& doc, const SkinnedFile& file, const SkinJoints& joints_of,
-                  json& out, NewViews& added, std::vector<std::size_t>& replaced,
-                  const std::string& path) {
+void extend_skins(const Document& doc, const gltf_detail::ReskinState& state,
+                  const SkinnedFile& file, const SkinJoints& joints_of, json& out, NewViews& added,
+                  std::vector<std::size_t>& replaced, const std::string& path) {
   const std::vector<std::vector<int>>& appended = joints_of.appended;
   for (std::size_t s = 0; s < doc.skins.size(); ++s) {
     const std::size_t total = doc.skins[s].joints.size() + appended[s].size();
@@ -111,14 +112,15 @@ void extend_skins(const Document& doc, const SkinnedFile& file, const SkinJoints
       throw Error(path, gltf_detail::pointer("skins", s), "more than 65536 joints in one skin");
     // A skin without inverseBindMatrices gets the ones the reader took (gltf_read.cpp).
     static const std::vector<float> none;
-    const std::vector<float>& repaired = s < doc.repaired_ibm.size() ? doc.repaired_ibm[s] : none;
+    const std::vector<float>& repaired =
+        s < state.repaired_ibm.size() ? state.repaired_ibm[s] : none;
     if (appended[s].empty() && repaired.empty()) continue;
     std::vector<unsigned char> matrices = kept_inverse_binds(doc, s, total, repaired);
     const gltf_detail::Skin& skin = doc.skins[s];
     json& joints = out["skins"][s]["joints"];
     for (int j : appended[s]) {
       // The joint's bind matrix in this skin's mesh space is inverse(to_ref) * bind; its inverse:
-      append_matrix(matrices, doc.joint_bind[j].inverse() * doc.to_ref[s]);
+      append_matrix(matrices, state.joint_bind[j].inverse() * state.to_ref[s]);
       joints.push_back(file.joint_node[j]);
     }
     if (skin.inverse_bind_matrices >= 0) replaced.push_back(skin.inverse_bind_matrices);
@@ -175,7 +177,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
   if (!file.document)
     throw Error(path, "",
                 "the skinned file has no document to rewrite (it was not read from glTF)");
-  const Document& doc = *std::static_pointer_cast<const Document>(file.document);
+  const Document& doc = *file.document->document;
+  const gltf_detail::ReskinState& state = file.document->state;
   const std::size_t joint_count = file.rig.skeleton.size();
   gltf_detail::check_weights(weights, file.mesh.vertex_count(), joint_count, path);
 
@@ -184,8 +187,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
   std::vector<std::size_t> replaced;  // input accessors the edit stops using
   if (!out.contains("accessors")) out["accessors"] = json::array();
   if (!out.contains("bufferViews")) out["bufferViews"] = json::array();
-  const SkinJoints joints_of = skin_joints(doc, file, weights, joint_count);
-  extend_skins(doc, file, joints_of, out, added, replaced, path);
+  const SkinJoints joints_of = skin_joints(doc, state, file, weights, joint_count);
+  extend_skins(doc, state, file, joints_of, out, added, replaced, path);
   set_primitive_weights(doc, file, weights, joints_of, out, added, replaced);
 
   // The input's buffers become the one GLB buffer, without what the old weights used.
