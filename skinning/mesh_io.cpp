@@ -11,10 +11,10 @@
 // - PLY: faithful (faces passed as written, binary truncation detected), except that a bad
 //   number in an ASCII file silently reads as 0.
 // And any reader into an OpenMesh PolyMesh refuses faces that would make a complex edge or vertex,
-// or duplicates their vertices at the end. So: OBJ, OFF and STL are parsed here (they are small
-// text or fixed-layout formats); PLY goes through OpenMesh's reader into our own importer (no
-// topology, so nothing is refused or duplicated), with the header and, for ASCII, the body's
-// numbers checked here first (ply_reader.cpp).
+// or duplicates their vertices at the end. So every reader is our own (mesh_readers.h): OBJ, OFF
+// and STL are small text or fixed-layout formats, and the PLY reader, which had to parse the
+// header and walk the body to check them anyway, decodes the body in the same pass
+// (ply_reader.cpp). No reader builds topology, so no face is refused and no vertex duplicated.
 #include "skinning/mesh_io.h"
 
 #include <algorithm>
