@@ -53,5 +53,8 @@ void write_reskinned_glb(const SkinnedFile& file, const Weights& weights, Staged
 // inverse bind matrices, JOINTS_0/WEIGHTS_0 from `weights`.
 void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
                        const std::string& path);
+// The same into an output the caller commits.
+void write_skinned_glb(const Mesh& mesh, const Rig& rig, const Weights& weights,
+                       StagedFile& output);
 
 }  // namespace autorig
