@@ -119,17 +119,20 @@ std::vector<Vec3> ModuleGuides::chain(const std::string& key,
     } else if (!spread.empty()) {
       out[i] = spread[i];
     } else {
-      std::string where = key.empty()
-                              ? std::string("\"start\" and \"end\" (or \"points\")")
-                              : fmt::format("\"{}\": {{\"start\", \"end\"}} (or \"points\")", key);
-      throw Error(
-          file, pointer,
-          fmt::format("nothing places joint '{}': expected guides {} or a position for the joint "
-                      "under \"joints\"",
-                      ids[i], where));
+      nothing_places(
+          ids[i], key.empty()
+                      ? std::string("guides \"start\" and \"end\" (or \"points\")")
+                      : fmt::format("guides \"{}\": {{\"start\", \"end\"}} (or \"points\")", key));
     }
   }
   return out;
+}
+
+void ModuleGuides::nothing_places(const std::string& id, const std::string& expected) const {
+  throw Error(file, pointer,
+              fmt::format("nothing places joint '{}': expected {} or a position for the joint "
+                          "under \"joints\"",
+                          id, expected));
 }
 
 void parse_guides(const json& guides, const std::string& file, const std::string& pointer,

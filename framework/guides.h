@@ -45,6 +45,9 @@ struct ModuleGuides {
   // Positions of a chain's joints `ids`: per-joint guides win, the rest are spread along the line
   // of `key`. Throws Error naming the first joint that nothing places.
   std::vector<Vec3> chain(const std::string& key, const std::vector<std::string>& ids) const;
+  // Throws the Error for a joint that nothing places: "expected `expected` or a position for the
+  // joint under "joints"".
+  [[noreturn]] void nothing_places(const std::string& id, const std::string& expected) const;
 };
 
 // Parses one guides object: {"start", "end"} | {"points"} for the main chain, "joints" (by label

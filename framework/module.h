@@ -1,7 +1,8 @@
 // Modules: the editable parts of a rig (after Rigify's rig types and mGear's components).
 //   ModuleBase  - identity (type, name, side, parent), options, naming, placement from guides;
+//                 modules of a fixed shape (root, head, hand, the limbs) derive from it directly;
 //   ModuleBasic - adds one idea: a chain of `length` joints and an end (finger, spine, tail ...);
-//   specific modules extend a basic one (a human arm adds corrective shoulder joints).
+//                 a claw is two such chains of one length on a base joint.
 // A module only describes joints: their IDs in chain order, how they hang together, and where the
 // guides put them. The framework's builder turns all modules into one Skeleton and its chains.
 #pragma once
@@ -83,12 +84,30 @@ class ModuleBase {
   // A joint ID of this module: the naming pattern filled with (name, side, label).
   std::string id(const std::string& label) const;
   std::string id(const std::string& name, Side side, const std::string& label) const;
+  // Labels "1" ... "n" and the end label.
+  std::vector<std::string> numbered_labels(int n) const;
   // A chain of labelled joints named after this module (or after `name`, for sub-chains).
   ChainDef make_chain(const std::string& key, const std::vector<std::string>& labels,
                       const std::string& attach = "", const std::string& name = "") const;
   // The default placement of one chain, used by place().
   static void place_chain(const ModuleGuides& guides, const ChainDef& chain,
                           std::map<std::string, Vec3>& out);
+
+  // A guide that can place a single joint no guide line spreads (a claw's base, a twist joint, an
+  // eye): the point of a key, or the first or last point of a key's line ("" = the main line).
+  struct GuideSource {
+    enum class Kind { point, line_start, line_end };
+    Kind kind;
+    std::string key;
+    static GuideSource point(std::string key) { return {Kind::point, std::move(key)}; }
+    static GuideSource line_start(std::string key) { return {Kind::line_start, std::move(key)}; }
+    static GuideSource line_end(std::string key) { return {Kind::line_end, std::move(key)}; }
+  };
+  // Where such a joint goes: its own per-joint guide, else the first of `sources` the guides give;
+  // nothing when none of them is given (the module then derives it, or reports it missing).
+  static std::optional<Vec3> guided_position(const ModuleGuides& guides,
+                                             const std::string& joint_id,
+                                             const std::vector<GuideSource>& sources);
 
  private:
   ModuleSpec spec_;
@@ -105,10 +124,6 @@ class ModuleBasic : public ModuleBase {
 
   int length() const { return options().integer("length"); }
   std::vector<ChainDef> chains() const override;
-
- protected:
-  // Labels "1" ... "n" and the end label.
-  std::vector<std::string> numbered_labels(int n) const;
 };
 
 }  // namespace autorig

@@ -1,9 +1,6 @@
 // claw: a crustacean's pincer on the module's parent (a wrist): a base joint and two opposed
 // fingers hanging from it, claw_L_upper_1 ... claw_L_upper_end and claw_L_lower_1 ...
 // claw_L_lower_end. Guides: the point "base" and the lines "upper" and "lower".
-#include <fmt/format.h>
-
-#include "framework/error.h"
 #include "framework/registry.h"
 
 namespace autorig {
@@ -20,20 +17,10 @@ class Claw : public ModuleBasic {
 
   std::map<std::string, Vec3> place(const ModuleGuides& guides) const override {
     const std::string base = id("base");
-    std::map<std::string, Vec3> out;
-    if (auto p = guides.joint(base)) {
-      out[base] = *p;
-    } else if (auto q = guides.point("base")) {
-      out[base] = *q;
-    } else if (const GuideLine* line = guides.line("")) {
-      out[base] = line->points.front();
-    } else {
-      throw Error(
-          guides.file, guides.pointer,
-          fmt::format("nothing places joint '{}': expected a guide point \"base\": [x, y, z] or a "
-                      "position for the joint under \"joints\"",
-                      base));
-    }
+    std::optional<Vec3> at =
+        guided_position(guides, base, {GuideSource::point("base"), GuideSource::line_start("")});
+    if (!at) guides.nothing_places(base, "a guide point \"base\": [x, y, z]");
+    std::map<std::string, Vec3> out = {{base, *at}};
     place_chain(guides, finger("upper"), out);
     place_chain(guides, finger("lower"), out);
     return out;

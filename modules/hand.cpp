@@ -12,9 +12,9 @@
 namespace autorig {
 namespace {
 
-class Hand : public ModuleBasic {
+class Hand : public ModuleBase {
  public:
-  Hand(ModuleSpec spec, const Naming& naming) : ModuleBasic(std::move(spec), naming) { check(); }
+  Hand(ModuleSpec spec, const Naming& naming) : ModuleBase(std::move(spec), naming) { check(); }
 
   std::vector<ChainDef> chains() const override {
     std::vector<std::string> fingers = options().strings("fingers");
@@ -64,21 +64,13 @@ class Hand : public ModuleBasic {
 };
 
 std::vector<OptionSpec> hand_options() {
-  // options.h has no builders for lists, so these two are filled in field by field.
-  OptionSpec fingers;
-  fingers.name = "fingers";
-  fingers.type = OptionType::string_list;
-  fingers.default_value = nlohmann::json::array({"thumb", "index", "middle", "ring", "pinky"});
-  fingers.help = "the fingers, thumb included, in order; each name is also the finger's guide key";
-  OptionSpec lengths;
-  lengths.name = "finger_lengths";
-  lengths.type = OptionType::integer_list;
-  lengths.default_value = nlohmann::json::array({2, 3, 3, 3, 3});
-  lengths.help =
-      "joints of each finger, not counting its end joint: one per finger, or one for all";
-  lengths.minimum = 1;
-  lengths.maximum = 1000;
-  return {fingers, lengths};
+  return {string_list_option(
+              "fingers", nlohmann::json::array({"thumb", "index", "middle", "ring", "pinky"}),
+              "the fingers, thumb included, in order; each name is also the finger's guide key"),
+          integer_list_option(
+              "finger_lengths", nlohmann::json::array({2, 3, 3, 3, 3}),
+              "joints of each finger, not counting its end joint: one per finger, or one for all",
+              1, 1000)};
 }
 
 }  // namespace

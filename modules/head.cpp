@@ -1,18 +1,15 @@
 // head: the head joint and an end at the top of the skull, with an optional jaw (jaw, jaw_end) and
 // eyes (head_L_eye, head_R_eye) hanging from the head joint. The left eye comes from the guide
 // point "eye"; the right one is its mirror image across X = 0 unless it has a position of its own.
-#include <fmt/format.h>
-
-#include "framework/error.h"
 #include "framework/orientation.h"
 #include "framework/registry.h"
 
 namespace autorig {
 namespace {
 
-class Head : public ModuleBasic {
+class Head : public ModuleBase {
  public:
-  using ModuleBasic::ModuleBasic;
+  using ModuleBase::ModuleBase;
 
   std::vector<ChainDef> chains() const override {
     std::vector<ChainDef> out = {make_chain("", {"", naming().end_label})};
@@ -35,32 +32,26 @@ class Head : public ModuleBasic {
     for (const ChainDef& chain : chains())
       if (chain.key == "" || chain.key == "jaw") place_chain(guides, chain, out);
     if (!options().boolean("eyes")) return out;
+    // An eye's own guide is a point under its chain's key ("eye_left"); the left one may also be
+    // the point "eye", and the right one the left one's mirror image.
     const std::string left = id(name(), Side::left, "eye"), right = id(name(), Side::right, "eye");
-    std::optional<Vec3> left_eye = eye_guide(guides, Side::left);
-    if (!left_eye) left_eye = guides.point("eye");
-    if (!left_eye)
-      throw Error(
-          guides.file, guides.pointer,
-          fmt::format("nothing places joint '{}': expected a guide point \"eye\": [x, y, z] "
-                      "(the left eye) or a position for the joint under \"joints\"",
-                      left));
+    std::optional<Vec3> left_eye = guided_position(
+        guides, left, {GuideSource::point(eye_key(Side::left)), GuideSource::point("eye")});
+    if (!left_eye) guides.nothing_places(left, "a guide point \"eye\": [x, y, z] (the left eye)");
     out[left] = *left_eye;
-    std::optional<Vec3> right_eye = eye_guide(guides, Side::right);
-    out[right] = right_eye ? *right_eye : mirror_position(*left_eye);
+    out[right] = guided_position(guides, right, {GuideSource::point(eye_key(Side::right))})
+                     .value_or(mirror_position(*left_eye));
     return out;
   }
 
  private:
-  // An eye's own guide: its per-joint position, or a point under its chain's key ("eye_left").
-  std::optional<Vec3> eye_guide(const ModuleGuides& guides, Side eye_side) const {
-    if (auto p = guides.joint(id(name(), eye_side, "eye"))) return p;
-    return guides.point(std::string("eye_") + side_name(eye_side));
-  }
+  // The guide key of an eye's chain: "eye_left", "eye_right".
+  static std::string eye_key(Side eye_side) { return std::string("eye_") + side_name(eye_side); }
 
   // One eye: a one-joint chain on the head joint, named with the eye's own side.
   ChainDef eye_chain(Side eye_side) const {
     ChainDef chain;
-    chain.key = std::string("eye_") + side_name(eye_side);
+    chain.key = eye_key(eye_side);
     chain.labels = {chain.key};  // "eye_left": unique in the module, so "joints" guides can use it
     chain.ids = {id(name(), eye_side, "eye")};
     chain.attach = id("");

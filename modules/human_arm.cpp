@@ -44,7 +44,7 @@ class HumanArm : public ModuleLimb {
     const Vec3 offsets[] = {reach * forward, -reach * forward, reach * up};
     std::vector<std::string> labels = corrective_labels();
     for (std::size_t i = 0; i < labels.size(); ++i)
-      out[id(labels[i])] = guided_or(guides, labels[i], id(labels[i]), shoulder + offsets[i]);
+      out[id(labels[i])] = guided_or(guides, labels[i], shoulder + offsets[i]);
     return out;
   }
 

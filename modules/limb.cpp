@@ -27,12 +27,11 @@ std::vector<ChainDef> ModuleLimb::chains() const {
   return out;
 }
 
-Vec3 ModuleLimb::guided_or(const ModuleGuides& guides, const std::string& key,
-                           const std::string& joint_id, const Vec3& derived) {
-  if (auto p = guides.joint(joint_id)) return *p;
-  if (auto p = guides.point(key)) return *p;
-  if (const GuideLine* line = guides.line(key)) return line->points.front();
-  return derived;
+Vec3 ModuleLimb::guided_or(const ModuleGuides& guides, const std::string& label,
+                           const Vec3& derived) const {
+  return guided_position(guides, id(label),
+                         {GuideSource::point(label), GuideSource::line_start(label)})
+      .value_or(derived);
 }
 
 std::map<std::string, Vec3> ModuleLimb::place(const ModuleGuides& guides) const {
@@ -44,7 +43,7 @@ std::map<std::string, Vec3> ModuleLimb::place(const ModuleGuides& guides) const 
     const Vec3 to = out.at(id(segment.to));
     for (std::size_t k = 0; k < labels.size(); ++k) {
       double t = static_cast<double>(k + 1) / static_cast<double>(labels.size() + 1);
-      out[id(labels[k])] = guided_or(guides, labels[k], id(labels[k]), from + t * (to - from));
+      out[id(labels[k])] = guided_or(guides, labels[k], from + t * (to - from));
     }
   }
   return out;

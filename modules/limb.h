@@ -12,9 +12,9 @@
 
 namespace autorig {
 
-class ModuleLimb : public ModuleBasic {
+class ModuleLimb : public ModuleBase {
  public:
-  using ModuleBasic::ModuleBasic;
+  using ModuleBase::ModuleBase;
 
   // The declaration of the twist option, for a limb type that has one.
   static OptionSpec twist_option(const std::string& segments);
@@ -43,10 +43,9 @@ class ModuleLimb : public ModuleBasic {
 
   // The labels of one segment's twist joints.
   std::vector<std::string> twist_labels(const TwistSegment& segment) const;
-  // Where a derived one-joint chain goes: its per-joint guide, else a point (or the start of a
-  // line) under its guide key, else `derived`.
-  static Vec3 guided_or(const ModuleGuides& guides, const std::string& key, const std::string& id,
-                        const Vec3& derived);
+  // Where a derived one-joint chain of `label` goes: its per-joint guide, else a point (or the
+  // start of a line) under its label, else `derived`.
+  Vec3 guided_or(const ModuleGuides& guides, const std::string& label, const Vec3& derived) const;
 };
 
 }  // namespace autorig

@@ -1,16 +1,13 @@
 // root: the rig's top joint on the ground (root_C) and the centre of gravity above it (root_C_cog),
 // which the spine and legs hang from. The root sits at the origin unless a guide moves it.
-#include <fmt/format.h>
-
-#include "framework/error.h"
 #include "framework/registry.h"
 
 namespace autorig {
 namespace {
 
-class Root : public ModuleBasic {
+class Root : public ModuleBase {
  public:
-  using ModuleBasic::ModuleBasic;
+  using ModuleBase::ModuleBase;
 
   std::vector<ChainDef> chains() const override { return {make_chain("", {"", "cog"})}; }
   std::vector<std::string> extra_guide_keys() const override { return {"cog"}; }
@@ -18,29 +15,16 @@ class Root : public ModuleBasic {
   bool deforms(const std::string& label) const override { return label != ""; }
 
   std::map<std::string, Vec3> place(const ModuleGuides& guides) const override {
+    // The main line runs from the root to the cog.
     const std::string root = id(""), cog = id("cog");
-    const GuideLine* line = guides.line("");
-    std::map<std::string, Vec3> out;
-    if (auto p = guides.joint(root)) {
-      out[root] = *p;
-    } else {
-      out[root] = line ? line->points.front() : Vec3::Zero();
-    }
-    if (auto p = guides.joint(cog)) {
-      out[cog] = *p;
-    } else if (auto q = guides.point("cog")) {
-      out[cog] = *q;
-    } else if (line) {
-      out[cog] = line->points.back();
-    } else {
-      throw Error(
-          guides.file, guides.pointer,
-          fmt::format(
-              "nothing places joint '{}': expected a guide point \"cog\": [x, y, z], \"start\" "
-              "and \"end\" (root, cog), or a position for the joint under \"joints\"",
-              cog));
-    }
-    return out;
+    std::optional<Vec3> cog_at =
+        guided_position(guides, cog, {GuideSource::point("cog"), GuideSource::line_end("")});
+    if (!cog_at)
+      guides.nothing_places(cog,
+                            "a guide point \"cog\": [x, y, z], \"start\" and \"end\" (root, cog),");
+    return {
+        {root, guided_position(guides, root, {GuideSource::line_start("")}).value_or(Vec3::Zero())},
+        {cog, *cog_at}};
   }
 };
 
