@@ -7,18 +7,10 @@
 #include <optional>
 #include <string>
 
-#include "framework/chain.h"
+#include "framework/rig.h"
 #include "framework/rig_template.h"
-#include "framework/skeleton.h"
 
 namespace autorig {
-
-struct Rig {
-  std::string name;
-  Skeleton skeleton;
-  ChainSet chains;
-  AxisConvention axes;
-};
 
 Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides = nullptr);
 

@@ -1,9 +1,6 @@
 #include "framework/skeleton_json.h"
 
-#include <unistd.h>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include <fmt/format.h>
 
@@ -13,7 +10,6 @@ namespace autorig {
 
 using nlohmann::json;
 using nlohmann::ordered_json;
-namespace fs = std::filesystem;
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framework/builder.h"
+#include "framework/rig.h"
 
 namespace autorig {
 
