@@ -431,6 +431,7 @@ class Builder {
       chains.push_back(std::move(c));
     }
     rig.chains = ChainSet(rig.skeleton, std::move(chains));
+    mark_chain_end_markers(rig.skeleton, rig.chains);
     return rig;
   }
 };

@@ -44,6 +44,18 @@ int ChainSet::next(int joint) const {
   return joint;
 }
 
+void mark_chain_end_markers(Skeleton& skeleton, const ChainSet& chains) {
+  std::vector<bool> has_child(skeleton.size(), false);
+  for (const Joint& joint : skeleton.joints())
+    if (joint.parent >= 0) has_child[joint.parent] = true;
+  for (int j = 0; j < static_cast<int>(skeleton.size()); ++j) {
+    // A chain's first joint has as previous the joint it hangs from (or itself, at the root).
+    const int before = chains.previous(j);
+    const bool first_of_chain = before == j || chains.next(before) != j;
+    skeleton[j].chain_end_marker = !skeleton[j].module.empty() && !has_child[j] && !first_of_chain;
+  }
+}
+
 std::vector<Chain> chains_from_hierarchy(const Skeleton& skeleton) {
   std::vector<std::vector<int>> children(skeleton.size());
   for (std::size_t j = 0; j < skeleton.size(); ++j)

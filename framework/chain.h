@@ -39,6 +39,11 @@ class ChainSet {
   std::vector<int> chain_of_, position_in_chain_;
 };
 
+// Sets Joint::chain_end_marker on the joints of a skeleton made by modules that only end a chain:
+// a leaf that is not its chain's first joint (so the last one of a chain of two or more). A joint
+// without a module (an imported skeleton) is never one.
+void mark_chain_end_markers(Skeleton& skeleton, const ChainSet& chains);
+
 // Chains for a skeleton that came without modules (an imported file): a joint with exactly one
 // child continues its chain; a joint with several children ends its chain and each child starts a
 // new one attached to it (a branch); a leaf ends its chain. Chains are listed in skeleton order.

@@ -23,6 +23,11 @@ struct Joint {
   // False for a control joint that moves other joints but never the mesh (a rig's placement root on
   // the ground); skinning gives it no shell.
   bool deform = true;
+  // True for a template chain's end marker (finger_L_end, a leg's toe): where its chain's last bone
+  // stops. It moves nothing of its own (no joint hangs from it). Set by the builder and when a
+  // skeleton file is read (mark_chain_end_markers in chain.h), not written to the file; false in an
+  // imported skeleton, where a leaf may be a bone of its own.
+  bool chain_end_marker = false;
 };
 
 class Skeleton {

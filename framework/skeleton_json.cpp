@@ -171,6 +171,7 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
   } catch (const Error& e) {
     fail("/chains", e.message());
   }
+  mark_chain_end_markers(rig.skeleton, rig.chains);
   return rig;
 }
 

@@ -1,6 +1,8 @@
 // The rig templates shipped in configs/, built with their guides: the joints must land where the
 // anatomy says (arms out to the sides, claws on the lower wrists, the tail back and down ...).
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "framework/builder.h"
 #include "framework/rig_template.h"
@@ -9,6 +11,29 @@
 
 namespace autorig::testing {
 namespace {
+
+// The rig templates in configs/ by name: every *.json there but guides and the schema.
+std::vector<std::string> config_names() {
+  std::vector<std::string> names;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(AUTORIG_SOURCE_DIR) + "/configs")) {
+    const std::string file = entry.path().filename().string();
+    if (entry.path().extension() != ".json" || file.find(".guides.") != std::string::npos ||
+        file.find(".schema.") != std::string::npos)
+      continue;
+    names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// Skinning's guess of a template chain's end marker before the builder said so: a leaf made by a
+// module that its chain reaches from the joint before it.
+bool guessed_end_marker(const Rig& rig, int j) {
+  const int before = rig.chains.previous(j);
+  return rig.skeleton.children(j).empty() && !rig.skeleton[j].module.empty() && before != j &&
+         rig.chains.next(before) == j;
+}
 
 Rig build_config(const std::string& name) {
   const std::string dir = std::string(AUTORIG_SOURCE_DIR) + "/configs/";
@@ -153,6 +178,34 @@ TEST(Configs, OnlyTheRootsPlacementJointMovesNoMeshAndTheSkeletonFileSaysSo) {
     for (std::size_t i = 0; i < rig.skeleton.size(); ++i)
       EXPECT_EQ(back.skeleton[i].deform, rig.skeleton[i].deform);
   }
+}
+
+TEST(Configs, ChainEndMarkersAreTheLeavesAModulesChainEndsOnInEveryTemplateAndItsSkeletonFile) {
+  const std::vector<std::string> names = config_names();
+  ASSERT_GE(names.size(), 3u) << "configs/ holds fewer rig templates than the three it ships";
+  for (const std::string& name : names) {
+    const Rig rig = build_config(name);
+    const Rig back =
+        rig_from_skeleton_json(nlohmann::json::parse(skeleton_to_text(rig)), name + ".json");
+    ASSERT_EQ(back.skeleton.size(), rig.skeleton.size());
+    int markers = 0;
+    for (int j = 0; j < static_cast<int>(rig.skeleton.size()); ++j) {
+      EXPECT_EQ(rig.skeleton[j].chain_end_marker, guessed_end_marker(rig, j))
+          << name << " " << rig.skeleton[j].id;
+      EXPECT_EQ(back.skeleton[j].chain_end_marker, guessed_end_marker(back, j))
+          << name << " " << back.skeleton[j].id << " read back";
+      markers += rig.skeleton[j].chain_end_marker;
+    }
+    EXPECT_GT(markers, 0) << name;
+  }
+}
+
+TEST(Configs, ASkeletonFileWithoutModulesLikeAnImportedOneHasNoChainEndMarkers) {
+  nlohmann::json file = nlohmann::json::parse(skeleton_to_text(build_config("brachur")));
+  for (nlohmann::json& joint : file["joints"]) joint["module"] = "";
+  file.erase("chains");  // chains from the hierarchy, as for an imported skeleton
+  const Rig rig = rig_from_skeleton_json(file, "imported.skeleton.json");
+  for (const Joint& joint : rig.skeleton.joints()) EXPECT_FALSE(joint.chain_end_marker) << joint.id;
 }
 
 }  // namespace autorig::testing
