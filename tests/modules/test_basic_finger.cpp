@@ -1,47 +1,10 @@
+// basic_finger: what the shared tests of every basic chain type (test_basic_types.cpp) do not cover.
 #include "module_test_helpers.h"
 
 namespace autorig::testing {
 namespace {
 
 using Ids = std::vector<std::string>;
-
-TEST(BasicFinger, LengthThreeGivesThreeJointsAndAnEnd) {
-  auto finger = create_module("basic_finger", "finger", Side::left, {{"length", 3}});
-  EXPECT_EQ(ids_of(*finger), (Ids{"finger_L_1", "finger_L_2", "finger_L_3", "finger_L_end"}));
-}
-
-TEST(BasicFinger, DefaultLengthIsThree) {
-  auto finger = create_module("basic_finger", "finger", Side::left);
-  EXPECT_EQ(finger->options().integer("length"), 3);
-  EXPECT_EQ(ids_of(*finger).size(), 4u);
-}
-
-TEST(BasicFinger, LengthOneGivesOneJointAndAnEnd) {
-  auto finger = create_module("basic_finger", "finger", Side::right, {{"length", 1}});
-  EXPECT_EQ(ids_of(*finger), (Ids{"finger_R_1", "finger_R_end"}));
-}
-
-TEST(BasicFinger, LengthTwoGivesTwoJointsAndAnEnd) {
-  auto finger = create_module("basic_finger", "finger", Side::left, {{"length", 2}});
-  EXPECT_EQ(ids_of(*finger), (Ids{"finger_L_1", "finger_L_2", "finger_L_end"}));
-}
-
-TEST(BasicFinger, LengthSevenNumbersItsJointsFromOneToSeven) {
-  auto finger = create_module("basic_finger", "finger", Side::left, {{"length", 7}});
-  EXPECT_EQ(ids_of(*finger), (Ids{"finger_L_1", "finger_L_2", "finger_L_3", "finger_L_4",
-                                  "finger_L_5", "finger_L_6", "finger_L_7", "finger_L_end"}));
-}
-
-TEST(BasicFinger, IsOneChainHangingFromTheModulesParent) {
-  auto finger =
-      create_module("basic_finger", "finger", Side::left, {{"length", 7}}, "hand_L_wrist");
-  auto chains = finger->chains();
-  ASSERT_EQ(chains.size(), 1u);
-  EXPECT_EQ(chains[0].key, "");
-  EXPECT_EQ(chains[0].attach, "");
-  EXPECT_EQ(chains[0].labels, (Ids{"1", "2", "3", "4", "5", "6", "7", "end"}));
-  EXPECT_EQ(finger->spec().parent, "hand_L_wrist");
-}
 
 TEST(BasicFinger, NamingPatternPaddingAndEndLabelComeFromTheTemplate) {
   Naming naming;
@@ -76,10 +39,6 @@ TEST(BasicFinger, UnguidedFingerIsAnErrorNamingTheJoint) {
   auto finger = create_module("basic_finger", "finger", Side::left, {{"length", 2}});
   std::string message = error_of([&] { place(*finger, json::object()); });
   EXPECT_NE(message.find("finger_L_1"), std::string::npos) << message;
-}
-
-TEST(BasicFinger, LengthZeroIsAnError) {
-  EXPECT_THROW(create_module("basic_finger", "finger", Side::left, {{"length", 0}}), Error);
 }
 
 TEST(BasicFinger, LengthThatIsNotAnIntegerIsAnError) {

@@ -1,38 +1,8 @@
+// basic_tail: what the shared tests of every basic chain type (test_basic_types.cpp) do not cover.
 #include "module_test_helpers.h"
 
 namespace autorig::testing {
 namespace {
-
-using Ids = std::vector<std::string>;
-
-TEST(BasicTail, DefaultLengthIsEightJointsAndAnEnd) {
-  auto tail = create_module("basic_tail", "tail", Side::center);
-  EXPECT_EQ(ids_of(*tail), (Ids{"tail_C_1", "tail_C_2", "tail_C_3", "tail_C_4", "tail_C_5",
-                                "tail_C_6", "tail_C_7", "tail_C_8", "tail_C_end"}));
-}
-
-TEST(BasicTail, LengthOneGivesOneJointAndAnEnd) {
-  auto tail = create_module("basic_tail", "tail", Side::center, {{"length", 1}});
-  EXPECT_EQ(ids_of(*tail), (Ids{"tail_C_1", "tail_C_end"}));
-}
-
-TEST(BasicTail, LengthTwoGivesTwoJointsAndAnEnd) {
-  auto tail = create_module("basic_tail", "tail", Side::center, {{"length", 2}});
-  EXPECT_EQ(ids_of(*tail), (Ids{"tail_C_1", "tail_C_2", "tail_C_end"}));
-}
-
-TEST(BasicTail, LengthSevenGivesSevenJointsAndAnEndInOneChain) {
-  auto tail = create_module("basic_tail", "tail", Side::center, {{"length", 7}});
-  auto chains = tail->chains();
-  ASSERT_EQ(chains.size(), 1u);
-  EXPECT_EQ(chains[0].attach, "");
-  EXPECT_EQ(chains[0].ids, (Ids{"tail_C_1", "tail_C_2", "tail_C_3", "tail_C_4", "tail_C_5",
-                                "tail_C_6", "tail_C_7", "tail_C_end"}));
-}
-
-TEST(BasicTail, LengthZeroIsAnError) {
-  EXPECT_THROW(create_module("basic_tail", "tail", Side::center, {{"length", 0}}), Error);
-}
 
 TEST(BasicTail, EveryJointCanBePlacedByItsFullId) {
   auto tail = create_module("basic_tail", "tail", Side::center, {{"length", 1}});
