@@ -16,13 +16,12 @@ ChainSet::ChainSet(const Skeleton& skeleton, std::vector<Chain> chains)
       int j = chain.joints[k];
       if (j < 0 || j >= static_cast<int>(skeleton.size()))
         throw Error("", "chain " + chain.name, "refers to a joint outside the skeleton");
-      auto uj = static_cast<std::size_t>(j);
-      if (chain_of_[uj] >= 0)
+      if (chain_of_[j] >= 0)
         throw Error("", "chain " + chain.name,
-                    "joint '" + skeleton[uj].id + "' is already in chain '" +
-                        chains_[chain_of_[uj]].name + "'");
-      chain_of_[uj] = static_cast<int>(c);
-      position_in_chain_[uj] = static_cast<int>(k);
+                    "joint '" + skeleton[j].id + "' is already in chain '" +
+                        chains_[chain_of_[j]].name + "'");
+      chain_of_[j] = static_cast<int>(c);
+      position_in_chain_[j] = static_cast<int>(k);
     }
   }
   for (std::size_t j = 0; j < skeleton.size(); ++j)

@@ -22,8 +22,7 @@ Side opposite(Side side) {
 
 std::string Naming::number(int n) const {
   std::string digits = std::to_string(n);
-  if (static_cast<int>(digits.size()) < padding)
-    digits.insert(0, static_cast<std::size_t>(padding) - digits.size(), '0');
+  if (static_cast<int>(digits.size()) < padding) digits.insert(0, padding - digits.size(), '0');
   return digits;
 }
 

@@ -71,9 +71,7 @@ std::vector<Quat> orient_chain(const std::vector<Vec3>& positions, const AxisCon
     scale += a.norm() * b.norm();
   };
   if (plane.size() == 3) {
-    add_bend(positions.at(static_cast<std::size_t>(plane[0])),
-             positions.at(static_cast<std::size_t>(plane[1])),
-             positions.at(static_cast<std::size_t>(plane[2])));
+    add_bend(positions.at(plane[0]), positions.at(plane[1]), positions.at(plane[2]));
   } else {
     for (std::size_t i = 1; i + 1 < n; ++i)
       add_bend(positions[i - 1], positions[i], positions[i + 1]);

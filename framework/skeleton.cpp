@@ -33,18 +33,18 @@ int Skeleton::index(const std::string& id) const {
 
 std::vector<int> Skeleton::children(int joint) const {
   std::vector<int> out;
-  for (std::size_t i = static_cast<std::size_t>(joint) + 1; i < joints_.size(); ++i)
+  for (std::size_t i = joint + 1; i < joints_.size(); ++i)
     if (joints_[i].parent == joint) out.push_back(static_cast<int>(i));
   return out;
 }
 
 Transform Skeleton::world(int joint) const {
-  const Joint& j = joints_.at(static_cast<std::size_t>(joint));
+  const Joint& j = joints_.at(joint);
   return {j.position, j.orientation};
 }
 
 Transform Skeleton::local(int joint) const {
-  const Joint& j = joints_.at(static_cast<std::size_t>(joint));
+  const Joint& j = joints_.at(joint);
   if (j.parent < 0) return world(joint);
   return world(j.parent).inverse() * world(joint);
 }
