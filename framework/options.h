@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framework/closest_word.h"
+
 namespace autorig {
 
 enum class OptionType { integer, number, boolean, string, string_list, integer_list };
@@ -70,8 +72,5 @@ Options parse_options(const std::vector<OptionSpec>& specs,
                       const std::map<std::string, nlohmann::json>& given,
                       const std::map<std::string, std::string>& pointers, const std::string& file,
                       const std::string& module_pointer, const std::string& module_type);
-
-// The closest of `candidates` to `word` by edit distance, or "" when none is reasonably close.
-std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace autorig

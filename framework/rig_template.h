@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framework/json_file.h"
 #include "framework/module.h"
 #include "framework/naming.h"
 #include "framework/orientation.h"
@@ -22,11 +23,6 @@ struct RigTemplate {
   AxisConvention axes;
   std::vector<ModuleSpec> modules;  // as written (mirror twins are made by the builder)
 };
-
-// Reads a JSON file, turning a syntax error into an Error with line:column.
-nlohmann::json read_json_file(const std::string& path);
-// Parses JSON text the same way (for strings handed in by bridges and tests).
-nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
 RigTemplate load_template(const std::string& path);
 // The same from JSON already in memory; `file` names it in errors and anchors relative `extends`.
