@@ -1,4 +1,4 @@
-// Chain: the ordered joints of one module (a finger, a spine, the two jaws of a claw ...). The
+// Chain: the ordered joints of one part of a module (a finger, a spine, one jaw of a claw ...). The
 // rigid-skin stage walks chains through previous()/next(), so every joint answers both:
 // - previous of a chain's first joint is the joint the chain attaches to (itself for the root);
 // - next of a chain's last joint is the joint itself: a chain end has nothing further along it.

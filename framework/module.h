@@ -1,6 +1,7 @@
 // Modules: the editable parts of a rig (after Rigify's rig types and mGear's components).
 //   ModuleBase  - identity (type, name, side, parent), options, naming, placement from guides;
-//                 modules of a fixed shape (root, head, hand, the limbs) derive from it directly;
+//                 modules whose joints are their own, with no `length` (root, head, hand, the
+//                 limbs), derive from it directly;
 //   ModuleBasic - adds one idea: a chain of `length` joints and an end (finger, spine, tail ...);
 //                 a claw is two such chains of one length on a base joint.
 // A module only describes joints: their IDs in chain order, how they hang together, and where the

@@ -1,6 +1,6 @@
-// The skeleton file: every joint parents-first with its ID, parent, module, side, previous and next
-// joint in its chain, world position, orientation and local transform, then the chains. The same
-// rig always gives byte-identical text.
+// The skeleton file: every joint parents-first with its ID, parent, module, side, whether it
+// deforms, its chain, the previous and next joint in that chain, world position, orientation and
+// local transform, then the chains. The same rig always gives byte-identical text.
 #pragma once
 
 #include <string>

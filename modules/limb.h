@@ -2,6 +2,7 @@
 // Each twist joint is a one-joint chain hanging from the first joint of its segment, placed at
 // k/(n+1) of the way along the segment (upper arm, forearm, thigh, shin), so a limb twists along
 // its length without breaking the main chain. Shared by human_arm, human_leg and quadruped_leg.
+// Its joints are named, not counted, so it is a ModuleBase and has no `length`.
 #pragma once
 
 #include <map>
