@@ -31,6 +31,13 @@ autorig_test_suite(framework autorig_framework autorig::modules)
 autorig_test_suite(modules autorig_framework autorig::modules)
 autorig_test_suite(skinning autorig_skinning autorig_framework autorig::modules)
 autorig_test_suite(cli autorig_framework autorig::modules)
+# The tests of the Maya deformerWeights writer read its XML with expat (libexpat1-dev).
+find_package(EXPAT REQUIRED)
+foreach(suite test_skinning test_cli)
+  if(TARGET ${suite})
+    target_link_libraries(${suite} PRIVATE EXPAT::EXPAT)
+  endif()
+endforeach()
 # The Khronos glTF Validator, for the tests that check what autorig writes: Node.js (not found:
 # they skip, saying so) and tools/validator/validate.mjs, whose npm package tools/setup.sh installs.
 find_program(AUTORIG_NODE NAMES node nodejs DOC "Node.js, to run the Khronos glTF Validator")

@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../skinning/xml_test_parser.h"
+#include "../skinning/xml_tree.h"
 #include "cli_runner.h"
 
 namespace autorig::testing {

@@ -14,7 +14,7 @@
 #include "rigid_test_helpers.h"
 #include "skinning/maya_weights.h"
 #include "skinning/pipeline.h"
-#include "xml_test_parser.h"
+#include "xml_tree.h"
 
 using namespace rigid_test;
 
@@ -157,8 +157,8 @@ TEST(MayaWeightsXml, WeightsReadBackAsGiven) {
     double sum = 0;
     for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i) {
       const autorig::Influence& inf = w.influences[i];
-      EXPECT_NEAR(got.at(static_cast<std::size_t>(inf.joint)), inf.weight, 5e-7) << "vertex " << v;
-      sum += got.at(static_cast<std::size_t>(inf.joint));
+      EXPECT_NEAR(got.at(inf.joint), inf.weight, 5e-7) << "vertex " << v;
+      sum += got.at(inf.joint);
     }
     EXPECT_NEAR(sum, 1.0, 1e-6);
   }
@@ -242,7 +242,7 @@ TEST(MayaWeightsXml, RefusesWeightsThatDoNotFitTheMeshOrSkeleton) {
   EXPECT_THROW(autorig::maya_weights_xml(five_points(), chain3(), bad_joint), autorig::Error);
 }
 
-TEST(XmlTestParser, RejectsWhatIsNotWellFormed) {
+TEST(XmlTestReader, RejectsWhatIsNotWellFormedOrHoldsText) {
   // The checker the tests above rely on must be able to fail.
   for (const char* bad : {"<a>", "<a></b>", "<a x=\"1\" x=\"2\"/>", "<a x=1/>", "<a/><b/>",
                           "<a>text</a>", "<a x=\"&bogus;\"/>", "<a x=\"<\"/>", "<ax=\"1\"/>"})
