@@ -56,6 +56,31 @@ if(TARGET test_cli)
   set_property(TARGET test_cli APPEND PROPERTY LINK_DEPENDS ${AUTORIG_TEST_DATA}/validator/inputs.txt)
 endif()
 
+# Every rig template in configs/ against configs/rig.schema.json, with Debian's python3-jsonschema
+# (Debian's own python3, where apt puts it); and once against a template that breaks the schema,
+# which the check must reject. Without python3-jsonschema both skip, saying so.
+if(EXISTS /usr/bin/python3)
+  set(AUTORIG_SCHEMA_TEST_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 COMPONENTS Interpreter)
+  set(AUTORIG_SCHEMA_TEST_PYTHON ${Python3_EXECUTABLE})
+endif()
+if(AUTORIG_SCHEMA_TEST_PYTHON)
+  set(schema_check ${AUTORIG_SCHEMA_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/configs/check_rig_schema.py
+    ${PROJECT_SOURCE_DIR}/configs/rig.schema.json)
+  add_test(NAME configs.EveryTemplateMatchesTheRigSchema
+           COMMAND ${schema_check} ${PROJECT_SOURCE_DIR}/configs)
+  add_test(NAME configs.ATemplateThatBreaksTheSchemaIsRejected
+           COMMAND ${schema_check} ${AUTORIG_TEST_DATA}/bad/length_wrong_type.json)
+  set_tests_properties(configs.EveryTemplateMatchesTheRigSchema
+    configs.ATemplateThatBreaksTheSchemaIsRejected PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+  # Passes on the checker's own line for the broken option, whatever its exit code.
+  set_tests_properties(configs.ATemplateThatBreaksTheSchemaIsRejected PROPERTIES
+    PASS_REGULAR_EXPRESSION "length_wrong_type.json: does not match rig.schema.json at /modules/1/length")
+else()
+  message(STATUS "configs: no Python 3 interpreter, the templates are not checked against the schema")
+endif()
+
 # The bridges' tests: the Python module (tests/bridges/python) and the Blender add-on
 # (tests/bridges/blender), both through the module built in bridges/python.
 if(TARGET autorig_python)
