@@ -142,12 +142,15 @@ TEST(BadTemplates, TheCollectionCoversAtLeastEighteenMistakes) {
 }
 
 TEST(BadTemplates, EveryExpectFileBelongsToATemplate) {
+  int expect_files = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(bad_dir())) {
     if (entry.path().extension() != ".expect") continue;
+    ++expect_files;
     fs::path json = entry.path();
     json.replace_extension(".json");
     EXPECT_TRUE(fs::exists(json)) << entry.path() << " has no template";
   }
+  EXPECT_GT(expect_files, 0) << bad_dir() << " holds no .expect file";
 }
 
 }  // namespace

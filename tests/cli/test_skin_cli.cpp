@@ -754,9 +754,10 @@ std::vector<std::string> shared_models() {
 }
 
 TEST(EvalSharedModels, PrintsTheFiguresAndAgreesWithTheReferee) {
+  if (!fs::is_directory(fs::path(AUTORIG_SHARED_DIR) / "models"))
+    GTEST_SKIP() << "no " << AUTORIG_SHARED_DIR << "/models: the shared models are not here";
   std::vector<std::string> models = shared_models();
-  if (models.empty())
-    GTEST_SKIP() << "no models in " << AUTORIG_SHARED_DIR << "/models (the folder is absent)";
+  ASSERT_FALSE(models.empty()) << AUTORIG_SHARED_DIR << "/models holds no .glb model";
   fs::path dir = fresh_test_dir();
   const bool referee = referee_available();
   for (const std::string& name : models) {
