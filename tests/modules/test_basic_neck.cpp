@@ -1,4 +1,4 @@
-// basic_neck: what the shared tests of every basic chain type (test_basic_types.cpp) do not cover.
+// basic_neck beyond what every basic chain type shares (test_basic_types.cpp).
 #include "module_test_helpers.h"
 
 namespace autorig::testing {
