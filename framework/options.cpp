@@ -127,64 +127,68 @@ json OptionSpec::schema() const {
   return s;
 }
 
-OptionSpec integer_option(std::string name, json default_value, std::string help, double minimum,
-                          double maximum) {
+namespace {
+
+// One declaration; the builders below differ only in its type and what bounds it.
+OptionSpec declaration(std::string name, OptionType type, json default_value, std::string help) {
   OptionSpec o;
   o.name = std::move(name);
-  o.type = OptionType::integer;
+  o.type = type;
   o.default_value = std::move(default_value);
   o.help = std::move(help);
+  return o;
+}
+
+OptionSpec bounded(OptionSpec o, double minimum, double maximum) {
   o.minimum = minimum;
   o.maximum = maximum;
   return o;
 }
 
-OptionSpec boolean_option(std::string name, bool default_value, std::string help) {
-  OptionSpec o;
-  o.name = std::move(name);
-  o.type = OptionType::boolean;
-  o.default_value = default_value;
-  o.help = std::move(help);
-  return o;
-}
-
-OptionSpec number_option(std::string name, json default_value, std::string help, double minimum,
-                         double maximum) {
-  OptionSpec o;
-  o.name = std::move(name);
-  o.type = OptionType::number;
-  o.default_value = std::move(default_value);
-  o.help = std::move(help);
-  o.minimum = minimum;
-  o.maximum = maximum;
-  return o;
-}
-
-OptionSpec string_option(std::string name, json default_value, std::string help,
-                         std::vector<std::string> choices) {
-  OptionSpec o;
-  o.name = std::move(name);
-  o.type = OptionType::string;
-  o.default_value = std::move(default_value);
-  o.help = std::move(help);
+OptionSpec with_choices(OptionSpec o, std::vector<std::string> choices) {
   o.choices = std::move(choices);
   return o;
 }
 
+}  // namespace
+
+OptionSpec integer_option(std::string name, json default_value, std::string help, double minimum,
+                          double maximum) {
+  return bounded(
+      declaration(std::move(name), OptionType::integer, std::move(default_value), std::move(help)),
+      minimum, maximum);
+}
+
+OptionSpec boolean_option(std::string name, bool default_value, std::string help) {
+  return declaration(std::move(name), OptionType::boolean, default_value, std::move(help));
+}
+
+OptionSpec number_option(std::string name, json default_value, std::string help, double minimum,
+                         double maximum) {
+  return bounded(
+      declaration(std::move(name), OptionType::number, std::move(default_value), std::move(help)),
+      minimum, maximum);
+}
+
+OptionSpec string_option(std::string name, json default_value, std::string help,
+                         std::vector<std::string> choices) {
+  return with_choices(
+      declaration(std::move(name), OptionType::string, std::move(default_value), std::move(help)),
+      std::move(choices));
+}
+
 OptionSpec string_list_option(std::string name, json default_value, std::string help,
                               std::vector<std::string> choices) {
-  OptionSpec o =
-      string_option(std::move(name), std::move(default_value), std::move(help), std::move(choices));
-  o.type = OptionType::string_list;
-  return o;
+  return with_choices(declaration(std::move(name), OptionType::string_list,
+                                  std::move(default_value), std::move(help)),
+                      std::move(choices));
 }
 
 OptionSpec integer_list_option(std::string name, json default_value, std::string help,
                                double minimum, double maximum) {
-  OptionSpec o =
-      integer_option(std::move(name), std::move(default_value), std::move(help), minimum, maximum);
-  o.type = OptionType::integer_list;
-  return o;
+  return bounded(declaration(std::move(name), OptionType::integer_list, std::move(default_value),
+                             std::move(help)),
+                 minimum, maximum);
 }
 
 const json& Options::raw(const std::string& name) const {
