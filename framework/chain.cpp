@@ -16,13 +16,12 @@ ChainSet::ChainSet(const Skeleton& skeleton, std::vector<Chain> chains)
       int j = chain.joints[k];
       if (j < 0 || j >= static_cast<int>(skeleton.size()))
         throw Error("", "chain " + chain.name, "refers to a joint outside the skeleton");
-      auto uj = static_cast<std::size_t>(j);
-      if (chain_of_[uj] >= 0)
+      if (chain_of_[j] >= 0)
         throw Error("", "chain " + chain.name,
-                    "joint '" + skeleton[uj].id + "' is already in chain '" +
-                        chains_[chain_of_[uj]].name + "'");
-      chain_of_[uj] = static_cast<int>(c);
-      position_in_chain_[uj] = static_cast<int>(k);
+                    "joint '" + skeleton[j].id + "' is already in chain '" +
+                        chains_[chain_of_[j]].name + "'");
+      chain_of_[j] = static_cast<int>(c);
+      position_in_chain_[j] = static_cast<int>(k);
     }
   }
   for (std::size_t j = 0; j < skeleton.size(); ++j)
@@ -42,6 +41,18 @@ int ChainSet::next(int joint) const {
   auto k = static_cast<std::size_t>(position_in_chain_[joint]);
   if (k + 1 < chain.joints.size()) return chain.joints[k + 1];
   return joint;
+}
+
+void mark_chain_end_markers(Skeleton& skeleton, const ChainSet& chains) {
+  std::vector<bool> has_child(skeleton.size(), false);
+  for (const Joint& joint : skeleton.joints())
+    if (joint.parent >= 0) has_child[joint.parent] = true;
+  for (int j = 0; j < static_cast<int>(skeleton.size()); ++j) {
+    // A chain's first joint has as previous the joint it hangs from (or itself, at the root).
+    const int before = chains.previous(j);
+    const bool first_of_chain = before == j || chains.next(before) != j;
+    skeleton[j].chain_end_marker = !skeleton[j].module.empty() && !has_child[j] && !first_of_chain;
+  }
 }
 
 std::vector<Chain> chains_from_hierarchy(const Skeleton& skeleton) {

@@ -1,4 +1,4 @@
-// Chain: the ordered joints of one module (a finger, a spine, the two jaws of a claw ...). The
+// Chain: the ordered joints of one part of a module (a finger, a spine, one jaw of a claw ...). The
 // rigid-skin stage walks chains through previous()/next(), so every joint answers both:
 // - previous of a chain's first joint is the joint the chain attaches to (itself for the root);
 // - next of a chain's last joint is the joint itself: a chain end has nothing further along it.
@@ -38,6 +38,11 @@ class ChainSet {
   std::vector<Chain> chains_;
   std::vector<int> chain_of_, position_in_chain_;
 };
+
+// Sets Joint::chain_end_marker on the joints of a skeleton made by modules that only end a chain:
+// a leaf that is not its chain's first joint (so the last one of a chain of two or more). A joint
+// without a module (an imported skeleton) is never one.
+void mark_chain_end_markers(Skeleton& skeleton, const ChainSet& chains);
 
 // Chains for a skeleton that came without modules (an imported file): a joint with exactly one
 // child continues its chain; a joint with several children ends its chain and each child starts a

@@ -127,64 +127,68 @@ json OptionSpec::schema() const {
   return s;
 }
 
-OptionSpec integer_option(std::string name, json default_value, std::string help, double minimum,
-                          double maximum) {
+namespace {
+
+// One declaration; the builders below differ only in its type and what bounds it.
+OptionSpec declaration(std::string name, OptionType type, json default_value, std::string help) {
   OptionSpec o;
   o.name = std::move(name);
-  o.type = OptionType::integer;
+  o.type = type;
   o.default_value = std::move(default_value);
   o.help = std::move(help);
+  return o;
+}
+
+OptionSpec bounded(OptionSpec o, double minimum, double maximum) {
   o.minimum = minimum;
   o.maximum = maximum;
   return o;
 }
 
-OptionSpec boolean_option(std::string name, bool default_value, std::string help) {
-  OptionSpec o;
-  o.name = std::move(name);
-  o.type = OptionType::boolean;
-  o.default_value = default_value;
-  o.help = std::move(help);
-  return o;
-}
-
-OptionSpec number_option(std::string name, json default_value, std::string help, double minimum,
-                         double maximum) {
-  OptionSpec o;
-  o.name = std::move(name);
-  o.type = OptionType::number;
-  o.default_value = std::move(default_value);
-  o.help = std::move(help);
-  o.minimum = minimum;
-  o.maximum = maximum;
-  return o;
-}
-
-OptionSpec string_option(std::string name, json default_value, std::string help,
-                         std::vector<std::string> choices) {
-  OptionSpec o;
-  o.name = std::move(name);
-  o.type = OptionType::string;
-  o.default_value = std::move(default_value);
-  o.help = std::move(help);
+OptionSpec with_choices(OptionSpec o, std::vector<std::string> choices) {
   o.choices = std::move(choices);
   return o;
 }
 
+}  // namespace
+
+OptionSpec integer_option(std::string name, json default_value, std::string help, double minimum,
+                          double maximum) {
+  return bounded(
+      declaration(std::move(name), OptionType::integer, std::move(default_value), std::move(help)),
+      minimum, maximum);
+}
+
+OptionSpec boolean_option(std::string name, bool default_value, std::string help) {
+  return declaration(std::move(name), OptionType::boolean, default_value, std::move(help));
+}
+
+OptionSpec number_option(std::string name, json default_value, std::string help, double minimum,
+                         double maximum) {
+  return bounded(
+      declaration(std::move(name), OptionType::number, std::move(default_value), std::move(help)),
+      minimum, maximum);
+}
+
+OptionSpec string_option(std::string name, json default_value, std::string help,
+                         std::vector<std::string> choices) {
+  return with_choices(
+      declaration(std::move(name), OptionType::string, std::move(default_value), std::move(help)),
+      std::move(choices));
+}
+
 OptionSpec string_list_option(std::string name, json default_value, std::string help,
                               std::vector<std::string> choices) {
-  OptionSpec o =
-      string_option(std::move(name), std::move(default_value), std::move(help), std::move(choices));
-  o.type = OptionType::string_list;
-  return o;
+  return with_choices(declaration(std::move(name), OptionType::string_list,
+                                  std::move(default_value), std::move(help)),
+                      std::move(choices));
 }
 
 OptionSpec integer_list_option(std::string name, json default_value, std::string help,
                                double minimum, double maximum) {
-  OptionSpec o =
-      integer_option(std::move(name), std::move(default_value), std::move(help), minimum, maximum);
-  o.type = OptionType::integer_list;
-  return o;
+  return bounded(declaration(std::move(name), OptionType::integer_list, std::move(default_value),
+                             std::move(help)),
+                 minimum, maximum);
 }
 
 const json& Options::raw(const std::string& name) const {
@@ -265,39 +269,6 @@ Options parse_options(const std::vector<OptionSpec>& specs,
     values[spec.name] = v;
   }
   return Options(std::move(values));
-}
-
-std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        std::size_t up = row[j];
-        char ca = static_cast<char>(std::tolower(static_cast<unsigned char>(a[i - 1])));
-        char cb = static_cast<char>(std::tolower(static_cast<unsigned char>(b[j - 1])));
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (ca == cb ? 0 : 1)});
-        diag = up;
-      }
-    }
-    return row[b.size()];
-  };
-  std::string best;
-  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    std::size_t d = distance(word, c);
-    // A substring match ("finger" in "basic_finger") is as good as one edit.
-    if (c.find(word) != std::string::npos || word.find(c) != std::string::npos)
-      d = std::min<std::size_t>(d, 1);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  if (best_distance > std::max<std::size_t>(2, word.size() / 2)) return "";
-  return best;
 }
 
 }  // namespace autorig

@@ -2,6 +2,7 @@
 // Each twist joint is a one-joint chain hanging from the first joint of its segment, placed at
 // k/(n+1) of the way along the segment (upper arm, forearm, thigh, shin), so a limb twists along
 // its length without breaking the main chain. Shared by human_arm, human_leg and quadruped_leg.
+// Its joints are named, not counted, so it is a ModuleBase and has no `length`.
 #pragma once
 
 #include <map>
@@ -12,9 +13,9 @@
 
 namespace autorig {
 
-class ModuleLimb : public ModuleBasic {
+class ModuleLimb : public ModuleBase {
  public:
-  using ModuleBasic::ModuleBasic;
+  using ModuleBase::ModuleBase;
 
   // The declaration of the twist option, for a limb type that has one.
   static OptionSpec twist_option(const std::string& segments);
@@ -43,10 +44,9 @@ class ModuleLimb : public ModuleBasic {
 
   // The labels of one segment's twist joints.
   std::vector<std::string> twist_labels(const TwistSegment& segment) const;
-  // Where a derived one-joint chain goes: its per-joint guide, else a point (or the start of a
-  // line) under its guide key, else `derived`.
-  static Vec3 guided_or(const ModuleGuides& guides, const std::string& key, const std::string& id,
-                        const Vec3& derived);
+  // Where a derived one-joint chain of `label` goes: its per-joint guide, else a point (or the
+  // start of a line) under its label, else `derived`.
+  Vec3 guided_or(const ModuleGuides& guides, const std::string& label, const Vec3& derived) const;
 };
 
 }  // namespace autorig
