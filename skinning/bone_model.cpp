@@ -99,9 +99,8 @@ LeafRole leaf_role(const Skeleton& skeleton, const Neighbours& chain,
     if (k != ju && !chain.children(static_cast<int>(k)).empty() &&
         (skeleton[k].position - skeleton[j].position).norm() <= kCoincident * model_size)
       return LeafRole::dropped;  // another joint carries on from here: this leaf adds nothing
-  const int prev = chain.previous(j);
-  if (!skeleton[ju].module.empty() && prev != j && chain.next(prev) == j)
-    return LeafRole::dropped;  // a template chain's end marker: the last bone (prev -> j) is all
+  if (skeleton[ju].chain_end_marker)
+    return LeafRole::dropped;  // a template chain's end marker: its chain's last bone stops here
   const int parent = skeleton[j].parent;
   if (parent < 0) return LeafRole::takes_shells;
   const std::vector<int>& r = reaches[parent];

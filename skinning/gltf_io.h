@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/builder.h"
 #include "framework/file_io.h"
+#include "framework/rig.h"
 #include "skinning/mesh.h"
 #include "skinning/weights.h"
 

@@ -8,9 +8,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "framework/closest_word.h"
 #include "framework/error.h"
-#include "framework/options.h"
-#include "framework/rig_template.h"
+#include "framework/json_file.h"
 
 namespace autorig {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/builder.h"
+#include "framework/rig.h"
 #include "skinning/gltf_io.h"
 #include "skinning/overrides.h"
 #include "skinning/rigid.h"

@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "framework/closest_word.h"
 #include "framework/error.h"
-#include "framework/options.h"
 #include "skinning/rigid_detail.h"
 
 namespace autorig {

@@ -18,6 +18,21 @@
 
 namespace autorig {
 
+namespace {
+
+// The candidates (`first`, then the runner-up) and the confidence of a choice by distance alone.
+void take_nearest_two(ShellAssignment& a, int first, const rigid_detail::NearestTwo& near) {
+  a.candidates = {first};
+  a.candidate_scores = {near.first_distance};
+  if (near.second >= 0) {
+    a.candidates.push_back(near.second);
+    a.candidate_scores.push_back(near.second_distance);
+  }
+  a.confidence = rigid_detail::distance_margin(near.first_distance, near.second_distance);
+}
+
+}  // namespace
+
 std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
                                                const RigidOptions& options) {
   using namespace rigid_detail;
@@ -47,15 +62,8 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
     }
     const std::string& name = skeleton[j].id;
     if (prev == next) {
-      const NearestTwo near = nearest_two(skeleton, centre);
       a.joint = j;
-      a.candidates = {j};
-      a.candidate_scores = {near.first_distance};
-      if (near.second >= 0) {
-        a.candidates.push_back(near.second);
-        a.candidate_scores.push_back(near.second_distance);
-      }
-      a.confidence = distance_margin(near.first_distance, near.second_distance);
+      take_nearest_two(a, j, nearest_two(skeleton, centre));
       a.reason =
           fmt::format("{} is the joint closest to the centre and has no chain direction", name);
       continue;
@@ -75,13 +83,7 @@ std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
     }
     const NearestTwo near = nearest_two(skeleton, position(input.mesh, low));
     a.joint = near.first;
-    a.candidates = {near.first};
-    a.candidate_scores = {near.first_distance};
-    if (near.second >= 0) {
-      a.candidates.push_back(near.second);
-      a.candidate_scores.push_back(near.second_distance);
-    }
-    a.confidence = distance_margin(near.first_distance, near.second_distance);
+    take_nearest_two(a, near.first, near);
     a.reason =
         fmt::format("the joint closest to the shell's lowest vertex along {} -> {} (vertex {})",
                     skeleton[prev].id, skeleton[next].id, low);

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framework/builder.h"
+#include "framework/rig.h"
 #include "skinning/mesh.h"
 #include "skinning/pipeline.h"
 #include "skinning/rigid.h"

@@ -19,8 +19,9 @@ PACKAGES=(
   # FBX input (Assimp); the Python module (pybind11 against Debian's python3); the Blender bridge's
   # tests run Debian's Blender headless.
   libassimp-dev pybind11-dev python3-dev blender
-  # The house check of the formatting (tools/check_format.sh): this exact version formats the tree.
-  clang-format-14
+  # The tests: Maya's deformerWeights XML read with expat; configs/ checked against the JSON Schema;
+  # the house check of the formatting (tools/check_format.sh), which this exact version formats.
+  libexpat1-dev python3-jsonschema clang-format-14
 )
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

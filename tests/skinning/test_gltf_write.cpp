@@ -372,8 +372,10 @@ void expect_validator_adds_no_error(const std::string& input, const std::string&
 TEST(GltfReskin, SharedModelsKeepEverythingButTheWeights) {
   if (!fs::is_directory(models))
     GTEST_SKIP() << models << " is absent: no real models to check against";
+  int seen = 0;
   for (const auto& entry : fs::directory_iterator(models)) {
     if (entry.path().extension() != ".glb") continue;
+    ++seen;
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     SkinnedFile original = read_skinned_gltf(entry.path().string());
@@ -421,13 +423,16 @@ TEST(GltfReskin, SharedModelsKeepEverythingButTheWeights) {
       EXPECT_TRUE(std::equal(old_joints.begin(), old_joints.end(), new_joints.begin()));
     }
   }
+  EXPECT_GT(seen, 0) << models << " holds no .glb model";
 }
 
 TEST(GltfReskin, SharedModelsLoseTheOldWeightsAndNothingElse) {
   if (!fs::is_directory(models))
     GTEST_SKIP() << models << " is absent: no real models to check against";
+  int seen = 0;
   for (const auto& entry : fs::directory_iterator(models)) {
     if (entry.path().extension() != ".glb") continue;
+    ++seen;
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     SkinnedFile original = read_skinned_gltf(entry.path().string());
@@ -442,6 +447,7 @@ TEST(GltfReskin, SharedModelsLoseTheOldWeightsAndNothingElse) {
     // Every other accessor is still there with the same data.
     EXPECT_EQ(without_weights(resolved(before)), without_weights(resolved(after)));
   }
+  EXPECT_GT(seen, 0) << models << " holds no .glb model";
 }
 
 TEST(GltfReskin, TwoBonesRoundTripGivesTheWeightsThatWereWritten) {

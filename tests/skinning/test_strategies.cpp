@@ -277,12 +277,13 @@ TEST(BoneFit, ASampleEquallyNearTwoBonesCountsHalfToEach) {
 TEST(BoneFit, ATemplateChainEndTakesNoShellItsLastBoneDoes) {
   // arm_L: shoulder -> elbow -> wrist -> end, made by a module; the hand (wrist .. end) and what
   // hangs past the end belong to the wrist.
-  const autorig::Skeleton sk = skeleton({{"arm_L_shoulder", "", Vec3(0, 0, 0), "arm_L"},
-                                         {"arm_L_elbow", "arm_L_shoulder", Vec3(10, 0, 0), "arm_L"},
-                                         {"arm_L_wrist", "arm_L_elbow", Vec3(20, 0, 0), "arm_L"},
-                                         {"arm_L_end", "arm_L_wrist", Vec3(24, 0, 0), "arm_L"}});
+  autorig::Skeleton sk = skeleton({{"arm_L_shoulder", "", Vec3(0, 0, 0), "arm_L"},
+                                   {"arm_L_elbow", "arm_L_shoulder", Vec3(10, 0, 0), "arm_L"},
+                                   {"arm_L_wrist", "arm_L_elbow", Vec3(20, 0, 0), "arm_L"},
+                                   {"arm_L_end", "arm_L_wrist", Vec3(24, 0, 0), "arm_L"}});
   autorig::Chain arm{"arm_L", "arm_L", {0, 1, 2, 3}, -1};
   const autorig::ChainSet chains(sk, {arm});
+  autorig::mark_chain_end_markers(sk, chains);  // as the builder marks arm_L_end
   Mesh mesh;
   add_box(mesh, Vec3(20.5, -1, -1), Vec3(23.5, 1, 1));  // shell 0: the hand
   add_box(mesh, Vec3(24.5, -1, -1), Vec3(27, 1, 1));    // shell 1: fingers past the end

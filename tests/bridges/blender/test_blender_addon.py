@@ -347,11 +347,11 @@ def match_by_position(by_position, points, groups):
 def case_armature_models():
     models = []
     folder = os.path.join(ARGS.shared_dir, "models") if ARGS.shared_dir else ""
-    if os.path.isdir(folder):
-        models = sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".glb"))
-    if not models:
+    if not os.path.isdir(folder):
         report("no shared models: the imported-armature case on them is skipped")
         return
+    models = sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".glb"))
+    check(models, folder + " holds no .glb model")
     compared = 0
     for model in models:
         reset_scene()

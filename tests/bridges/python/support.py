@@ -26,10 +26,16 @@ def example_obj():
 
 
 def shared_models(extension=".glb"):
+    """The shared models of one kind; [] when the shared folder is absent (the caller skips). A
+    folder that is there but holds none is an error, not a reason to skip."""
     folder = os.path.join(SHARED_DIR, "models")
     if not os.path.isdir(folder):
         return []
-    return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.lower().endswith(extension))
+    found = sorted(os.path.join(folder, f) for f in os.listdir(folder)
+                   if f.lower().endswith(extension))
+    if not found:
+        raise AssertionError(folder + " holds no " + extension + " model")
+    return found
 
 
 def run_cli(*args):
