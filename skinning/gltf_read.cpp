@@ -110,8 +110,7 @@ struct WeightRepairs {
 
 // "/meshes/2/primitives/0"
 std::string primitive_place(int mesh, int primitive) {
-  return pointer("meshes", static_cast<std::size_t>(mesh)) + "/primitives/" +
-         std::to_string(primitive);
+  return pointer("meshes", mesh) + "/primitives/" + std::to_string(primitive);
 }
 
 // "accessor 7 (WEIGHTS_0 of /meshes/0/primitives/0)", and for several sets
@@ -146,8 +145,7 @@ std::vector<int> node_parents(const Document& doc, const std::string& path) {
   for (std::size_t n = 0; n < node_count; ++n)
     for (int child : doc.nodes[n].children) {
       if (parent_of[child] >= 0)
-        throw Error(path, pointer("nodes", static_cast<std::size_t>(child)),
-                    "the node has two parents");
+        throw Error(path, pointer("nodes", child), "the node has two parents");
       parent_of[child] = static_cast<int>(n);
     }
   for (std::size_t n = 0; n < node_count; ++n) {
@@ -308,7 +306,7 @@ std::size_t weight_sets(const Document& doc, const gltf_detail::Primitive& prim,
     for (const char* name : {"JOINTS_", "WEIGHTS_"}) {
       int a = prim.attribute(name + std::to_string(k));
       if (gltf_detail::accessor(doc, a).count != vertices)
-        throw Error(path, pointer("accessors", static_cast<std::size_t>(a)),
+        throw Error(path, pointer("accessors", a),
                     std::string(name) + std::to_string(k) + " must have one element per vertex (" +
                         std::to_string(vertices) + ")");
     }
@@ -395,7 +393,7 @@ void read_positions(const Document& doc, const TrianglePrimitive& part, const Ma
     Vec3f& p = mesh.positions[v];
     if (!p.allFinite())
       throw Error(
-          path, pointer("accessors", static_cast<std::size_t>(part.positions)),
+          path, pointer("accessors", part.positions),
           "vertex " + std::to_string(v - vertex_base) + " has a position that is not finite");
     if (!identity)
       p = (to_ref.topLeftCorner<3, 3>() * p.cast<double>() + to_ref.block<3, 1>(0, 3))
@@ -416,7 +414,7 @@ void read_triangles(const Document& doc, const TrianglePrimitive& part, std::siz
   if (part.corners > 0) gltf_detail::decode_uints(doc, part.indices, 1, corners, 0, part.corners);
   for (std::size_t c = 0; c < part.corners; ++c) {
     if (corners[c] >= part.vertices)
-      throw Error(path, pointer("accessors", static_cast<std::size_t>(part.indices)),
+      throw Error(path, pointer("accessors", part.indices),
                   "index " + std::to_string(corners[c]) + " is out of range (the primitive has " +
                       std::to_string(part.vertices) + " vertices)");
     corners[c] += static_cast<std::uint32_t>(vertex_base);
@@ -566,7 +564,7 @@ void warn_unused_joints(const Document& doc, const ReskinState& state,
   for (std::size_t s = 0; s < doc.skins.size(); ++s) {
     std::size_t in_skin = 0;
     for (int node : doc.skins[s].joints)
-      in_skin += joint_has_weight[state.skeleton_of_node[static_cast<std::size_t>(node)]] ? 0 : 1;
+      in_skin += joint_has_weight[state.skeleton_of_node[node]] ? 0 : 1;
     if (in_skin)
       unused_skins.push_back(skin_label(doc.skins[s], s) + ": " + std::to_string(in_skin) + " of " +
                              std::to_string(doc.skins[s].joints.size()));

@@ -34,6 +34,7 @@
 
 #include "creature_mesh.h"
 #include "framework/error.h"
+#include "framework/file_io.h"
 #include "skinning/gltf_io.h"
 #include "skinning/rigid.h"
 #include "skinning/shells.h"
@@ -118,11 +119,13 @@ ChildRun best_child(int repeat, const std::vector<std::string>& argv, const std:
   return best;
 }
 
+// A child's log; empty when it wrote none.
 std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return read_file(path);
+  } catch (const Error&) {
+    return "";
+  }
 }
 
 std::optional<std::string> find_on_path(const std::string& name) {
