@@ -27,6 +27,7 @@ void AnswerKey::add(int joint, float weight) {
 
 double AnswerKey::end_vertex() {
   const double sum = sum_;
+  last_sum_ = sum;
   if (repeats_) ++repairs_.repeated;
   if (key_.influences.size() == first_) ++repairs_.unweighted;
   for (std::size_t i = first_; i < key_.influences.size(); ++i) {
@@ -44,6 +45,7 @@ double AnswerKey::end_vertex() {
 void AnswerKey::check_sum(double error, double tolerance) {
   if (!(error > tolerance)) return;
   ++repairs_.off_sum;
+  off_sums_.push_back({static_cast<std::uint32_t>(key_.start.size() - 2), last_sum_});
   repairs_.worst_sum_error = std::max(repairs_.worst_sum_error, error);
 }
 

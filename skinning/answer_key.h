@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "skinning/weights.h"
@@ -36,6 +38,8 @@ class AnswerKey {
   void check_sum(double error, double tolerance);
 
   const AnswerKeyRepairs& repairs() const { return repairs_; }
+  // The vertices check_sum counted, each with the sum its weights had (end_vertex's).
+  const std::vector<std::pair<std::uint32_t, double>>& off_sums() const { return off_sums_; }
   // Per skeleton joint: whether any vertex of the key has a weight on it.
   const std::vector<char>& joint_has_weight() const { return joint_has_weight_; }
 
@@ -43,6 +47,8 @@ class AnswerKey {
   Weights& key_;
   std::vector<char> joint_has_weight_;
   AnswerKeyRepairs repairs_;
+  std::vector<std::pair<std::uint32_t, double>> off_sums_;
+  double last_sum_ = 0;    // the sum of the vertex end_vertex ended last
   std::size_t first_ = 0;  // the current vertex's first influence in key_.influences
   double sum_ = 0;
   bool repeats_ = false;

@@ -47,10 +47,20 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
   return out;
 }
 
+std::vector<char> moves_right(const std::vector<double>& deform_error, double tolerance) {
+  std::vector<char> out;
+  for (double e : deform_error) out.push_back(e <= tolerance);
+  return out;
+}
+
 EvalSummary evaluate(const std::vector<ShellTruth>& truth,
-                     const std::vector<ShellAssignment>& assigned) {
+                     const std::vector<ShellAssignment>& assigned,
+                     const std::vector<char>& moves_right) {
   if (truth.size() != assigned.size())
     throw Error("", "", fmt::format("{} truths for {} assignments", truth.size(), assigned.size()));
+  if (!moves_right.empty() && moves_right.size() != truth.size())
+    throw Error("", "",
+                fmt::format("{} truths for {} deformations", truth.size(), moves_right.size()));
   EvalSummary e;
   e.shells = truth.size();
   for (std::size_t s = 0; s < truth.size(); ++s) {
@@ -59,8 +69,11 @@ EvalSummary evaluate(const std::vector<ShellTruth>& truth,
     e.rigid += rigid;
     e.correct += correct;
     e.rigid_correct += rigid && correct;
+    const bool right = moves_right.empty() ? correct : moves_right[s] != 0;
     e.flagged += assigned[s].flagged;
-    e.wrong_unflagged += !correct && !assigned[s].flagged;
+    e.moves_right += right;
+    e.rigid_moves_right += rigid && right;
+    e.wrong_unflagged += !right && !assigned[s].flagged;
   }
   return e;
 }

@@ -436,6 +436,7 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
       key.end_vertex();
     }
   }
+  out.answer_key_sums = key.off_sums();
   const AnswerKeyRepairs& r = key.repairs();
   if (rigid_parts)
     out.warnings.push_back(std::to_string(rigid_parts) +

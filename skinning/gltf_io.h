@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/file_io.h"
@@ -32,6 +33,9 @@ struct SkinnedFile {
   Rig rig;    // the skeleton (parents first) and its chains from the hierarchy
   std::vector<int> joint_node;  // glTF node of each skeleton joint
   Weights answer_key;           // the file's own weights by skeleton joint (for `eval` only)
+  // The answer key's vertices whose weights did not sum to 1 in the file, with the sum they had:
+  // the referee skins with the weights as stored, so `eval`'s deform measure scales by it.
+  std::vector<std::pair<std::uint32_t, double>> answer_key_sums;
   std::vector<SkinnedPrimitive> primitives;
   std::vector<std::string> warnings;  // repaired problems, one per kind, with count and place
   // The parsed glTF and what the reader computed from it, kept for re-writing it; null for an FBX.

@@ -601,6 +601,7 @@ void read_primitives(const Document& doc, const ReskinState& state, SkinnedFile&
     vertex_base += part.vertices;
     corner_base += part.corners;
   }
+  out.answer_key_sums = key.off_sums();
   warn_weight_repairs(repairs, key.repairs().worst_sum_error, out);
   warn_unused_joints(doc, state, key.joint_has_weight(), out);
 }

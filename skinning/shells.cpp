@@ -12,6 +12,8 @@
 #include <cfenv>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 #include "framework/error.h"
 #include "skinning/big_arrays.h"
@@ -248,7 +250,54 @@ void list_members(Shells& out) {
     if (out.shell_of[v] >= 0) out.members[fill[out.shell_of[v]]++] = static_cast<std::uint32_t>(v);
 }
 
+// Per welded position's first vertex: its place in the sorted order of the distinct cells; other
+// vertices keep `none`.
+std::vector<std::uint32_t> cell_ranks(const Mesh& mesh, const Shells& shells,
+                                      double relative_tolerance) {
+  const std::size_t n = mesh.vertex_count();
+  const double cell = weld_cell_size(mesh, relative_tolerance);
+  std::vector<std::pair<Cell, std::uint32_t>> cells;
+  {
+    RoundToNearest rounding;
+    for (std::size_t v = 0; v < n; ++v)
+      if (shells.weld[v] == v) cells.push_back({weld_cell(mesh, cell, v), std::uint32_t(v)});
+  }
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.first.x, a.first.y, a.first.z, a.first.object) <
+           std::tie(b.first.x, b.first.y, b.first.z, b.first.object);
+  });
+  std::vector<std::uint32_t> rank(n, std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t r = 0; r < cells.size(); ++r) rank[cells[r].second] = std::uint32_t(r);
+  return rank;
+}
+
 }  // namespace
+
+std::vector<std::uint32_t> referee_shell_order(const Mesh& mesh, const Shells& shells,
+                                               double relative_tolerance) {
+  if (shells.count() == 0) return {};
+  const std::vector<std::uint32_t> rank = cell_ranks(mesh, shells, relative_tolerance);
+  std::vector<std::uint32_t> parent(mesh.vertex_count());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = std::uint32_t(i);
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto rank_of = [&](std::uint32_t v) { return rank[shells.weld[v]]; };
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const std::uint32_t b = mesh.face_start[f], e = mesh.face_start[f + 1];
+    if (b == e) continue;
+    const std::uint32_t root = find(rank_of(mesh.face_vertices[b]));
+    for (std::uint32_t k = b + 1; k < e; ++k) parent[find(rank_of(mesh.face_vertices[k]))] = root;
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_root;  // (root, shell)
+  for (std::size_t s = 0; s < shells.count(); ++s)
+    by_root.push_back({find(rank_of(shells.members[shells.start[s]])), std::uint32_t(s)});
+  std::sort(by_root.begin(), by_root.end());
+  std::vector<std::uint32_t> order;
+  for (const auto& [root, s] : by_root) order.push_back(s);
+  return order;
+}
 
 Shells find_shells(const Mesh& mesh, double relative_tolerance) {
   const std::size_t n = mesh.vertex_count();

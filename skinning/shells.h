@@ -25,4 +25,12 @@ struct Shells {
 
 Shells find_shells(const Mesh& mesh, double relative_tolerance = 1e-6);
 
+// The shells (indices into `shells`, found with the same tolerance) in the referee's numbering
+// (shells.py): welded positions numbered in the sorted order of their cells (x, y, z, object),
+// a union-find over them face by face in which each face's later vertices join the first one's
+// root, and the shells in the order of their roots. The referee's random sampling visits shells
+// in this order, so `eval` needs it to sample the same vertices.
+std::vector<std::uint32_t> referee_shell_order(const Mesh& mesh, const Shells& shells,
+                                               double relative_tolerance = 1e-6);
+
 }  // namespace autorig

@@ -27,9 +27,21 @@ fs::path model(const std::string& name) {
 
 // `eval`'s text without the file's name and the figures that come from the rigidity of the
 // file's weights (Skeleton.glb lost the FBX's Neck weights in its conversion: see
-// docs/rigid-skinning.md, "Skinned input files").
+// docs/rigid-skinning.md, "Skinned input files"), and so without how the shells move against
+// those weights: the counts, each shell's deformation, and the shells listed as wrong only for
+// how they move (their joint is their truth).
 std::string without_name_and_rigidity(std::string text, const std::string& name) {
   if (text.rfind(name + ": ", 0) == 0) text = text.substr(name.size());
+  const std::size_t flagged = text.find("flagged shells:");
+  std::string wrong = text.substr(0, flagged);
+  wrong = std::regex_replace(
+      wrong, std::regex("  shell [^\\n]*: ([^ ]+) \\(confidence [^)]*\\), truth \\1 [^\\n]*\\n"),
+      "");
+  text = wrong + text.substr(flagged);
+  text = std::regex_replace(text, std::regex("rigid moves right [0-9]+/[0-9]+"), "rigid moves -");
+  text = std::regex_replace(text, std::regex("wrong but not flagged [0-9]+"), "wrong but not -");
+  text = std::regex_replace(
+      text, std::regex(", (does not move|moves) right \\(deform error [0-9.]+\\)"), "");
   text = std::regex_replace(text, std::regex("rigid correct [0-9]+/[0-9]+"), "rigid correct -");
   text = std::regex_replace(text, std::regex("\\([0-9]+ rigid\\)"), "(- rigid)");
   return std::regex_replace(text, std::regex("rigidity [0-9.]+"), "rigidity -");
@@ -76,7 +88,8 @@ TEST(FbxCli, SkinOfAnFbxWritesANewGlbAndTheWeightsOfTheGlb) {
   // The written glb reads back with the FBX's vertices and skeleton: eval scores our own weights.
   CliRun back = run_cli({"eval", (dir / "out.glb").string()}, dir);
   ASSERT_EQ(back.exit_code, 0) << back.err;
-  EXPECT_NE(back.out.find("correct 17/17  rigid correct 17/17  flagged"), std::string::npos)
+  EXPECT_NE(back.out.find("correct 17/17  rigid correct 17/17  rigid moves right 17/17  flagged"),
+            std::string::npos)
       << back.out;
   EXPECT_NE(back.out.find(", 2045 vertices, 12 joints"), std::string::npos) << back.out;
 
@@ -114,8 +127,9 @@ TEST(FbxCli, SpiderFbxIsReadByEvalSkinAndShells) {
   std::smatch m;
   ASSERT_TRUE(
       std::regex_search(eval.out, m,
-                        std::regex("^Spider\\.fbx: correct [0-9]+/15  rigid correct "
-                                   "[0-9]+/6  flagged [0-9]+  wrong but not flagged [0-9]+\n")))
+                        std::regex("^Spider\\.fbx: correct [0-9]+/15  rigid correct [0-9]+/6  "
+                                   "rigid moves right [0-9]+/6  flagged [0-9]+  wrong but not "
+                                   "flagged [0-9]+\n")))
       << eval.out;
   EXPECT_NE(eval.out.find(", 5386 vertices, 39 joints"), std::string::npos) << eval.out;
 

@@ -7,9 +7,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -243,17 +245,23 @@ bool referee_available() {
          std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0;
 }
 
-// Runs the referee's `score` and returns what it printed.
-std::string referee_score(const fs::path& original, const fs::path& reskinned,
-                          const fs::path& dir) {
+// Runs the referee's `what` (score, deform) on a re-skinned copy and returns what it printed.
+std::string run_referee(const std::string& what, const fs::path& original,
+                        const fs::path& reskinned, const fs::path& dir,
+                        const std::string& extra = "") {
   fs::path out = dir / "referee.out";
   std::string command = "/usr/bin/python3 '" +
-                        (fs::path(AUTORIG_SHARED_DIR) / "referee" / "referee.py").string() +
-                        "' score '" + original.string() + "' '" + reskinned.string() + "' >'" +
-                        out.string() + "' 2>&1";
+                        (fs::path(AUTORIG_SHARED_DIR) / "referee" / "referee.py").string() + "' " +
+                        what + " '" + original.string() + "' '" + reskinned.string() + "' " +
+                        extra + " >'" + out.string() + "' 2>&1";
   int status = std::system(command.c_str());
   EXPECT_EQ(status, 0) << read_file(out);
   return read_file(out);
+}
+
+std::string referee_score(const fs::path& original, const fs::path& reskinned,
+                          const fs::path& dir) {
+  return run_referee("score", original, reskinned, dir);
 }
 
 // ---- re-skinning a glTF
@@ -743,9 +751,10 @@ TEST_F(ExampleCreature, EvalGivesTheRefereesFigures) {
 // ---- the real models
 // ----------------------------------------------------------------------------------------
 
-std::vector<std::string> shared_models() {
+// The .glb files' names in `dir`, sorted.
+std::vector<std::string> shared_models(const fs::path& dir = fs::path(AUTORIG_SHARED_DIR) /
+                                                             "models") {
   std::vector<std::string> out;
-  fs::path dir = fs::path(AUTORIG_SHARED_DIR) / "models";
   if (!fs::is_directory(dir)) return out;
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.path().extension() == ".glb") out.push_back(entry.path().filename().string());
@@ -776,6 +785,93 @@ TEST(EvalSharedModels, PrintsTheFiguresAndAgreesWithTheReferee) {
                                                  << eval.out << "referee:\n"
                                                  << score;
   }
+}
+
+// ---- moving right: eval's deformation measure against `referee.py deform`
+// -----------------------------------------------------------
+
+// What both sides say of a re-skinned copy: "moves right a/b  rigid moves right c/d", and every
+// shell that does not move right, by the referee's shell number, with its error.
+struct DeformVerdict {
+  std::string counts;
+  std::map<int, double> failing;
+};
+
+DeformVerdict referee_deform(const fs::path& model, const fs::path& reskinned,
+                             const fs::path& dir) {
+  // Its third argument lists that many worst shells, those that do not move right.
+  const std::string text = run_referee("deform", model, reskinned, dir, "1000000");
+  DeformVerdict v;
+  std::smatch m;
+  static const std::regex counts("moves right [0-9]+/[0-9]+  rigid moves right [0-9]+/[0-9]+");
+  if (std::regex_search(text, m, counts)) v.counts = m.str();
+  static const std::regex shell("\n  shell ([0-9]+): error ([0-9.]+) of its size");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), shell);
+       it != std::sregex_iterator(); ++it)
+    v.failing[std::stoi((*it)[1])] = std::stod((*it)[2]);
+  return v;
+}
+
+DeformVerdict eval_deform(const nlohmann::json& eval) {
+  DeformVerdict v;
+  v.counts = "moves right " + std::to_string(eval["moves_right"].get<int>()) + "/" +
+             std::to_string(eval["shells"].get<int>()) + "  rigid moves right " +
+             std::to_string(eval["rigid_moves_right"].get<int>()) + "/" +
+             std::to_string(eval["rigid"].get<int>());
+  for (const nlohmann::json& shell : eval["wrong_shells"])
+    if (!shell["moves_right"].get<bool>())
+      v.failing[shell["referee_shell"].get<int>()] = shell["deform_error"].get<double>();
+  return v;
+}
+
+// The referee takes about 3 s per 1,000 vertices of shells it must pose; the test keeps to the
+// models it scores in a few seconds (tools/... all of them were compared once by hand: see
+// docs/rigid-skinning.md).
+constexpr int kDeformTestMaxVertices = 6000;
+
+TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
+  const fs::path root = fs::path(AUTORIG_SHARED_DIR) / "models";
+  if (!fs::is_directory(root)) GTEST_SKIP() << "no " << root << ": the shared models are not here";
+  if (!referee_available())
+    GTEST_SKIP() << "the referee (../shared/referee, python3-numpy) is not available";
+  std::vector<fs::path> models;
+  for (const fs::path& dir : {root, root / "corpus" / "rigid", root / "corpus" / "organic"})
+    for (const std::string& name : shared_models(dir)) models.push_back(dir / name);
+  ASSERT_FALSE(models.empty()) << root << " holds no .glb model";
+  const fs::path dir = fresh_test_dir();
+  std::size_t compared = 0;
+  for (const fs::path& model : models) {
+    const std::string name = model.filename().string();
+    CliRun eval = run_cli({"eval", model.string(), "--json"}, dir);
+    if (eval.exit_code != 0 && eval.err.find("not finite") != std::string::npos) {
+      std::printf("  %s: skipped, eval refuses its weights: %s", name.c_str(), eval.err.c_str());
+      continue;
+    }
+    ASSERT_EQ(eval.exit_code, 0) << name << ": " << eval.err;
+    const nlohmann::json scored = nlohmann::json::parse(eval.out);
+    if (scored["vertices"].get<int>() > kDeformTestMaxVertices) {
+      std::printf("  %s: skipped, over %d vertices (the referee is slow)\n", name.c_str(),
+                  kDeformTestMaxVertices);
+      continue;
+    }
+    const fs::path reskinned = dir / ("reskinned_" + name);
+    CliRun skin = run_cli({"skin", model.string(), "-o", reskinned.string()}, dir);
+    ASSERT_EQ(skin.exit_code, 0) << name << ": " << skin.err;
+    const DeformVerdict ours = eval_deform(scored), theirs = referee_deform(model, reskinned, dir);
+    EXPECT_FALSE(theirs.counts.empty()) << name;
+    EXPECT_EQ(ours.counts, theirs.counts) << name;
+    std::vector<int> our_shells, their_shells;
+    for (const auto& [shell, error] : ours.failing) our_shells.push_back(shell);
+    for (const auto& [shell, error] : theirs.failing) their_shells.push_back(shell);
+    EXPECT_EQ(our_shells, their_shells) << name << ": the shells that do not move right";
+    for (const auto& [shell, error] : theirs.failing)
+      if (ours.failing.count(shell)) {
+        EXPECT_NEAR(ours.failing.at(shell), error, 0.0006) << name << ": shell " << shell;
+      }
+    std::printf("  %s: %s (autorig and the referee)\n", name.c_str(), ours.counts.c_str());
+    ++compared;
+  }
+  EXPECT_GT(compared, 0u);
 }
 
 }  // namespace

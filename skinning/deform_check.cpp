@@ -1,0 +1,230 @@
+// The referee's deformation measure (see deform_check.h), step for step: the poses from numpy's
+// generator, skinning with each set of weights, then per shell the two one-sided largest
+// distances. The referee tests every sampled vertex against every triangle; here a vertex is
+// tested against a bounding-volume hierarchy of the other surface's triangles, and only while it
+// could still raise the shell's error (a vertex whose own other position, a corner of the other
+// surface, is no farther than the error found so far cannot), which gives the same maximum.
+#include "skinning/deform_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "framework/error.h"
+#include "skinning/pose_random.h"
+#include "skinning/triangle_distance.h"
+
+namespace autorig {
+namespace {
+
+// Per shell, its triangles in the shell's own vertex numbering (a vertex's place among the
+// shell's members); a face of more than three corners is fanned from its first.
+std::vector<std::vector<Triangle>> shell_triangles(const Mesh& mesh, const Shells& shells) {
+  std::vector<std::uint32_t> local(mesh.vertex_count(), 0);
+  for (std::size_t s = 0; s < shells.count(); ++s)
+    for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k)
+      local[shells.members[k]] = k - shells.start[s];
+  std::vector<std::vector<Triangle>> out(shells.count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const std::uint32_t b = mesh.face_start[f], e = mesh.face_start[f + 1];
+    if (e - b < 3) continue;
+    const std::int32_t s = shells.shell_of[mesh.face_vertices[b]];
+    if (s < 0) continue;
+    for (std::uint32_t k = b + 1; k + 1 < e; ++k)
+      out[static_cast<std::size_t>(s)].push_back({local[mesh.face_vertices[b]],
+                                                  local[mesh.face_vertices[k]],
+                                                  local[mesh.face_vertices[k + 1]]});
+  }
+  return out;
+}
+
+// A vertex's weights by joint, merged and divided by their sum (the referee's dense rows).
+void normalised(const Weights& w, std::uint32_t v, std::vector<Influence>& out) {
+  out.clear();
+  double sum = 0;
+  for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i) {
+    const Influence& inf = w.influences[i];
+    auto same = std::find_if(out.begin(), out.end(),
+                             [&](const Influence& o) { return o.joint == inf.joint; });
+    if (same == out.end())
+      out.push_back(inf);
+    else
+      same->weight += inf.weight;
+    sum += inf.weight;
+  }
+  for (Influence& inf : out) inf.weight = static_cast<float>(inf.weight / std::max(sum, 1e-12));
+}
+
+double weight_of(const std::vector<Influence>& list, int joint) {
+  for (const Influence& inf : list)
+    if (inf.joint == joint) return inf.weight;
+  return 0;
+}
+
+bool same_weights(const Shells& shells, std::size_t s, const DeformPair& pair, double eps) {
+  std::vector<Influence> a, b;
+  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
+    const std::uint32_t v = shells.members[k];
+    normalised(pair.truth, v, a);
+    normalised(pair.fresh, v, b);
+    for (const Influence& inf : a)
+      if (!(std::abs(inf.weight - weight_of(b, inf.joint)) < eps)) return false;
+    for (const Influence& inf : b)
+      if (!(std::abs(inf.weight - weight_of(a, inf.joint)) < eps)) return false;
+  }
+  return true;
+}
+
+// Linear blend skinning of the shell's vertices, each scaled by `scale` (empty: 1).
+std::vector<Vec3> skin_shell(const Mesh& mesh, const Shells& shells, std::size_t s,
+                             const Weights& w, const std::vector<double>& scale,
+                             const std::vector<PoseMatrix>& pose) {
+  std::vector<Vec3> out;
+  out.reserve(shells.size(s));
+  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
+    const std::uint32_t v = shells.members[k];
+    const Vec3 p = mesh.positions[v].cast<double>();
+    Vec3 sum = Vec3::Zero();
+    for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i) {
+      const PoseMatrix& m = pose[static_cast<std::size_t>(w.influences[i].joint)];
+      sum += static_cast<double>(w.influences[i].weight) * (m.linear * p + m.translation);
+    }
+    out.push_back(scale.empty() ? sum : sum * scale[v]);
+  }
+  return out;
+}
+
+// max(worst, the largest distance from the sampled `points` to the surface's triangles).
+double one_sided(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& sample,
+                 const std::vector<Vec3>& surface, const std::vector<Triangle>& triangles,
+                 double worst) {
+  const TriangleTree tree(surface, triangles);
+  for (std::uint32_t q : sample) {
+    if ((points[q] - surface[q]).norm() <= worst) continue;  // its own corner is close enough
+    worst = std::max(worst, tree.nearest(points[q], worst));
+  }
+  return worst;
+}
+
+// The referee's sample of a shell's vertices (local places, ascending): all of them, or
+// max_points drawn without replacement by the shared sampler.
+std::vector<std::uint32_t> sample_of(std::size_t count, std::size_t max_points,
+                                     NumpyRandom& sampler) {
+  std::vector<std::uint32_t> out;
+  if (count <= max_points) {
+    for (std::size_t i = 0; i < count; ++i) out.push_back(static_cast<std::uint32_t>(i));
+    return out;
+  }
+  for (std::int64_t i : sampler.choice_without_replacement(static_cast<std::int64_t>(count),
+                                                           static_cast<std::int64_t>(max_points)))
+    out.push_back(static_cast<std::uint32_t>(i));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double bind_diagonal(const Mesh& mesh, const Shells& shells, std::size_t s) {
+  Vec3 lo = mesh.positions[shells.members[shells.start[s]]].cast<double>(), hi = lo;
+  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
+    const Vec3 p = mesh.positions[shells.members[k]].cast<double>();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double d = (hi - lo).norm();
+  return d == 0 ? 1.0 : d;
+}
+
+}  // namespace
+
+PoseRig pose_rig(const Skeleton& skeleton) {
+  PoseRig rig;
+  for (const Joint& j : skeleton.joints()) {
+    rig.names.push_back(j.id);
+    rig.parents.push_back(j.parent);
+    rig.pivots.push_back(j.position);
+  }
+  return rig;
+}
+
+Mat3 pose_rotation(const std::string& name, int pose, double max_degrees) {
+  NumpyRandom rng({crc32(name), static_cast<std::uint64_t>(pose)});
+  Vec3 axis;
+  for (int k = 0; k < 3; ++k) axis[k] = rng.standard_normal();
+  const double angle = rng.uniform(0, max_degrees) * (std::numbers::pi / 180);
+  const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  const double x = axis[0] / norm, y = axis[1] / norm, z = axis[2] / norm;
+  const double c = std::cos(angle), s = std::sin(angle), C = 1 - std::cos(angle);
+  Mat3 r;
+  r << c + x * x * C, x * y * C - z * s, x * z * C + y * s,  //
+      y * x * C + z * s, c + y * y * C, y * z * C - x * s,   //
+      z * x * C - y * s, z * y * C + x * s, c + z * z * C;
+  return r;
+}
+
+std::vector<PoseMatrix> pose_matrices(const PoseRig& rig, int pose, double max_degrees) {
+  const std::size_t n = rig.names.size();
+  std::vector<PoseMatrix> out(n);
+  std::vector<char> done(n, 0);
+  std::vector<int> chain;
+  for (std::size_t j0 = 0; j0 < n; ++j0) {
+    // Climb to the nearest posed ancestor, then pose the way back down.
+    for (int j = static_cast<int>(j0); j >= 0 && !done[static_cast<std::size_t>(j)];
+         j = rig.parents[static_cast<std::size_t>(j)])
+      chain.push_back(j);
+    for (; !chain.empty(); chain.pop_back()) {
+      const auto j = static_cast<std::size_t>(chain.back());
+      const Mat3 r = pose_rotation(rig.names[j], pose, max_degrees);
+      PoseMatrix local{r, rig.pivots[j] - r * rig.pivots[j]};
+      if (rig.parents[j] >= 0) {
+        const PoseMatrix& p = out[static_cast<std::size_t>(rig.parents[j])];
+        local = {p.linear * local.linear, p.linear * local.translation + p.translation};
+      }
+      out[j] = local;
+      done[j] = 1;
+    }
+  }
+  return out;
+}
+
+std::vector<double> shell_deform_errors(const Mesh& mesh, const Shells& shells,
+                                        const std::vector<std::uint32_t>& referee_order,
+                                        const PoseRig& rig, const DeformPair& weights,
+                                        const DeformOptions& options) {
+  if (weights.truth.vertex_count() != mesh.vertex_count() ||
+      weights.fresh.vertex_count() != mesh.vertex_count())
+    throw Error(mesh.file, "", "the weights to compare do not have one list per vertex");
+  std::vector<std::vector<PoseMatrix>> poses;
+  for (int p = 0; p < options.poses; ++p)
+    poses.push_back(pose_matrices(rig, p, options.max_degrees));
+  std::vector<double> scale;
+  if (!weights.truth_sums.empty()) {
+    scale.assign(mesh.vertex_count(), 1.0);
+    for (const auto& [v, sum] : weights.truth_sums) scale[v] = sum;
+  }
+  const std::vector<std::vector<Triangle>> triangles = shell_triangles(mesh, shells);
+  std::vector<double> error(shells.count(), 0.0);
+  NumpyRandom sampler({7});
+  for (std::uint32_t s : referee_order) {
+    if (same_weights(shells, s, weights, options.same_weights)) continue;
+    const std::vector<std::uint32_t> sample =
+        sample_of(shells.size(s), options.max_points, sampler);
+    double worst = 0;
+    for (const std::vector<PoseMatrix>& pose : poses) {
+      const std::vector<Vec3> a = skin_shell(mesh, shells, s, weights.truth, scale, pose);
+      const std::vector<Vec3> b = skin_shell(mesh, shells, s, weights.fresh, {}, pose);
+      worst = one_sided(b, sample, a, triangles[s], worst);
+      worst = one_sided(a, sample, b, triangles[s], worst);
+    }
+    error[s] = worst / bind_diagonal(mesh, shells, s);
+  }
+  return error;
+}
+
+std::vector<double> shell_deform_errors(const SkinnedFile& file, const Shells& shells,
+                                        const Weights& fresh, const DeformOptions& options) {
+  const PoseRig rig = pose_rig(file.rig.skeleton);
+  const DeformPair pair{file.answer_key, file.answer_key_sums, fresh};
+  return shell_deform_errors(file.mesh, shells, referee_shell_order(file.mesh, shells), rig, pair,
+                             options);
+}
+
+}  // namespace autorig
