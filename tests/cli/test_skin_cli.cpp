@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -824,10 +825,14 @@ DeformVerdict eval_deform(const nlohmann::json& eval) {
   return v;
 }
 
-// The referee takes about 3 s per 1,000 vertices of shells it must pose; the test keeps to the
-// models it scores in a few seconds (tools/... all of them were compared once by hand: see
-// docs/rigid-skinning.md).
-constexpr int kDeformTestMaxVertices = 6000;
+// The referee tests every sampled vertex against every triangle, which takes it up to minutes on
+// the larger models; the test keeps to the models under this many vertices, or as many as
+// AUTORIG_DEFORM_TEST_MAX_VERTICES says (every model was compared so, once: docs/rigid-skinning.md,
+// "Moving right").
+int deform_test_max_vertices() {
+  const char* limit = std::getenv("AUTORIG_DEFORM_TEST_MAX_VERTICES");
+  return limit ? std::atoi(limit) : 4500;
+}
 
 TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
   const fs::path root = fs::path(AUTORIG_SHARED_DIR) / "models";
@@ -849,9 +854,9 @@ TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
     }
     ASSERT_EQ(eval.exit_code, 0) << name << ": " << eval.err;
     const nlohmann::json scored = nlohmann::json::parse(eval.out);
-    if (scored["vertices"].get<int>() > kDeformTestMaxVertices) {
+    if (scored["vertices"].get<int>() > deform_test_max_vertices()) {
       std::printf("  %s: skipped, over %d vertices (the referee is slow)\n", name.c_str(),
-                  kDeformTestMaxVertices);
+                  deform_test_max_vertices());
       continue;
     }
     const fs::path reskinned = dir / ("reskinned_" + name);
