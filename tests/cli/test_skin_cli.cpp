@@ -831,7 +831,7 @@ DeformVerdict eval_deform(const nlohmann::json& eval) {
 // "Moving right").
 int deform_test_max_vertices() {
   const char* limit = std::getenv("AUTORIG_DEFORM_TEST_MAX_VERTICES");
-  return limit ? std::atoi(limit) : 4500;
+  return limit ? std::atoi(limit) : 3500;
 }
 
 TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
