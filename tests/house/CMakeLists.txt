@@ -10,9 +10,11 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_function_length.py --limit 120
             framework modules skinning
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  # The checker itself must see a long function: a fixture of 121 lines fails it.
+  # The checker itself must see a long function: it names the fixture's 122-line function (a
+  # crash of the script, which WILL_FAIL would have taken for a pass, fails this).
   add_test(NAME House.TheFunctionLengthCheckFindsALongFunction
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_function_length.py --limit 120
             ${CMAKE_CURRENT_SOURCE_DIR}/long_function)
-  set_tests_properties(House.TheFunctionLengthCheckFindsALongFunction PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(House.TheFunctionLengthCheckFindsALongFunction PROPERTIES
+    PASS_REGULAR_EXPRESSION "long_function.cpp:7: int long_function is 122 lines long")
 endif()
