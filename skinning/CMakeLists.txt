@@ -6,5 +6,6 @@
 find_package(assimp REQUIRED)
 file(GLOB SKINNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(autorig_skinning STATIC ${SKINNING_SOURCES})
-target_link_libraries(autorig_skinning PUBLIC autorig_framework PRIVATE autorig_warnings assimp::assimp)
+find_package(Threads REQUIRED)
+target_link_libraries(autorig_skinning PUBLIC autorig_framework Threads::Threads PRIVATE autorig_warnings assimp::assimp)
 set_target_properties(autorig_skinning PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -95,8 +95,29 @@ void apply_threshold(std::vector<ShellAssignment>& shells, const RigidOptions& o
 
 }  // namespace rigid_detail
 
+bool built_from_template(const Skeleton& skeleton) {
+  if (skeleton.empty()) return false;
+  for (const Joint& j : skeleton.joints())
+    if (j.module.empty()) return false;
+  return true;
+}
+
+std::vector<ShellAssignment> rigid_auto(const RigidInput& input, const RigidOptions& options) {
+  return built_from_template(input.skeleton) ? rigid_bone_fit(input, options)
+                                             : rigid_bone_rank(input, options);
+}
+
 const std::vector<RigidStrategyInfo>& rigid_strategies() {
   static const std::vector<RigidStrategyInfo> table = {
+      {"auto",
+       "bone_fit on a rig built from a template (whose joints' roles autorig knows), bone_rank on "
+       "an imported skeleton (whose joints it knows only by the hierarchy)",
+       &rigid_auto},
+      {"bone_rank",
+       "the joint a model fitted on many rigged characters ranks first among the few whose bones "
+       "lie nearest the shell; its confidence is calibrated to the share of such shells that move "
+       "right",
+       &rigid_bone_rank},
       {"bone_fit",
        "the bone that best explains the shell's surface (area-weighted distance to each joint's "
        "bone), "

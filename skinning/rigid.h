@@ -3,9 +3,14 @@
 // functions (docs/rigid-skinning.md describes each). Strategies:
 //   nearest_center - the seed's first idea: the joint closest to the shell's centre;
 //   u_direction    - the seed method, exactly (docs/rigid-skinning.md, "The seed strategies");
-//   bone_fit       - the default, the project's own: the bone that best explains the shell's
+//   bone_fit       - rules of the project's own: the bone that best explains the shell's
 //                    surface, with joint hubs, side joints and chain ends handled, and a
-//                    confidence (docs/rigid-skinning.md, "The default: bone_fit").
+//                    confidence (docs/rigid-skinning.md, "bone_fit");
+//   bone_rank      - a ranking of the nearest bones fitted on the corpus of artist-rigged
+//                    characters, with a calibrated confidence (docs/rigid-skinning.md,
+//                    "bone_rank");
+//   auto           - the default: bone_fit on a rig built from a template, bone_rank on an
+//                    imported skeleton.
 #pragma once
 
 #include <string>
@@ -30,6 +35,9 @@ struct ShellAssignment {
   std::vector<double> candidate_scores;
   bool flagged = false;     // below the review threshold
   bool overridden = false;  // set by an override
+  // The first two candidates move the shell the same (a ball centred on the joint between them):
+  // either is right, and the rig's convention (RigidOptions::ball_side) chose.
+  bool equivalent = false;
 };
 
 struct RigidInput {
@@ -39,8 +47,13 @@ struct RigidInput {
   const ChainSet& chains;
 };
 
+// Which side of a joint a ball centred on it goes to, where both move it the same: the parent
+// (whose bone ends in it) or the child (whose bone starts in it).
+enum class BallSide { parent, child };
+
 struct RigidOptions {
   double review_threshold = 0.5;  // shells under this confidence are flagged
+  BallSide ball_side = BallSide::parent;
 };
 
 using RigidStrategy = std::vector<ShellAssignment> (*)(const RigidInput&, const RigidOptions&);
@@ -57,6 +70,11 @@ std::vector<ShellAssignment> rigid_nearest_center(const RigidInput& input,
 std::vector<ShellAssignment> rigid_u_direction(const RigidInput& input,
                                                const RigidOptions& options);
 std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const RigidOptions& options);
+std::vector<ShellAssignment> rigid_bone_rank(const RigidInput& input, const RigidOptions& options);
+// The default: bone_fit on a skeleton built from a template (every joint has its module),
+// bone_rank on any other.
+std::vector<ShellAssignment> rigid_auto(const RigidInput& input, const RigidOptions& options);
+bool built_from_template(const Skeleton& skeleton);
 
 // Every strategy, the default first.
 const std::vector<RigidStrategyInfo>& rigid_strategies();

@@ -129,3 +129,12 @@ else()
   message(STATUS "tests/bridges/maya: no Python 3 interpreter, the Maya bridge tests are not run")
 endif()
 add_subdirectory(house)
+
+# The default strategy's shipped parameters are the ones tools/fit_bone_rank makes from the shared
+# corpus (it exits 77, a skip, where ../shared is absent).
+add_test(NAME skinning.BoneRankParametersAreTheFitOfTheCorpus
+  COMMAND fit_bone_rank --quiet --skip-if-missing
+          --check ${PROJECT_SOURCE_DIR}/skinning/bone_rank_parameters.inc
+          ${AUTORIG_SHARED_DIR}/models ${AUTORIG_SHARED_DIR}/models/corpus/rigid)
+set_tests_properties(skinning.BoneRankParametersAreTheFitOfTheCorpus PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 1500)

@@ -35,3 +35,10 @@ target_compile_definitions(bench_skin PRIVATE
   AUTORIG_CLI="$<TARGET_FILE:autorig>")
 target_link_libraries(bench_skin PRIVATE autorig_creature CLI11::CLI11 fmt::fmt autorig_warnings)
 add_dependencies(bench_skin autorig)
+
+# fit_bone_rank: fits the default strategy's parameters (skinning/bone_rank_parameters.inc) on
+# the shared corpus and reports their leave-one-model-out figures; CI checks the shipped ones.
+add_executable(fit_bone_rank fit_bone_rank.cpp fit_bone_rank_math.cpp)
+target_include_directories(fit_bone_rank PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fit_bone_rank PRIVATE autorig_skinning autorig_framework fmt::fmt
+  autorig_warnings)

@@ -414,10 +414,12 @@ TEST(NearestCenter, TakesTheJointClosestToTheMeanOfTheShellsVertices) {
   EXPECT_NEAR(r.shell[0].candidate_scores[0], std::hypot(0.0, 4.5), 1e-5);
 }
 
-TEST(RigidStrategies, TheDefaultIsBoneFitAndComesFirst) {
+TEST(RigidStrategies, TheDefaultIsAutoAndComesFirst) {
   ASSERT_FALSE(autorig::rigid_strategies().empty());
-  EXPECT_EQ(autorig::default_rigid_strategy(), "bone_fit");
-  EXPECT_EQ(autorig::rigid_strategies().front().name, "bone_fit");
+  EXPECT_EQ(autorig::default_rigid_strategy(), "auto");
+  EXPECT_EQ(autorig::rigid_strategies().front().name, "auto");
+  EXPECT_EQ(autorig::find_rigid_strategy("bone_rank").run, &autorig::rigid_bone_rank);
+  EXPECT_EQ(autorig::find_rigid_strategy("bone_fit").run, &rigid_bone_fit);
   EXPECT_EQ(autorig::find_rigid_strategy("u_direction").run, &rigid_u_direction);
   EXPECT_EQ(autorig::find_rigid_strategy("nearest_center").run, &rigid_nearest_center);
 }

@@ -270,7 +270,7 @@ class TestStrategiesAndOverrides(unittest.TestCase):
     def test_every_strategy(self):
         names = [s["name"] for s in autorig.strategies()]
         self.assertEqual(names[0], autorig.default_strategy())
-        self.assertEqual(set(names), {"bone_fit", "u_direction", "nearest_center"})
+        self.assertEqual(set(names), {"auto", "bone_rank", "bone_fit", "u_direction", "nearest_center"})
         obj = support.example_obj() or support.PIECES_OBJ
         mesh = autorig.read_mesh(obj)
         rig = brachur()
