@@ -11,7 +11,11 @@ AnswerKey::AnswerKey(Weights& key, std::size_t joint_count)
 }
 
 void AnswerKey::add(int joint, float weight) {
-  if (weight < 0) ++repairs_.negative;
+  if (!std::isfinite(weight)) {
+    not_finite_now_ = true;
+    return;
+  }
+  if (weight < 0) ++negative_;
   if (!(weight > 0)) return;
   auto begin = key_.influences.begin() + static_cast<std::ptrdiff_t>(first_);
   auto same = std::find_if(begin, key_.influences.end(),
@@ -26,10 +30,20 @@ void AnswerKey::add(int joint, float weight) {
 }
 
 double AnswerKey::end_vertex() {
-  const double sum = sum_;
+  const auto vertex = static_cast<std::uint32_t>(key_.start.size() - 1);
+  double sum = sum_;
+  if (not_finite_now_) {  // no truth: none of its weights is kept
+    key_.influences.resize(first_);
+    not_finite_.push_back(vertex);
+    ++repairs_.not_finite;
+    sum = 0;
+  } else {
+    if (negative_) negative_vertices_.push_back(vertex);
+    repairs_.negative += negative_;
+    if (repeats_) ++repairs_.repeated;
+    if (key_.influences.size() == first_) ++repairs_.unweighted;
+  }
   last_sum_ = sum;
-  if (repeats_) ++repairs_.repeated;
-  if (key_.influences.size() == first_) ++repairs_.unweighted;
   for (std::size_t i = first_; i < key_.influences.size(); ++i) {
     Influence& influence = key_.influences[i];
     influence.weight = static_cast<float>(influence.weight / sum);
@@ -38,7 +52,9 @@ double AnswerKey::end_vertex() {
   key_.start.push_back(static_cast<std::uint32_t>(key_.influences.size()));
   first_ = key_.influences.size();
   sum_ = 0;
+  negative_ = 0;
   repeats_ = false;
+  not_finite_now_ = false;
   return sum;
 }
 

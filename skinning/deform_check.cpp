@@ -4,6 +4,8 @@
 // tested against a bounding-volume hierarchy of the other surface's triangles, and only while it
 // could still raise the shell's error (a vertex whose own other position, a corner of the other
 // surface, is no farther than the error found so far cannot), which gives the same maximum.
+// Vertices without truth drop out of their shell's sample and triangles after the sample is drawn,
+// so that the shared sampler draws for every shell exactly what the referee's draws.
 #include "skinning/deform_check.h"
 
 #include <algorithm>
@@ -61,10 +63,14 @@ double weight_of(const std::vector<Influence>& list, int joint) {
   return 0;
 }
 
-bool same_weights(const Shells& shells, std::size_t s, const DeformPair& pair, double eps) {
+// Whether the two skinnings agree on every vertex of shell s that has truth (`lacking`, per mesh
+// vertex, is empty when all have).
+bool same_weights(const Shells& shells, std::size_t s, const DeformPair& pair,
+                  const std::vector<char>& lacking, double eps) {
   std::vector<Influence> a, b;
   for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
     const std::uint32_t v = shells.members[k];
+    if (!lacking.empty() && lacking[v]) continue;
     normalised(pair.truth, v, a);
     normalised(pair.fresh, v, b);
     for (const Influence& inf : a)
@@ -131,6 +137,54 @@ double bind_diagonal(const Mesh& mesh, const Shells& shells, std::size_t s) {
   }
   const double d = (hi - lo).norm();
   return d == 0 ? 1.0 : d;
+}
+
+// Per mesh vertex, whether it has no truth; empty when every vertex has. Per shell, whether any of
+// its vertices lacks truth.
+struct Lacking {
+  std::vector<char> vertex, shell;
+  Lacking(const DeformPair& pair, const Shells& shells) : shell(shells.count(), 0) {
+    if (!pair.no_truth || pair.no_truth->empty()) return;
+    vertex.assign(shells.shell_of.size(), 0);
+    for (std::uint32_t v : *pair.no_truth) {
+      if (v >= vertex.size()) continue;
+      vertex[v] = 1;
+      if (shells.shell_of[v] >= 0) shell[static_cast<std::size_t>(shells.shell_of[v])] = 1;
+    }
+  }
+};
+
+// The shell's sample and triangles (local places) without the vertices that lack truth.
+void drop_lacking(const Shells& shells, std::size_t s, const std::vector<char>& lacking,
+                  std::vector<std::uint32_t>& sample, std::vector<Triangle>& triangles) {
+  auto lacks = [&](std::uint32_t local) {
+    return lacking[shells.members[shells.start[s] + local]];
+  };
+  std::erase_if(sample, lacks);
+  std::erase_if(triangles,
+                [&](const Triangle& t) { return lacks(t[0]) || lacks(t[1]) || lacks(t[2]); });
+}
+
+// What one shell's error is measured with.
+struct ShellPoses {
+  const Mesh& mesh;
+  const Shells& shells;
+  const DeformPair& weights;
+  const std::vector<double>& scale;  // the truth's stored sums per vertex; empty: all 1
+  const std::vector<std::vector<PoseMatrix>>& poses;
+};
+
+double shell_error(const ShellPoses& in, std::size_t s, const std::vector<std::uint32_t>& sample,
+                   const std::vector<Triangle>& triangles) {
+  if (sample.empty() || triangles.empty()) return 0;
+  double worst = 0;
+  for (const std::vector<PoseMatrix>& pose : in.poses) {
+    const std::vector<Vec3> a = skin_shell(in.mesh, in.shells, s, in.weights.truth, in.scale, pose);
+    const std::vector<Vec3> b = skin_shell(in.mesh, in.shells, s, in.weights.fresh, {}, pose);
+    worst = one_sided(b, sample, a, triangles, worst);
+    worst = one_sided(a, sample, b, triangles, worst);
+  }
+  return worst / bind_diagonal(in.mesh, in.shells, s);
 }
 
 }  // namespace
@@ -201,20 +255,23 @@ std::vector<double> shell_deform_errors(const Mesh& mesh, const Shells& shells,
     for (const auto& [v, sum] : weights.truth_sums) scale[v] = sum;
   }
   const std::vector<std::vector<Triangle>> triangles = shell_triangles(mesh, shells);
+  const Lacking lacking(weights, shells);
+  const ShellPoses in{mesh, shells, weights, scale, poses};
   std::vector<double> error(shells.count(), 0.0);
   NumpyRandom sampler({7});
   for (std::uint32_t s : referee_order) {
-    if (same_weights(shells, s, weights, options.same_weights)) continue;
-    const std::vector<std::uint32_t> sample =
-        sample_of(shells.size(s), options.max_points, sampler);
-    double worst = 0;
-    for (const std::vector<PoseMatrix>& pose : poses) {
-      const std::vector<Vec3> a = skin_shell(mesh, shells, s, weights.truth, scale, pose);
-      const std::vector<Vec3> b = skin_shell(mesh, shells, s, weights.fresh, {}, pose);
-      worst = one_sided(b, sample, a, triangles[s], worst);
-      worst = one_sided(a, sample, b, triangles[s], worst);
+    // The referee poses every shell with a vertex lacking truth (NaN never compares equal), so
+    // its sampler draws for them all.
+    if (!lacking.shell[s] && same_weights(shells, s, weights, {}, options.same_weights)) continue;
+    std::vector<std::uint32_t> sample = sample_of(shells.size(s), options.max_points, sampler);
+    if (!lacking.shell[s]) {
+      error[s] = shell_error(in, s, sample, triangles[s]);
+      continue;
     }
-    error[s] = worst / bind_diagonal(mesh, shells, s);
+    if (same_weights(shells, s, weights, lacking.vertex, options.same_weights)) continue;
+    std::vector<Triangle> kept = triangles[s];
+    drop_lacking(shells, s, lacking.vertex, sample, kept);
+    error[s] = shell_error(in, s, sample, kept);
   }
   return error;
 }
@@ -222,7 +279,8 @@ std::vector<double> shell_deform_errors(const Mesh& mesh, const Shells& shells,
 std::vector<double> shell_deform_errors(const SkinnedFile& file, const Shells& shells,
                                         const Weights& fresh, const DeformOptions& options) {
   const PoseRig rig = pose_rig(file.rig.skeleton);
-  const DeformPair pair{file.answer_key, file.answer_key_sums, fresh};
+  const DeformPair pair{file.answer_key, file.answer_key_sums, fresh,
+                        &file.not_finite_weights.vertices};
   return shell_deform_errors(file.mesh, shells, referee_shell_order(file.mesh, shells), rig, pair,
                              options);
 }

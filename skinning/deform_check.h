@@ -54,11 +54,15 @@ std::vector<PoseMatrix> pose_matrices(const PoseRig& rig, int pose, double max_d
 
 // The two skinnings to compare. `truth_sums` lists the vertices of `truth` whose weights, as the
 // file stores them, sum to other than 1, with that sum: the referee skins with the stored weights,
-// so those vertices are scaled by it (SkinnedFile::answer_key_sums).
+// so those vertices are scaled by it (SkinnedFile::answer_key_sums). `no_truth`, when given, lists
+// (ascending) the vertices `truth` has nothing for (SkinnedFile::not_finite_weights): they are left
+// out of their shell's comparison, as points and as corners of triangles (the referee, which skins
+// them with NaN, has no answer for them). A shell left with nothing to compare gets 0.
 struct DeformPair {
   const Weights& truth;
   const std::vector<std::pair<std::uint32_t, double>>& truth_sums;
   const Weights& fresh;
+  const std::vector<std::uint32_t>* no_truth = nullptr;
 };
 
 // Per shell (indexed as `shells`), the error. `referee_order` lists the shells in the referee's

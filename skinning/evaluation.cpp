@@ -8,15 +8,24 @@
 namespace autorig {
 
 std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_key,
-                                    std::size_t joint_count) {
+                                    std::size_t joint_count,
+                                    const std::vector<std::uint32_t>& no_truth) {
   if (answer_key.vertex_count() != shells.shell_of.size())
     throw Error("", "",
                 fmt::format("the answer key has {} vertices, the mesh {}",
                             answer_key.vertex_count(), shells.shell_of.size()));
   std::vector<ShellTruth> out(shells.count());
+  for (std::uint32_t v : no_truth)
+    if (v < shells.shell_of.size() && shells.shell_of[v] >= 0)
+      ++out[static_cast<std::size_t>(shells.shell_of[v])].left_out;
   std::vector<double> mass(joint_count, 0.0);
   std::vector<int> touched;
   for (std::size_t s = 0; s < shells.count(); ++s) {
+    ShellTruth& t = out[s];
+    if (t.left_out == shells.size(s)) {  // nothing to score it by
+      t.known = false;
+      continue;
+    }
     double total = 0;
     for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
       const std::uint32_t v = shells.members[k];
@@ -32,7 +41,6 @@ std::vector<ShellTruth> shell_truth(const Shells& shells, const Weights& answer_
     }
     // The referee's argmax: the first joint of largest mass; a shell with no weight at all gets
     // joint 0 and rigidity 0, as numpy's argmax over zeros does.
-    ShellTruth& t = out[s];
     t.joint = joint_count > 0 ? 0 : -1;
     double best = joint_count > 0 ? mass[0] : 0;
     for (int j : touched)
@@ -62,8 +70,12 @@ EvalSummary evaluate(const std::vector<ShellTruth>& truth,
     throw Error("", "",
                 fmt::format("{} truths for {} deformations", truth.size(), moves_right.size()));
   EvalSummary e;
-  e.shells = truth.size();
   for (std::size_t s = 0; s < truth.size(); ++s) {
+    if (!truth[s].known) {
+      ++e.unscored;
+      continue;
+    }
+    ++e.shells;
     const bool rigid = truth[s].rigidity >= 0.95;
     const bool correct = assigned[s].joint == truth[s].joint;
     e.rigid += rigid;

@@ -388,9 +388,6 @@ void read_part_weights(const FbxScene& fbx, const Part& part, const SkinBinds& b
         throw Error(fbx.path, fbx.mesh_where(part.mesh),
                     "bone '" + name_of(bone.mName) + "' weights vertex " +
                         std::to_string(vw.mVertexId) + " of " + std::to_string(n));
-      if (!std::isfinite(vw.mWeight))
-        throw Error(fbx.path, fbx.mesh_where(part.mesh),
-                    "bone '" + name_of(bone.mName) + "' has a weight that is not finite");
       ++count[vw.mVertexId + 1];
     }
   }
@@ -419,6 +416,7 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
   allocate(fbx, kept, out);
   AnswerKey key(out.answer_key, out.rig.skeleton.size());
   std::size_t rigid_parts = 0;
+  std::vector<std::string> not_finite_at, negative_at;
   for (std::size_t p = 0; p < kept.size(); ++p) {
     const Part& part = kept[p];
     const std::size_t n = fbx.scene->mMeshes[part.mesh]->mNumVertices;
@@ -427,7 +425,12 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
          static_cast<std::uint32_t>(out.mesh.positions.size()), static_cast<std::uint32_t>(n)});
     read_part_mesh(fbx, part, out.mesh);
     if (part.skinned()) {
+      const AnswerKeyRepairs before = key.repairs();
       read_part_weights(fbx, part, skins[part.skin], joints, built, key);
+      if (key.repairs().not_finite > before.not_finite)
+        not_finite_at.push_back(fbx.mesh_where(part.mesh));
+      if (key.repairs().negative > before.negative)
+        negative_at.push_back(fbx.mesh_where(part.mesh));
       continue;
     }
     ++rigid_parts;
@@ -437,6 +440,8 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
     }
   }
   out.answer_key_sums = key.off_sums();
+  out.not_finite_weights = {key.not_finite_vertices(), list_names(not_finite_at, 4)};
+  out.negative_weights = {key.negative_vertices(), list_names(negative_at, 4)};
   const AnswerKeyRepairs& r = key.repairs();
   if (rigid_parts)
     out.warnings.push_back(std::to_string(rigid_parts) +

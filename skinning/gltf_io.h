@@ -7,6 +7,7 @@
 // key for evaluation: nothing that re-skins reads them.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -28,6 +29,12 @@ struct SkinnedPrimitive {
   std::uint32_t first_vertex = 0, vertex_count = 0;  // its range in SkinnedFile::mesh
 };
 
+// Vertices of the answer key whose weights in the file could not be taken as they are.
+struct BadWeights {
+  std::vector<std::uint32_t> vertices;  // ascending
+  std::string places;  // where they are: "accessor 4 (WEIGHTS_0 of /meshes/0/primitives/0)", ...
+};
+
 struct SkinnedFile {
   Mesh mesh;  // every skinned triangle primitive, node by node, in the file's order
   Rig rig;    // the skeleton (parents first) and its chains from the hierarchy
@@ -36,6 +43,12 @@ struct SkinnedFile {
   // The answer key's vertices whose weights did not sum to 1 in the file, with the sum they had:
   // the referee skins with the weights as stored, so `eval`'s deform measure scales by it.
   std::vector<std::pair<std::uint32_t, double>> answer_key_sums;
+  // Vertices with a weight that is not a finite number (NaN, infinity): they have no truth, their
+  // lists in answer_key are empty, and `eval` leaves them out; re-skinning replaces their weights
+  // like any other. Nothing about them is in `warnings`: what to say depends on the command.
+  BadWeights not_finite_weights;
+  // Vertices with a negative weight, taken as 0 in answer_key (`warnings` counts them).
+  BadWeights negative_weights;
   std::vector<SkinnedPrimitive> primitives;
   std::vector<std::string> warnings;  // repaired problems, one per kind, with count and place
   // The parsed glTF and what the reader computed from it, kept for re-writing it; null for an FBX.

@@ -19,6 +19,9 @@
 //   positive weights of a vertex summed in float32 in its order, off by more than 2e-7 a weight):
 //   the answer key is renormalised; a joint named twice by one vertex has its weights added up;
 //   negative weights count as 0, and so does a zero weight naming a joint the skin lacks;
+// - weights that are not finite numbers (NaN, infinity): such a vertex has no truth, so it is left
+//   out of the answer key whole and recorded (SkinnedFile::not_finite_weights), with no warning
+//   here: `skin` replaces those weights anyway and `eval` leaves the vertices out, each saying so;
 // - joints that carry no weight in the file: kept in the skeleton (a helper or an end joint is
 //   still a joint, and re-skinning never reads the file's weights);
 // - a skin without inverseBindMatrices: the spec's default is the identity, which would put every
@@ -105,7 +108,7 @@ struct Repairs {
 
 // The answer key's repairs by kind, with their places.
 struct WeightRepairs {
-  Repairs off_sum, negative, repeated, zero_on_missing, without_weights, no_weight;
+  Repairs off_sum, negative, repeated, zero_on_missing, without_weights, no_weight, not_finite;
 };
 
 // "/meshes/2/primitives/0"
@@ -478,9 +481,10 @@ std::size_t read_vertex_weights(const WeightSlice& slice, std::size_t v, std::si
   for (std::size_t lane = 0; lane < slice.lanes; ++lane) {
     const float w = weights[lane];
     const std::uint32_t local = joints[lane];
-    if (!std::isfinite(w))
-      throw Error(path, where,
-                  "vertex " + std::to_string(vertex) + " has a weight that is not finite");
+    if (!std::isfinite(w)) {  // the vertex has no truth; its joint does not matter
+      key.add(-1, w);
+      continue;
+    }
     const bool in_skin = local < skin.joints.size();
     if (w > 0 && !in_skin)
       throw Error(path, where,
@@ -528,6 +532,7 @@ void read_primitive_weights(const Document& doc, const TrianglePrimitive& part,
   repairs.repeated.add(after.repeated - before.repeated, joints_at);
   repairs.zero_on_missing.add(missing, joints_at);
   repairs.no_weight.add(after.unweighted - before.unweighted, weights_at);
+  repairs.not_finite.add(after.not_finite - before.not_finite, weights_at);
 }
 
 // One warning per kind of weight repaired, with its count and places.
@@ -600,6 +605,8 @@ void read_primitives(const Document& doc, const ReskinState& state, SkinnedFile&
     corner_base += part.corners;
   }
   out.answer_key_sums = key.off_sums();
+  out.not_finite_weights = {key.not_finite_vertices(), list_names(repairs.not_finite.places, 4)};
+  out.negative_weights = {key.negative_vertices(), list_names(repairs.negative.places, 4)};
   warn_weight_repairs(repairs, key.repairs().worst_sum_error, out);
   warn_unused_joints(doc, state, key.joint_has_weight(), out);
 }

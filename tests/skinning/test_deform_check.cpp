@@ -3,6 +3,7 @@
 // numbering, and the per-shell error on small rigs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "rigid_test_helpers.h"
@@ -111,6 +112,37 @@ TEST(DeformCheck, SameWeightsGiveNoErrorAndTheWrongBoneABigOne) {
   const std::vector<double> swapped = errors(mesh, rig, truth, one_joint(16, {0, 1}, 8));
   EXPECT_GT(swapped[0], 0.02);
   EXPECT_GT(swapped[1], 0.02);
+}
+
+TEST(DeformCheck, VerticesWithoutTruthAreLeftOutOfTheirShellsComparison) {
+  Mesh mesh;
+  add_box(mesh, Vec3(-0.2, 1.5, -0.2), Vec3(0.2, 3, 0.2));   // on the arm
+  add_box(mesh, Vec3(-0.2, -1, -0.2), Vec3(0.2, 0.5, 0.2));  // on the root
+  const PoseRig rig = two_joints(Vec3(0, 1, 0));
+  const autorig::Shells shells = autorig::find_shells(mesh);
+  const std::vector<std::uint32_t> order = autorig::referee_shell_order(mesh, shells);
+  // The file had NaN weights on vertex 0 of the arm's box, and on all of the root's box: the
+  // answer key has nothing for them.
+  std::vector<int> joints(16, 1);
+  for (std::size_t v = 8; v < 16; ++v) joints[v] = -1;
+  joints[0] = -1;
+  const Weights truth = Weights::rigid(joints);
+  const std::vector<std::uint32_t> no_truth = {0, 8, 9, 10, 11, 12, 13, 14, 15};
+  const std::vector<std::pair<std::uint32_t, double>> sums;
+  const Weights right = one_joint(16, {1, 0}, 8);
+  const std::vector<double> e = autorig::shell_deform_errors(
+      mesh, shells, order, rig, DeformPair{truth, sums, right, &no_truth});
+  EXPECT_EQ(e, (std::vector<double>{0, 0}));
+  const Weights wrong = one_joint(16, {0, 0}, 8);
+  const std::vector<double> w = autorig::shell_deform_errors(
+      mesh, shells, order, rig, DeformPair{truth, sums, wrong, &no_truth});
+  EXPECT_TRUE(std::isfinite(w[0]));
+  EXPECT_GT(w[0], 0.02);
+  EXPECT_EQ(w[1], 0);  // nothing to compare it with
+  // Without the list, vertex 0 is skinned with no weight at all (to the origin), as the referee
+  // skins a vertex whose weights are all zero.
+  const std::vector<double> unlisted = errors(mesh, rig, truth, right);
+  EXPECT_GT(unlisted[0], 0.02);
 }
 
 TEST(DeformCheck, ABallOnAJointMovesRightOnEitherSide) {

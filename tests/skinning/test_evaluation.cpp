@@ -95,6 +95,36 @@ TEST(Evaluate, CountsShellsRigidCorrectFlaggedAndWrongButNotFlagged) {
   EXPECT_EQ(e.wrong_unflagged, 2u);
 }
 
+TEST(ShellTruth, VerticesWithoutTruthAreLeftOutAndAShellOfThemAloneIsNotKnown) {
+  Mesh mesh;
+  add_box(mesh, Vec3(0, 0, 0), Vec3(1, 1, 1));  // shell 0: vertices 0..7
+  add_box(mesh, Vec3(5, 0, 0), Vec3(6, 1, 1));  // shell 1: vertices 8..15
+  const autorig::Shells shells = autorig::find_shells(mesh);
+  // Vertices 0, 1 and 8..15 had weights that are not finite: the answer key has nothing for them.
+  std::vector<std::vector<autorig::Influence>> w(16);
+  for (int v = 2; v < 8; ++v) w[v] = {{1, 1.0f}};
+  std::vector<std::uint32_t> no_truth = {0, 1};
+  for (std::uint32_t v = 8; v < 16; ++v) no_truth.push_back(v);
+  const auto truth = autorig::shell_truth(shells, weights(w), 3, no_truth);
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_TRUE(truth[0].known);
+  EXPECT_EQ(truth[0].left_out, 2u);
+  EXPECT_EQ(truth[0].joint, 1);
+  EXPECT_NEAR(truth[0].rigidity, 1.0, 1e-12);
+  EXPECT_FALSE(truth[1].known);
+  EXPECT_EQ(truth[1].left_out, 8u);
+  EXPECT_EQ(truth[1].joint, -1);
+  // Evaluation scores the first and leaves the second out of every count.
+  const autorig::EvalSummary e =
+      autorig::evaluate(truth, {assigned(1), assigned(0)}, std::vector<char>{1, 0});
+  EXPECT_EQ(e.shells, 1u);
+  EXPECT_EQ(e.unscored, 1u);
+  EXPECT_EQ(e.rigid, 1u);
+  EXPECT_EQ(e.correct, 1u);
+  EXPECT_EQ(e.rigid_moves_right, 1u);
+  EXPECT_EQ(e.wrong_unflagged, 0u);
+}
+
 TEST(Evaluate, DifferentCountsOfTruthsAndAssignmentsAreAnError) {
   EXPECT_THROW(autorig::evaluate({{0, 1.0}}, {}), autorig::Error);
 }

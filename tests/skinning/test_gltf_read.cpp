@@ -387,6 +387,50 @@ TEST(GltfRead, WeightsNotSummingToOneAreRenormalisedAndRepeatedJointsMerged) {
   EXPECT_TRUE(has_warning(f, "1 vertices name one joint twice in accessor "));
 }
 
+TEST(GltfRead, WeightsThatAreNotFiniteLeaveTheirVerticesWithoutTruthAndAreRecorded) {
+  Builder b = two_bones();
+  // Vertex 1: NaN beside a good weight; vertex 2: infinity on a joint the skin lacks.
+  std::vector<float> weights = {1, 0, 0, 0, 0.5f, NAN, 0.5f, 0, INFINITY, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<std::uint8_t> joints = {0, 0, 0, 0, 0, 1, 1, 0, 9, 0, 0, 0, 1, 0, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["WEIGHTS_0"] = b.accessor(weights, kFloat, "VEC4");
+  attributes["JOINTS_0"] = b.accessor(joints, kUnsignedByte, "VEC4");
+  const int accessor = attributes["WEIGHTS_0"].get<int>();
+  SkinnedFile f;
+  ASSERT_NO_THROW(f = read_skinned_gltf(b.write_glb("not_finite.glb")));
+  EXPECT_EQ(f.not_finite_weights.vertices, (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(f.not_finite_weights.places,
+            "accessor " + std::to_string(accessor) + " (WEIGHTS_0 of /meshes/0/primitives/0)");
+  ASSERT_EQ(f.answer_key.vertex_count(), 4u);
+  EXPECT_EQ(f.answer_key.start[2] - f.answer_key.start[1], 0u);  // no truth at all
+  EXPECT_EQ(f.answer_key.start[3] - f.answer_key.start[2], 0u);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 3, 1), 1.0f);
+  // The commands say what they do about them; the reader's warnings do not mention them, nor do
+  // they count those vertices as unweighted.
+  for (const std::string& w : f.warnings) {
+    EXPECT_EQ(w.find("finite"), std::string::npos) << w;
+    EXPECT_EQ(w.find("no weight"), std::string::npos) << w;
+  }
+  EXPECT_TRUE(f.negative_weights.vertices.empty());
+}
+
+TEST(GltfRead, NegativeWeightsAreTakenAsZeroAndTheirVerticesRecorded) {
+  Builder b = two_bones();
+  std::vector<float> weights = {1.5f, -0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  std::vector<std::uint8_t> joints = {0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  attributes["WEIGHTS_0"] = b.accessor(weights, kFloat, "VEC4");
+  attributes["JOINTS_0"] = b.accessor(joints, kUnsignedByte, "VEC4");
+  SkinnedFile f;
+  ASSERT_NO_THROW(f = read_skinned_gltf(b.write_glb("negative.glb")));
+  EXPECT_EQ(f.negative_weights.vertices, (std::vector<std::uint32_t>{0}));
+  EXPECT_TRUE(has_warning(f, "1 negative weights in accessor "));
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(weight_of(f.answer_key, 0, 1), 0.0f);
+  EXPECT_TRUE(f.not_finite_weights.vertices.empty());
+}
+
 TEST(GltfRead, MoreThanFourInfluencesComeFromJointsAndWeightsOne) {
   Builder b = two_bones();
   std::vector<float> w1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0};
