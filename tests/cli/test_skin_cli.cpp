@@ -794,8 +794,20 @@ TEST(EvalSharedModels, PrintsTheFiguresAndAgreesWithTheReferee) {
 // What both sides say of a re-skinned copy: "moves right a/b  rigid moves right c/d", and every
 // shell that does not move right, by the referee's shell number, with its error.
 struct DeformVerdict {
-  std::string counts;
+  int moves_right = -1, shells = -1;
+  std::string rigid;  // "rigid moves right c/d"
   std::map<int, double> failing;
+
+  std::string counts() const {
+    if (shells < 0) return "";
+    return "moves right " + std::to_string(moves_right) + "/" + std::to_string(shells) + "  " +
+           rigid;
+  }
+  // Leaves a shell out of the counts and of the list.
+  void leave_out(int shell) {
+    if (!failing.erase(shell)) --moves_right;
+    --shells;
+  }
 };
 
 DeformVerdict referee_deform(const fs::path& model, const fs::path& reskinned,
@@ -804,8 +816,13 @@ DeformVerdict referee_deform(const fs::path& model, const fs::path& reskinned,
   const std::string text = run_referee("deform", model, reskinned, dir, "1000000");
   DeformVerdict v;
   std::smatch m;
-  static const std::regex counts("moves right [0-9]+/[0-9]+  rigid moves right [0-9]+/[0-9]+");
-  if (std::regex_search(text, m, counts)) v.counts = m.str();
+  static const std::regex counts(
+      "moves right ([0-9]+)/([0-9]+)  (rigid moves right [0-9]+/[0-9]+)");
+  if (std::regex_search(text, m, counts)) {
+    v.moves_right = std::stoi(m[1].str());
+    v.shells = std::stoi(m[2].str());
+    v.rigid = m[3].str();
+  }
   static const std::regex shell("\n  shell ([0-9]+): error ([0-9.]+) of its size");
   for (auto it = std::sregex_iterator(text.begin(), text.end(), shell);
        it != std::sregex_iterator(); ++it)
@@ -815,10 +832,10 @@ DeformVerdict referee_deform(const fs::path& model, const fs::path& reskinned,
 
 DeformVerdict eval_deform(const nlohmann::json& eval) {
   DeformVerdict v;
-  v.counts = "moves right " + std::to_string(eval["moves_right"].get<int>()) + "/" +
-             std::to_string(eval["shells"].get<int>()) + "  rigid moves right " +
-             std::to_string(eval["rigid_moves_right"].get<int>()) + "/" +
-             std::to_string(eval["rigid"].get<int>());
+  v.moves_right = eval["moves_right"].get<int>();
+  v.shells = eval["shells"].get<int>();
+  v.rigid = "rigid moves right " + std::to_string(eval["rigid_moves_right"].get<int>()) + "/" +
+            std::to_string(eval["rigid"].get<int>());
   for (const nlohmann::json& shell : eval["wrong_shells"])
     if (!shell["moves_right"].get<bool>())
       v.failing[shell["referee_shell"].get<int>()] = shell["deform_error"].get<double>();
@@ -848,10 +865,6 @@ TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
   for (const fs::path& model : models) {
     const std::string name = model.filename().string();
     CliRun eval = run_cli({"eval", model.string(), "--json"}, dir);
-    if (eval.exit_code != 0 && eval.err.find("not finite") != std::string::npos) {
-      std::printf("  %s: skipped, eval refuses its weights: %s", name.c_str(), eval.err.c_str());
-      continue;
-    }
     ASSERT_EQ(eval.exit_code, 0) << name << ": " << eval.err;
     const nlohmann::json scored = nlohmann::json::parse(eval.out);
     if (scored["vertices"].get<int>() > deform_test_max_vertices()) {
@@ -862,9 +875,18 @@ TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
     const fs::path reskinned = dir / ("reskinned_" + name);
     CliRun skin = run_cli({"skin", model.string(), "-o", reskinned.string()}, dir);
     ASSERT_EQ(skin.exit_code, 0) << name << ": " << skin.err;
-    const DeformVerdict ours = eval_deform(scored), theirs = referee_deform(model, reskinned, dir);
-    EXPECT_FALSE(theirs.counts.empty()) << name;
-    EXPECT_EQ(ours.counts, theirs.counts) << name;
+    DeformVerdict ours = eval_deform(scored), theirs = referee_deform(model, reskinned, dir);
+    EXPECT_FALSE(theirs.counts().empty()) << name;
+    // A shell with vertices whose weights are not finite (q_plat_bee.glb) has no verdict from the
+    // referee: it skins them to NaN, whose distances Python's max() drops, so the shell gets
+    // error 0 whatever its weights. Such shells are compared on neither side; the referee
+    // counts none of them as rigid, its rigidity being NaN.
+    for (const nlohmann::json& partial : scored["shells_without_some_truth"]) {
+      const int shell = partial["referee_shell"].get<int>();
+      if (partial["scored"].get<bool>()) ours.leave_out(shell);
+      theirs.leave_out(shell);
+    }
+    EXPECT_EQ(ours.counts(), theirs.counts()) << name;
     std::vector<int> our_shells, their_shells;
     for (const auto& [shell, error] : ours.failing) our_shells.push_back(shell);
     for (const auto& [shell, error] : theirs.failing) their_shells.push_back(shell);
@@ -873,7 +895,7 @@ TEST(EvalSharedModels, MovesRightAsTheRefereesDeformSaysOnEveryModel) {
       if (ours.failing.count(shell)) {
         EXPECT_NEAR(ours.failing.at(shell), error, 0.0006) << name << ": shell " << shell;
       }
-    std::printf("  %s: %s (autorig and the referee)\n", name.c_str(), ours.counts.c_str());
+    std::printf("  %s: %s (autorig and the referee)\n", name.c_str(), ours.counts().c_str());
     ++compared;
   }
   EXPECT_GT(compared, 0u);

@@ -5,39 +5,63 @@
 // has the form of `referee.py score ORIGINAL.glb RESKINNED.glb`, with the same figures, and adds
 // how many rigid shells move right (`referee.py deform`'s measure, skinning/deform_check.h; "wrong
 // but not flagged" counts the shells that do not move right and are not flagged); then the shells
-// the strategy got wrong (by label or by how they move) and the ones it flagged.
+// the strategy got wrong (by label or by how they move) and the ones it flagged. Vertices whose
+// weights in the file are not finite numbers have no truth: they are left out, with a warning, and
+// a shell made only of them is not scored. `--corpus DIR...` scores every skinned file of the
+// folders (eval_corpus.cpp).
+#include "cli/eval.h"
+
 #include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "cli/command.h"
-#include "cli/skin_stage.h"
-#include "skinning/evaluation.h"
+#include "skinning/skin_report.h"
 
 namespace autorig::cli {
 namespace {
 
 struct EvalArgs {
   std::string input_path;
+  std::vector<std::string> corpus;
   std::string overrides_path;
   StrategyArgs strategy;
   bool json = false;
 };
 
-struct Scored {
-  SkinnedFile file;
-  SkinResult result;
-  std::vector<ShellTruth> truth;
-  std::vector<double> deform_error;  // per shell (skinning/deform_check.h)
-  std::vector<char> moves_right;
-  std::vector<std::uint32_t> referee_number;  // per shell, its number in the referee's output
-  EvalSummary summary;
-};
+// Wrong by label or by how it moves; a shell without truth is neither.
+bool is_listed_wrong(const Scored& s, std::size_t shell) {
+  if (!s.truth[shell].known) return false;
+  return s.result.assignments[shell].joint != s.truth[shell].joint || !s.moves_right[shell];
+}
 
-bool is_wrong(const Scored& s, std::size_t shell) {
-  return s.result.assignments[shell].joint != s.truth[shell].joint;
+// The shells that lost vertices to weights that are not finite: "shell 3 on 847 of its 859
+// vertices" or "shell 5 not scored (none of its 8 vertices has finite weights)".
+std::string partial_shells(const Scored& s) {
+  std::vector<std::string> parts;
+  for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
+    const ShellTruth& t = s.truth[shell];
+    if (t.left_out == 0) continue;
+    const std::size_t size = s.result.shells.size(shell);
+    parts.push_back(
+        t.known ? fmt::format("shell {} on {} of its {} vertices", shell, size - t.left_out, size)
+                : fmt::format("shell {} not scored (none of its {} vertices has finite weights)",
+                              shell, size));
+  }
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+// The warning for vertices whose weights are not finite numbers: left out of the answer key.
+std::string not_finite_warning(const std::string& name, const Scored& s) {
+  const BadWeights& bad = s.file.not_finite_weights;
+  std::string where = bad.places.empty() ? "" : " (in " + bad.places + ")";
+  std::string shells = partial_shells(s);
+  return fmt::format(
+      "{}: {} {} weights that are not finite numbers{}: left out of the answer key, so they "
+      "are not scored{}",
+      name, bad.vertices.size(), bad.vertices.size() == 1 ? "vertex has" : "vertices have", where,
+      shells.empty() ? "" : "; " + shells);
 }
 
 std::string shell_line(const Scored& s, std::size_t shell) {
@@ -60,18 +84,16 @@ std::string shell_line(const Scored& s, std::size_t shell) {
 
 std::string eval_text(const EvalArgs& args, const Scored& s) {
   const EvalSummary& e = s.summary;
-  std::string name = std::filesystem::path(args.input_path).filename().string();
-  std::string out = fmt::format(
-      "{}: correct {}/{}  rigid correct {}/{}  rigid moves right {}/{}  flagged {}  wrong but not "
-      "flagged {}\n",
-      name, e.correct, e.shells, e.rigid_correct, e.rigid, e.rigid_moves_right, e.rigid, e.flagged,
-      e.wrong_unflagged);
-  out +=
-      fmt::format("strategy {}: {} shells ({} rigid), {} vertices, {} joints\n", s.result.strategy,
-                  e.shells, e.rigid, s.file.mesh.vertex_count(), s.file.rig.skeleton.size());
+  std::string out =
+      summary_line(std::filesystem::path(args.input_path).filename().string(), s.summary);
+  out += fmt::format(
+      "strategy {}: {} shells ({} rigid{}), {} vertices, {} joints\n", s.result.strategy, e.shells,
+      e.rigid,
+      e.unscored ? fmt::format("; {} more without truth, not scored", e.unscored) : std::string(),
+      s.file.mesh.vertex_count(), s.file.rig.skeleton.size());
   std::string wrong, flagged;
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
-    if (is_wrong(s, shell) || !s.moves_right[shell]) wrong += shell_line(s, shell);
+    if (is_listed_wrong(s, shell)) wrong += shell_line(s, shell);
     if (s.result.assignments[shell].flagged) flagged += shell_line(s, shell);
   }
   out += wrong.empty() ? "wrong shells: none\n" : "wrong shells:\n" + wrong;
@@ -103,24 +125,34 @@ nlohmann::ordered_json shell_json(const Scored& s, std::size_t shell) {
   return j;
 }
 
+// The shells that lost vertices to weights that are not finite, for --json.
+nlohmann::ordered_json partial_shells_json(const Scored& s) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
+    if (s.truth[shell].left_out == 0) continue;
+    nlohmann::ordered_json j;
+    j["shell"] = shell;
+    j["referee_shell"] = s.referee_number[shell];
+    j["vertices"] = s.result.shells.size(shell);
+    j["left_out"] = s.truth[shell].left_out;
+    j["scored"] = s.truth[shell].known;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 std::string eval_json(const EvalArgs& args, const Scored& s) {
-  const EvalSummary& e = s.summary;
   nlohmann::ordered_json out;
   out["file"] = args.input_path;
   out["strategy"] = s.result.strategy;
-  out["shells"] = e.shells;
   out["vertices"] = s.file.mesh.vertex_count();
-  out["rigid"] = e.rigid;
-  out["correct"] = e.correct;
-  out["rigid_correct"] = e.rigid_correct;
-  out["moves_right"] = e.moves_right;
-  out["rigid_moves_right"] = e.rigid_moves_right;
-  out["flagged"] = e.flagged;
-  out["wrong_unflagged"] = e.wrong_unflagged;
+  add_summary_json(out, s.summary);
+  out["not_finite_weights"] = s.file.not_finite_weights.vertices.size();
+  out["shells_without_some_truth"] = partial_shells_json(s);
   nlohmann::ordered_json wrong = nlohmann::ordered_json::array(),
                          flagged = nlohmann::ordered_json::array();
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
-    if (is_wrong(s, shell) || !s.moves_right[shell]) wrong.push_back(shell_json(s, shell));
+    if (is_listed_wrong(s, shell)) wrong.push_back(shell_json(s, shell));
     if (s.result.assignments[shell].flagged) flagged.push_back(shell_json(s, shell));
   }
   out["wrong_shells"] = std::move(wrong);
@@ -129,11 +161,24 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
 }
 
 int run_eval(const EvalArgs& args) {
-  Scored s{read_skinned_file(args.input_path), {}, {}, {}, {}, {}, {}};
-  for (const std::string& w : s.file.warnings) warn(w);
-  s.result = skin_mesh(s.file.mesh, s.file.rig, args.strategy, args.overrides_path);
-  for (const std::string& w : s.result.unmatched_overrides) warn(w);
-  s.truth = shell_truth(s.result.shells, s.file.answer_key, s.file.rig.skeleton.size());
+  if (!args.corpus.empty()) return run_eval_corpus(args.corpus, args.strategy, args.json);
+  const Scored s = score_file(args.input_path, args.strategy, args.overrides_path, false);
+  print(args.json ? eval_json(args, s) : eval_text(args, s));
+  return exit_ok;
+}
+
+}  // namespace
+
+Scored score_file(const std::string& path, const StrategyArgs& strategy,
+                  const std::string& overrides_path, bool name_warnings) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  auto say = [&](const std::string& w) { warn(name_warnings ? name + ": " + w : w); };
+  Scored s{read_skinned_file(path), {}, {}, {}, {}, {}, {}};
+  for (const std::string& w : s.file.warnings) say(w);
+  s.result = skin_mesh(s.file.mesh, s.file.rig, strategy, overrides_path);
+  for (const std::string& w : s.result.unmatched_overrides) say(w);
+  s.truth = shell_truth(s.result.shells, s.file.answer_key, s.file.rig.skeleton.size(),
+                        s.file.not_finite_weights.vertices);
   s.deform_error = shell_deform_errors(s.file, s.result.shells, s.result.weights);
   s.moves_right = moves_right(s.deform_error);
   const std::vector<std::uint32_t> order = referee_shell_order(s.file.mesh, s.result.shells);
@@ -141,11 +186,29 @@ int run_eval(const EvalArgs& args) {
   for (std::size_t r = 0; r < order.size(); ++r)
     s.referee_number[order[r]] = static_cast<std::uint32_t>(r);
   s.summary = evaluate(s.truth, s.result.assignments, s.moves_right);
-  print(args.json ? eval_json(args, s) : eval_text(args, s));
-  return exit_ok;
+  if (!s.file.not_finite_weights.vertices.empty()) warn(not_finite_warning(name, s));
+  return s;
 }
 
-}  // namespace
+std::string summary_line(const std::string& name, const EvalSummary& e) {
+  return fmt::format(
+      "{}: correct {}/{}  rigid correct {}/{}  rigid moves right {}/{}  flagged {}  wrong but not "
+      "flagged {}\n",
+      name, e.correct, e.shells, e.rigid_correct, e.rigid, e.rigid_moves_right, e.rigid, e.flagged,
+      e.wrong_unflagged);
+}
+
+void add_summary_json(nlohmann::ordered_json& out, const EvalSummary& e) {
+  out["shells"] = e.shells;
+  out["unscored"] = e.unscored;
+  out["rigid"] = e.rigid;
+  out["correct"] = e.correct;
+  out["rigid_correct"] = e.rigid_correct;
+  out["moves_right"] = e.moves_right;
+  out["rigid_moves_right"] = e.rigid_moves_right;
+  out["flagged"] = e.flagged;
+  out["wrong_unflagged"] = e.wrong_unflagged;
+}
 
 void add_eval_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<EvalArgs>();
@@ -153,14 +216,27 @@ void add_eval_command(CLI::App& app, Action& action) {
       app.add_subcommand("eval",
                          "Re-skin a skinned glTF or FBX from its own skeleton and score it, "
                          "per shell, against its own weights");
-  sub->add_option("IN", args->input_path,
-                  "Skinned glTF (.glb/.gltf) or FBX (.fbx) whose weights are the answer key")
-      ->required();
-  sub->add_option("--overrides", args->overrides_path,
-                  "Manual fixes (JSON) applied after the strategy");
+  CLI::Option* input =
+      sub->add_option("IN", args->input_path,
+                      "Skinned glTF (.glb/.gltf) or FBX (.fbx) whose weights are the answer key");
+  CLI::Option* corpus = sub->add_option(
+      "--corpus", args->corpus,
+      "Score every skinned file (.glb, .gltf, .fbx) in these folders (not their subfolders), "
+      "one line each, then the totals and a table of confidence against the share that moves "
+      "right");
+  corpus->type_name("DIR")->expected(1, -1);
+  CLI::Option* overrides = sub->add_option("--overrides", args->overrides_path,
+                                           "Manual fixes (JSON) applied after the strategy");
   add_strategy_options(sub, args->strategy);
   sub->add_flag("--json", args->json, "Print a JSON document instead of text");
-  sub->callback([args, &action] { action = [args] { return run_eval(*args); }; });
+  input->excludes(corpus);
+  overrides->excludes(corpus);
+  sub->callback([args, &action, sub] {
+    if (args->input_path.empty() && args->corpus.empty())
+      throw CLI::RequiredError(sub->get_name() +
+                               ": give a skinned file to score (IN), or --corpus DIR...");
+    action = [args] { return run_eval(*args); };
+  });
 }
 
 }  // namespace autorig::cli

@@ -1,6 +1,7 @@
 // `autorig skin`: rigid skinning, each shell whole to one joint.
 //   autorig skin IN.glb|IN.fbx -o OUT.glb [--strategy NAME] [--overrides F] [--report R.json]
-//       re-skins a skinned glTF or FBX against its own skeleton; the file's weights are never read;
+//       re-skins a skinned glTF or FBX against its own skeleton; the file's weights are never read
+//       (weights that are not finite numbers are replaced like the others, with a warning);
 //       a glTF is written back with everything but the weights as it was, an FBX as a new skinned
 //       .glb of its mesh and skeleton;
 //   autorig skin --rig TEMPLATE.json|SKELETON.json --mesh MESH [--guides G] -o
@@ -9,6 +10,7 @@
 //       from a skeleton file, writing a new skinned .glb, the weights as JSON, or the weights as
 //       Maya's deformerWeights XML (skinning/maya_weights.h; either form takes .json and .xml).
 // Everything is computed before any file is touched, and all outputs appear together or not at all.
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -38,6 +40,17 @@ std::string report_text(const Mesh& mesh, const Rig& rig, const SkinResult& resu
 
 void print_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) warn(w);
+}
+
+// Weights in the file that are not finite numbers are no reason to refuse it: every weight is
+// replaced. Says how many vertices had them.
+void warn_not_finite_weights(const std::string& input_path, const SkinnedFile& file) {
+  const BadWeights& bad = file.not_finite_weights;
+  if (bad.vertices.empty()) return;
+  warn(fmt::format("{}: {} {} weights that are not finite numbers{}; their weights were replaced",
+                   std::filesystem::path(input_path).filename().string(), bad.vertices.size(),
+                   bad.vertices.size() == 1 ? "vertex had" : "vertices had",
+                   bad.places.empty() ? "" : " (in " + bad.places + ")"));
 }
 
 std::string written_text(const std::vector<std::pair<std::string, std::string>>& files) {
@@ -71,6 +84,7 @@ int run_reskin(const SkinArgs& args) {
   const RigAndMeshArgs& a = args.rig;
   SkinnedFile file = read_skinned_file(args.input_path);
   print_warnings(file.warnings);
+  warn_not_finite_weights(args.input_path, file);
   SkinResult result = skin_mesh(file.mesh, file.rig, a.strategy, a.overrides_path);
   print_warnings(result.unmatched_overrides);
 
