@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "framework/error.h"
 #include "skinning/gltf_io.h"
 #include "skinning/mesh_io.h"
 
@@ -30,14 +31,36 @@ Mesh read_input_mesh(const std::string& path, std::vector<std::string>& warnings
   return read_mesh(path);
 }
 
+namespace {
+
+// The flags the strategy sees. A seed rule gives shells to every joint, so it keeps the rig's own
+// flags; asking it to leave joints out is an error rather than an option silently ignored.
+DeformJoints deform_decision(const Mesh& mesh, const Skeleton& skeleton,
+                             const RigidStrategyInfo& strategy, const DeformJointOptions& options) {
+  if (strategy.honours_deform) return decide_deform_joints(skeleton, mesh_box(mesh), options);
+  if (!options.only.empty() || !options.never.empty())
+    throw Error("", options.only.empty() ? options.never_option : options.only_option,
+                "strategy " + strategy.name +
+                    " gives a shell to every joint, as the seed rules did; leave the option out or "
+                    "use " +
+                    default_rigid_strategy());
+  DeformJoints d;
+  for (const Joint& j : skeleton.joints()) d.deform.push_back(j.deform ? 1 : 0);
+  return d;
+}
+
+}  // namespace
+
 RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOptions& options,
                            const OverrideSet* overrides) {
   const RigidStrategyInfo& info =
       find_rigid_strategy(options.strategy.empty() ? default_rigid_strategy() : options.strategy);
   RigidSkinResult result;
   result.strategy = info.name;
+  result.deform = deform_decision(mesh, rig.skeleton, info, options.deform);
+  const Skeleton skeleton = with_deform_flags(rig.skeleton, result.deform);
   result.shells = find_shells(mesh);
-  const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
+  const RigidInput input{mesh, result.shells, skeleton, rig.chains};
   RigidOptions rigid_options;
   rigid_options.review_threshold = options.review_threshold;
   result.assignments = info.run(input, rigid_options);

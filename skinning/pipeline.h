@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/rig.h"
+#include "skinning/deform_joints.h"
 #include "skinning/gltf_io.h"
 #include "skinning/overrides.h"
 #include "skinning/rigid.h"
@@ -28,6 +29,7 @@ SkinnedFile read_skinned_file(const std::string& path);
 struct RigidSkinOptions {
   std::string strategy;  // empty: default_rigid_strategy()
   double review_threshold = RigidOptions{}.review_threshold;
+  DeformJointOptions deform;  // which joints may take a shell (deform_joints.h)
 };
 
 struct RigidSkinResult {
@@ -35,11 +37,14 @@ struct RigidSkinResult {
   Shells shells;
   std::vector<ShellAssignment> assignments;      // one per shell
   std::vector<std::string> unmatched_overrides;  // one message per override that matched no shell
-  Weights weights;                               // one list per mesh vertex, in the mesh's order
+  DeformJoints deform;  // each joint's flag as the strategy saw it, and the joints left out
+  Weights weights;      // one list per mesh vertex, in the mesh's order
 };
 
-// find_shells, the strategy, the overrides (when given), then one joint per vertex. Throws Error
-// for an unknown strategy or an override naming a joint the skeleton lacks.
+// Which joints deform (decide_deform_joints, for a strategy that honours the flag; a seed rule
+// keeps the rig's flags and refuses the deform options), find_shells, the strategy, the overrides
+// (when given), then one joint per vertex. Throws Error for an unknown strategy, a deform option
+// the strategy cannot follow or naming a joint the skeleton lacks, or an override naming one.
 RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOptions& options,
                            const OverrideSet* overrides = nullptr);
 

@@ -101,14 +101,14 @@ const std::vector<RigidStrategyInfo>& rigid_strategies() {
        "the bone that best explains the shell's surface (area-weighted distance to each joint's "
        "bone), "
        "with hubs at joints, side joints and chain ends handled; says how sure it is",
-       &rigid_bone_fit},
+       &rigid_bone_fit, true},
       {"u_direction",
        "the seed method: nearest joint to the centre, its previous and next joint, the shell's "
        "lowest-U "
        "vertex, and the joint closest to it",
-       &rigid_u_direction},
+       &rigid_u_direction, false},
       {"nearest_center", "the joint closest to the shell's centre (the seed's first idea)",
-       &rigid_nearest_center},
+       &rigid_nearest_center, false},
   };
   return table;
 }

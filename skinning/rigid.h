@@ -49,6 +49,8 @@ struct RigidStrategyInfo {
   std::string name;
   std::string help;
   RigidStrategy run;
+  // Whether it gives no shell to a joint with Joint::deform false (the seed rules use every joint).
+  bool honours_deform = false;
 };
 
 // The strategies themselves (also reachable through rigid_strategies()).

@@ -54,55 +54,83 @@ ordered_json weights_to_json(const Skeleton& skeleton, const Weights& weights) {
   return out;
 }
 
+ordered_json left_out_to_json(const Skeleton& skeleton, const std::vector<LeftOutJoint>& left_out) {
+  ordered_json out = ordered_json::array();
+  for (const LeftOutJoint& l : left_out) {
+    ordered_json e;
+    e["joint"] = joint_name(skeleton, l.joint);
+    e["index"] = l.joint;
+    e["rule"] = rule_name(l.rule);
+    e["why"] = l.why;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace {
+
+ordered_json id_or_null(const Skeleton& skeleton, int j) {
+  if (j < 0 || static_cast<std::size_t>(j) >= skeleton.size()) return nullptr;
+  return skeleton[j].id;
+}
+
+// Shell s's entry in the report's "shells".
+ordered_json shell_entry(const RigidInput& input, const ShellAssignment& a, std::size_t s,
+                         const ShellKey& key) {
+  ordered_json e;
+  e["id"] = s;
+  e["vertices"] = input.shells.size(s);
+  e["welded_vertices"] = key.welded_vertices;
+  e["center"] = {key.center.x(), key.center.y(), key.center.z()};
+  e["joint"] = id_or_null(input.skeleton, a.joint);
+  e["confidence"] = a.confidence;
+  e["reason"] = a.reason;
+  ordered_json candidates = ordered_json::array();
+  for (std::size_t c = 0; c < a.candidates.size(); ++c) {
+    ordered_json cj;
+    cj["joint"] = id_or_null(input.skeleton, a.candidates[c]);
+    cj["distance"] = c < a.candidate_scores.size() ? number_or_null(a.candidate_scores[c])
+                                                   : ordered_json(nullptr);
+    candidates.push_back(std::move(cj));
+  }
+  e["candidates"] = std::move(candidates);
+  e["flagged"] = a.flagged;
+  e["overridden"] = a.overridden;
+  return e;
+}
+
+// A flagged shell's entry in the report's "flagged": what a rigger needs to decide it.
+ordered_json flagged_entry(const Skeleton& skeleton, const ShellAssignment& a, std::size_t s,
+                           const ShellKey& key) {
+  ordered_json f;
+  f["id"] = s;
+  f["joint"] = id_or_null(skeleton, a.joint);
+  f["candidates"] = ordered_json::array();
+  for (std::size_t c = 0; c < a.candidates.size() && c < 2; ++c)
+    f["candidates"].push_back(id_or_null(skeleton, a.candidates[c]));
+  f["confidence"] = a.confidence;
+  f["welded_vertices"] = key.welded_vertices;
+  f["center"] = {key.center.x(), key.center.y(), key.center.z()};
+  f["reason"] = a.reason;
+  return f;
+}
+
+}  // namespace
+
 ordered_json shell_report_to_json(const RigidInput& input,
                                   const std::vector<ShellAssignment>& shells,
-                                  const std::string& strategy) {
-  const Skeleton& skeleton = input.skeleton;
-  auto name = [&](int j) -> ordered_json {
-    if (j < 0 || static_cast<std::size_t>(j) >= skeleton.size()) return nullptr;
-    return skeleton[j].id;
-  };
+                                  const std::string& strategy,
+                                  const std::vector<LeftOutJoint>& left_out) {
   std::size_t flagged = 0, overridden = 0, in_no_shell = 0;
   for (std::int32_t s : input.shells.shell_of) in_no_shell += s < 0;
   ordered_json list = ordered_json::array(), flagged_list = ordered_json::array();
   for (std::size_t s = 0; s < shells.size() && s < input.shells.count(); ++s) {
     const ShellAssignment& a = shells[s];
     const ShellKey key = shell_key(input.mesh, input.shells, s);
-    ordered_json e;
-    e["id"] = s;
-    e["vertices"] = input.shells.size(s);
-    e["welded_vertices"] = key.welded_vertices;
-    e["center"] = {key.center.x(), key.center.y(), key.center.z()};
-    e["joint"] = name(a.joint);
-    e["confidence"] = a.confidence;
-    e["reason"] = a.reason;
-    ordered_json candidates = ordered_json::array();
-    for (std::size_t c = 0; c < a.candidates.size(); ++c) {
-      ordered_json cj;
-      cj["joint"] = name(a.candidates[c]);
-      cj["distance"] = c < a.candidate_scores.size() ? number_or_null(a.candidate_scores[c])
-                                                     : ordered_json(nullptr);
-      candidates.push_back(std::move(cj));
-    }
-    e["candidates"] = std::move(candidates);
-    e["flagged"] = a.flagged;
-    e["overridden"] = a.overridden;
+    list.push_back(shell_entry(input, a, s, key));
     flagged += a.flagged;
     overridden += a.overridden;
-    if (a.flagged) {
-      ordered_json f;
-      f["id"] = s;
-      f["joint"] = name(a.joint);
-      f["candidates"] = ordered_json::array();
-      for (std::size_t c = 0; c < a.candidates.size() && c < 2; ++c)
-        f["candidates"].push_back(name(a.candidates[c]));
-      f["confidence"] = a.confidence;
-      f["welded_vertices"] = key.welded_vertices;
-      f["center"] = e["center"];
-      f["reason"] = a.reason;
-      flagged_list.push_back(std::move(f));
-    }
-    list.push_back(std::move(e));
+    if (a.flagged) flagged_list.push_back(flagged_entry(input.skeleton, a, s, key));
   }
   ordered_json out;
   out["format"] = "autorig-shell-report";
@@ -115,8 +143,10 @@ ordered_json shell_report_to_json(const RigidInput& input,
   summary["shells"] = input.shells.count();
   summary["flagged"] = flagged;
   summary["overridden"] = overridden;
-  summary["joints"] = skeleton.size();
+  summary["joints"] = input.skeleton.size();
+  summary["left_out_joints"] = left_out.size();
   out["summary"] = std::move(summary);
+  out["left_out_joints"] = left_out_to_json(input.skeleton, left_out);
   out["flagged"] = std::move(flagged_list);
   out["shells"] = std::move(list);
   return out;
@@ -145,6 +175,8 @@ std::string skin_summary(const std::string& mesh_name, const Mesh& mesh, const R
       fmt::format("skinned {}: {} vertices, {} shells, {} joints{}, strategy {}\n", mesh_name,
                   mesh.vertex_count(), result.shells.count(), skeleton.size(),
                   rig.name.empty() ? "" : " (" + rig.name + ")", result.strategy);
+  const std::string left_out = left_out_summary(skeleton, result.deform.left_out);
+  if (!left_out.empty()) out += left_out + "\n";
   if (overridden > 0)
     out += fmt::format("{} shell{} set by overrides\n", overridden, overridden == 1 ? "" : "s");
   if (flagged == 0) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/rig.h"
+#include "skinning/deform_joints.h"
 #include "skinning/mesh.h"
 #include "skinning/pipeline.h"
 #include "skinning/rigid.h"
@@ -19,9 +20,16 @@
 namespace autorig {
 
 nlohmann::ordered_json weights_to_json(const Skeleton& skeleton, const Weights& weights);
+// `left_out`: the joints the deform step turned off (RigidSkinResult::deform), listed in the
+// report as "left_out_joints".
 nlohmann::ordered_json shell_report_to_json(const RigidInput& input,
                                             const std::vector<ShellAssignment>& shells,
-                                            const std::string& strategy);
+                                            const std::string& strategy,
+                                            const std::vector<LeftOutJoint>& left_out = {});
+// [{"joint": "IK_Foot_L", "index": 3, "rule": "name", "why": "name: IK"}, ...]: the report's and
+// eval's list of the joints left out.
+nlohmann::ordered_json left_out_to_json(const Skeleton& skeleton,
+                                        const std::vector<LeftOutJoint>& left_out);
 
 // "shell 17 (64 welded vertices, centre [x, y, z])": how the summary and eval name a shell; the
 // centre and welded vertex count are an override's key, so a rigger can copy them into an overrides
@@ -34,8 +42,8 @@ std::string joint_name(const Skeleton& skeleton, int joint);
 constexpr std::size_t summary_flagged_listed = 40;
 
 // The summary every skinning command prints: the mesh (as `mesh_name` names it), shells and
-// strategy, then the flagged shells (id, joint, the best two candidates, the reason), the first
-// summary_flagged_listed of them.
+// strategy, the joints left out (left_out_summary), then the flagged shells (id, joint, the best
+// two candidates, the reason), the first summary_flagged_listed of them.
 std::string skin_summary(const std::string& mesh_name, const Mesh& mesh, const Rig& rig,
                          const RigidSkinResult& result);
 
