@@ -622,6 +622,54 @@ TEST(SkinExitCodes, AnUnknownStrategyListsTheKnownOnes) {
   EXPECT_NE(run.err.find("u_direction"), std::string::npos) << run.err;
 }
 
+TEST(SkinDeformJoints, AnUnknownJointNameIsAUsageErrorNamingTheOptionAndTheClosestJoint) {
+  fs::path dir = fresh_test_dir();
+  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  const std::string in = (dir / "in.glb").string(), out = (dir / "out.glb").string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"skin", in, "-o", out, "--no-deform", "j2,j9"},
+        std::vector<std::string>{"eval", in, "--deform-joints", "j0,j9"}}) {
+    CliRun run = run_cli(args, dir / "run");
+    EXPECT_EQ(run.exit_code, 1) << run.err;
+    EXPECT_NE(run.err.find("autorig: error: " + args[args.size() - 2] +
+                           ": the rig has no joint named 'j9' (did you mean 'j0'?)"),
+              std::string::npos)
+        << run.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST(SkinDeformJoints, TheJointsLeftOutAreInTheSummaryTheReportAndEval) {
+  fs::path dir = fresh_test_dir();
+  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  const std::string in = (dir / "in.glb").string();
+  CliRun skin = run_cli({"skin", in, "-o", (dir / "out.glb").string(), "--report",
+                         (dir / "report.json").string(), "--no-deform", "j1"},
+                        dir);
+  ASSERT_EQ(skin.exit_code, 0) << skin.err;
+  // j2, the chain's end, is 0.2 above boxes 1.84 across: more than a tenth of that outside them.
+  EXPECT_NE(skin.out.find("\nleft out 2 joints that do not deform: j1 (--no-deform), j2 (outside "
+                          "the mesh)\n"),
+            std::string::npos)
+      << skin.out;
+  const json report = json::parse(read_file(dir / "report.json"));
+  ASSERT_EQ(report.at("left_out_joints").size(), 2u);
+  EXPECT_EQ(report["left_out_joints"][0]["joint"], "j1");
+  EXPECT_EQ(report["left_out_joints"][0]["rule"], "no_deform");
+  EXPECT_EQ(report["left_out_joints"][1]["rule"], "outside");
+  for (const json& shell : report.at("shells")) EXPECT_EQ(shell.at("joint"), "j0");
+  CliRun eval = run_cli({"eval", in, "--deform-joints", "j0,j1"}, dir);
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("\nleft out 1 joint that does not deform: j2 (not in --deform-joints)\n"),
+            std::string::npos)
+      << eval.out;
+  // The seed rules give a shell to every joint: asking them to leave one out is an error.
+  CliRun seed = run_cli({"eval", in, "--strategy", "u_direction", "--no-deform", "j2"}, dir);
+  EXPECT_EQ(seed.exit_code, 1) << seed.err;
+  EXPECT_NE(seed.err.find("u_direction gives a shell to every joint"), std::string::npos)
+      << seed.err;
+}
+
 TEST(SkinHelp, EverySkinningCommandListsTheStrategies) {
   fs::path dir = fresh_test_dir();
   for (const char* command : {"skin", "rig", "eval"}) {

@@ -69,6 +69,8 @@ std::string eval_text(const EvalArgs& args, const Scored& s) {
   out +=
       fmt::format("strategy {}: {} shells ({} rigid), {} vertices, {} joints\n", s.result.strategy,
                   e.shells, e.rigid, s.file.mesh.vertex_count(), s.file.rig.skeleton.size());
+  const std::string left_out = left_out_summary(s.file.rig.skeleton, s.result.deform.left_out);
+  if (!left_out.empty()) out += left_out + "\n";
   std::string wrong, flagged;
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
     if (is_wrong(s, shell) || !s.moves_right[shell]) wrong += shell_line(s, shell);
@@ -117,6 +119,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
   out["rigid_moves_right"] = e.rigid_moves_right;
   out["flagged"] = e.flagged;
   out["wrong_unflagged"] = e.wrong_unflagged;
+  out["left_out_joints"] = left_out_to_json(s.file.rig.skeleton, s.result.deform.left_out);
   nlohmann::ordered_json wrong = nlohmann::ordered_json::array(),
                          flagged = nlohmann::ordered_json::array();
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {

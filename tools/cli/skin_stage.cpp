@@ -79,6 +79,17 @@ void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
                   "Shells with a confidence under this are flagged for review")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub->add_option("--deform-joints", args.deform_joints,
+                  "Only these joints take shells (names, comma-separated); the name and outside "
+                  "rules are then not used")
+      ->type_name("NAME,...")
+      ->delimiter(',');
+  sub->add_option("--no-deform", args.no_deform,
+                  "These joints take no shell (names, comma-separated), besides those the rules "
+                  "leave out: joints of an imported rig named as controls (IK, pole, target, "
+                  "ctrl ...) or far outside the mesh")
+      ->type_name("NAME,...")
+      ->delimiter(',');
 }
 
 SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strategy,
@@ -88,7 +99,16 @@ SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strat
   RigidSkinOptions options;
   options.strategy = strategy.strategy;
   options.review_threshold = strategy.review_threshold;
-  return rigid_skin(mesh, rig, options, overrides ? &*overrides : nullptr);
+  options.deform.only = strategy.deform_joints;
+  options.deform.never = strategy.no_deform;
+  try {
+    return rigid_skin(mesh, rig, options, overrides ? &*overrides : nullptr);
+  } catch (const Error& e) {
+    // A joint name the rig lacks is a mistake on the command line, not in the input.
+    if (e.pointer() == options.deform.only_option || e.pointer() == options.deform.never_option)
+      throw UsageError(e.pointer() + ": " + e.message());
+    throw;
+  }
 }
 
 void warn(const std::string& message) {

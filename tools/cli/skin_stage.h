@@ -24,10 +24,12 @@
 
 namespace autorig::cli {
 
-// --strategy (its help lists rigid_strategies(), the default first) and --review-threshold.
+// --strategy (its help lists rigid_strategies(), the default first), --review-threshold, and
+// --deform-joints / --no-deform (skinning/deform_joints.h).
 struct StrategyArgs {
   std::string strategy;  // empty: the default
   double review_threshold = RigidOptions{}.review_threshold;
+  std::vector<std::string> deform_joints, no_deform;  // joint names
 };
 void add_strategy_options(CLI::App* sub, StrategyArgs& args);
 
