@@ -239,7 +239,13 @@ std::optional<OverrideSet> overrides_from_python(py::handle overrides) {
               "file's format");
 }
 
-RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold) {
+// rigid_skin's deform_joints and no_deform keywords (lists of joint names, None for none).
+struct DeformKeywords {
+  std::optional<std::vector<std::string>> only, never;
+};
+
+RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold,
+                              const DeformKeywords& deform) {
   if (!(review_threshold >= 0.0 && review_threshold <= 1.0))
     throw Error(options_input, "review_threshold", "expected a number from 0 to 1");
   RigidSkinOptions options;
@@ -248,20 +254,31 @@ RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double
     options.strategy = *strategy;
   }
   options.review_threshold = review_threshold;
+  options.deform.only = deform.only.value_or(std::vector<std::string>{});
+  options.deform.never = deform.never.value_or(std::vector<std::string>{});
+  options.deform.only_option = "deform_joints";
+  options.deform.never_option = "no_deform";
   return options;
 }
 
 PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig,
             const std::optional<std::string>& strategy, double review_threshold,
-            py::handle overrides) {
+            py::handle overrides, const DeformKeywords& deform) {
   // As in the CLI: the overrides are read (and checked) before any work.
   const std::optional<OverrideSet> set = overrides_from_python(overrides);
-  const RigidSkinOptions options = skin_options(strategy, review_threshold);
+  const RigidSkinOptions options = skin_options(strategy, review_threshold, deform);
   std::shared_ptr<RigidSkinResult> result;
   {
     py::gil_scoped_release release;
-    result =
-        std::make_shared<RigidSkinResult>(rigid_skin(*mesh, *rig, options, set ? &*set : nullptr));
+    try {
+      result = std::make_shared<RigidSkinResult>(
+          rigid_skin(*mesh, *rig, options, set ? &*set : nullptr));
+    } catch (const Error& e) {
+      // A joint name the rig lacks is a wrong keyword, named as the other options' errors are.
+      if (e.pointer() != options.deform.only_option && e.pointer() != options.deform.never_option)
+        throw;
+      throw Error(options_input, e.pointer(), e.message());
+    }
   }
   return PySkin{std::move(mesh), std::move(rig), std::move(result)};
 }
@@ -607,8 +624,8 @@ chains come from the hierarchy, as for an imported glTF.)");
       .def(
           "report",
           [](const PySkin& s) {
-            return to_python(
-                shell_report_to_json(s.input(), s.result->assignments, s.result->strategy));
+            return to_python(shell_report_to_json(s.input(), s.result->assignments,
+                                                  s.result->strategy, s.result->deform.left_out));
           },
           "the per-shell report as a dict equal to what `--report` writes")
       .def(
@@ -636,6 +653,13 @@ chains come from the hierarchy, as for an imported glTF.)");
           },
           "the shells flagged for review")
       .def_property_readonly(
+          "left_out_joints",
+          [](const PySkin& s) {
+            return to_python(left_out_to_json(s.rig->skeleton, s.result->deform.left_out));
+          },
+          "the joints that took no shell because they do not deform, as the report lists them: "
+          "[{'joint', 'index', 'rule', 'why'}]")
+      .def_property_readonly(
           "unmatched_overrides", [](const PySkin& s) { return s.result->unmatched_overrides; },
           "one message per override that matched no shell (the CLI's warnings)")
       .def(
@@ -647,34 +671,45 @@ chains come from the hierarchy, as for an imported glTF.)");
           "Writes a new skinned .glb: the mesh as one skinned node, the skeleton, the weights.");
 
   auto rigid_skin_doc =
-      R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None)
+      R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None, deform_joints=None,
+           no_deform=None)
 rigid_skin(positions, faces, rig, strategy=None, review_threshold=0.5, overrides=None, face_sizes=None, objects=None,
-           name="<mesh>")
+           name="<mesh>", deform_joints=None, no_deform=None)
 
 Finds the shells, runs the strategy (None: the default; see strategies()), applies the overrides
 (a file path, or a dict in the overrides file's format) and gives one joint per shell and per vertex,
-as `autorig skin` does.)";
+as `autorig skin` does. deform_joints: a list of the only joints that may take shells; no_deform: a
+list of joints that take none (besides the joints of an imported rig that the name and outside rules
+leave out); the report's "left_out_joints" says which were left out and why.)";
   m.def(
       "rigid_skin",
       [](const PyMesh& mesh, const PyRig& rig, const std::optional<std::string>& strategy,
-         double review_threshold, py::handle overrides) {
-        return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides);
+         double review_threshold, py::handle overrides,
+         std::optional<std::vector<std::string>> deform_joints,
+         std::optional<std::vector<std::string>> no_deform) {
+        return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
+                    {std::move(deform_joints), std::move(no_deform)});
       },
       py::arg("mesh"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
-      py::arg("overrides") = py::none(), rigid_skin_doc);
+      py::arg("overrides") = py::none(), py::arg("deform_joints") = py::none(),
+      py::arg("no_deform") = py::none(), rigid_skin_doc);
   m.def(
       "rigid_skin",
       [](py::handle positions, py::handle faces, const PyRig& rig,
          const std::optional<std::string>& strategy, double review_threshold, py::handle overrides,
-         py::handle face_sizes, py::handle objects, const std::string& name) {
+         py::handle face_sizes, py::handle objects, const std::string& name,
+         std::optional<std::vector<std::string>> deform_joints,
+         std::optional<std::vector<std::string>> no_deform) {
         PyMesh mesh = make_mesh(positions, faces, face_sizes, objects, name);
-        return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides);
+        return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
+                    {std::move(deform_joints), std::move(no_deform)});
       },
       py::arg("positions"), py::arg("faces"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("face_sizes") = py::none(),
-      py::arg("objects") = py::none(), py::arg("name") = mesh_input, rigid_skin_doc);
+      py::arg("objects") = py::none(), py::arg("name") = mesh_input,
+      py::arg("deform_joints") = py::none(), py::arg("no_deform") = py::none(), rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
   py::class_<PyGltf>(

@@ -327,6 +327,29 @@ class TestStrategiesAndOverrides(unittest.TestCase):
             self.assertEqual(fixed.unmatched_overrides,
                              [m.replace(path, "<overrides>") for m in support.cli_warnings(stderr)])
 
+    def test_joints_that_do_not_deform(self):
+        # An imported leg with an IK target: the name rule leaves it out, the keywords add to it.
+        names = ["root", "hip", "knee", "foot", "IK_Foot_L"]
+        parents = [-1, 0, 1, 2, 0]
+        positions = [[0, 0, 0], [0, 20, 0], [0, 10, 1], [0, 1, 0], [0, 1, 0]]
+        rig = autorig.rig_from_joints(names, parents, positions)
+        p1, f1 = box((0, 15, 0), (2, 8, 2))
+        p2, f2 = box((0, 5, 0.5), (2, 8, 2), len(p1))
+        r = autorig.rigid_skin(p1 + p2, f1 + f2, rig)
+        self.assertEqual(r.left_out_joints,
+                         [{"joint": "IK_Foot_L", "index": 4, "rule": "name", "why": "name: IK"}])
+        self.assertEqual(r.report()["left_out_joints"], r.left_out_joints)
+        self.assertIn("left out 1 joint that does not deform: IK_Foot_L (name: IK)", r.summary())
+        more = autorig.rigid_skin(p1 + p2, f1 + f2, rig, no_deform=["knee"])
+        self.assertEqual([j["joint"] for j in more.left_out_joints], ["knee", "IK_Foot_L"])
+        self.assertNotIn(rig.joint_index("knee"), list(more.shell_joints))
+        only = autorig.rigid_skin(p1 + p2, f1 + f2, rig, deform_joints=["hip", "knee"])
+        self.assertEqual([j["why"] for j in only.left_out_joints], ["not in deform_joints"] * 3)
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(p1 + p2, f1 + f2, rig, no_deform=["kne"])
+        self.assertEqual(str(caught.exception),
+                         "<options>: at no_deform: the rig has no joint named 'kne' (did you mean 'knee'?)")
+
     def test_override_errors(self):
         mesh = autorig.read_mesh(support.PIECES_OBJ)
         rig = brachur()
