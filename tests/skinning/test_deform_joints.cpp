@@ -1,7 +1,7 @@
 // Which joints deform (skinning/deform_joints.h): the words of a name, the name rule, the outside
 // rule, the --deform-joints / --no-deform options and their errors, the report and summary lines,
 // the rigid-skin stage applying it (for bone_fit, not for the seed rules), and, where
-// ../shared/models is present, the seed rules through that stage against the referee's counts.
+// ../shared/models is present, the seed rules through that stage on every shared model.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,7 +10,6 @@
 #include "framework/error.h"
 #include "rigid_test_helpers.h"
 #include "skinning/deform_joints.h"
-#include "skinning/evaluation.h"
 #include "skinning/gltf_io.h"
 #include "skinning/pipeline.h"
 #include "skinning/skin_report.h"
@@ -265,31 +264,36 @@ TEST(DeformJoints, TheStageKeepsShellsOffTheJointsLeftOutForBoneFitOnly) {
 
 // ---- the shared real models (skipped where ../shared/models is absent) ----
 
-TEST(DeformJointsRealModels, TheSeedRulesThroughTheStageGiveTheRefereesCounts) {
+TEST(DeformJointsRealModels, TheSeedRulesThroughTheStageAreTheSeedRulesOnEveryModel) {
   if (!shared_models_present())
     GTEST_SKIP() << "no " << shared_models() << ": the shared models are not here";
-  struct Figures {
-    const char* file;
-    std::size_t nearest_center, u_direction;
-  };
-  // /usr/bin/python3 ../shared/referee/referee.py table ../shared/models/*.glb
-  const Figures referee[] = {{"Skeleton.glb", 13, 13},
-                             {"godot_3DGodotRobot.glb", 21, 25},
-                             {"godot_ccdik_robotic_arm.glb", 9, 14},
-                             {"godot_platformer_enemy.glb", 13, 9},
-                             {"RobotExpressive.glb", 0, 2},
-                             {"godot_platformer_robot.glb", 0, 0}};
-  for (const Figures& m : referee) {
-    const autorig::SkinnedFile f = autorig::read_skinned_gltf(shared_models() + "/" + m.file);
-    for (const char* strategy : {"nearest_center", "u_direction"}) {
+  // The stage changes no shell of theirs, so they keep the referee's counts (RealModels in
+  // test_strategies.cpp checks those on the strategies called directly).
+  std::vector<std::filesystem::path> files;
+  for (const char* folder : {"", "/corpus/rigid"})
+    for (const auto& e : std::filesystem::directory_iterator(shared_models() + folder))
+      if (e.path().extension() == ".glb") files.push_back(e.path());
+  std::size_t compared = 0;
+  for (const std::filesystem::path& file : files) {
+    autorig::SkinnedFile f;
+    try {
+      f = autorig::read_skinned_gltf(file.string());
+    } catch (const autorig::Error&) {
+      continue;  // a file the reader refuses (non-finite weights) is no test of the stage
+    }
+    ++compared;
+    for (autorig::RigidStrategy seed :
+         {autorig::rigid_u_direction, autorig::rigid_nearest_center}) {
       autorig::RigidSkinOptions options;
-      options.strategy = strategy;
+      options.strategy = seed == autorig::rigid_u_direction ? "u_direction" : "nearest_center";
       const autorig::RigidSkinResult r = autorig::rigid_skin(f.mesh, f.rig, options);
-      const autorig::EvalSummary e = autorig::evaluate(
-          autorig::shell_truth(r.shells, f.answer_key, f.rig.skeleton.size()), r.assignments);
-      EXPECT_EQ(e.correct,
-                std::string(strategy) == "u_direction" ? m.u_direction : m.nearest_center)
-          << m.file << " " << strategy;
+      EXPECT_TRUE(r.deform.left_out.empty()) << file;
+      const StrategyRun direct = run(seed, f.mesh, f.rig.skeleton, f.rig.chains);
+      ASSERT_EQ(r.assignments.size(), direct.shell.size()) << file;
+      for (std::size_t s = 0; s < direct.shell.size(); ++s)
+        ASSERT_EQ(r.assignments[s].joint, direct.shell[s].joint)
+            << file << " " << options.strategy << " shell " << s;
     }
   }
+  EXPECT_GE(compared, 20u);  // the 6 shared models and the corpus, but for a refused one
 }
