@@ -112,24 +112,24 @@ const std::vector<RigidStrategyInfo>& rigid_strategies() {
       {"auto",
        "bone_fit on a rig built from a template (whose joints' roles autorig knows), bone_rank on "
        "an imported skeleton (whose joints it knows only by the hierarchy)",
-       &rigid_auto},
+       &rigid_auto, true},
       {"bone_rank",
        "the joint a model fitted on many rigged characters ranks first among the few whose bones "
        "lie nearest the shell; its confidence is calibrated to the share of such shells that move "
        "right",
-       &rigid_bone_rank},
+       &rigid_bone_rank, true},
       {"bone_fit",
        "the bone that best explains the shell's surface (area-weighted distance to each joint's "
        "bone), "
        "with hubs at joints, side joints and chain ends handled; says how sure it is",
-       &rigid_bone_fit},
+       &rigid_bone_fit, true},
       {"u_direction",
        "the seed method: nearest joint to the centre, its previous and next joint, the shell's "
        "lowest-U "
        "vertex, and the joint closest to it",
-       &rigid_u_direction},
+       &rigid_u_direction, false},
       {"nearest_center", "the joint closest to the shell's centre (the seed's first idea)",
-       &rigid_nearest_center},
+       &rigid_nearest_center, false},
   };
   return table;
 }

@@ -24,6 +24,7 @@
 #include "fit_bone_rank_math.h"
 #include "framework/error.h"
 #include "framework/file_io.h"
+#include "skinning/deform_joints.h"
 #include "skinning/evaluation.h"
 #include "skinning/pipeline.h"
 
@@ -74,11 +75,15 @@ std::vector<std::vector<char>> candidate_labels(const SkinnedFile& file, const R
 bool load_model(const std::string& path, Model& out) {
   const SkinnedFile file = read_skinned_file(path);
   const Shells shells = find_shells(file.mesh);
-  const RigidInput input{file.mesh, shells, file.rig.skeleton, file.rig.chains};
+  // The joints the pipeline would leave out (skinning/deform_joints.h), left out here too, so the
+  // fit sees the candidates `autorig skin` will.
+  const Skeleton skeleton = with_deform_flags(
+      file.rig.skeleton, decide_deform_joints(file.rig.skeleton, mesh_box(file.mesh), {}));
+  const RigidInput input{file.mesh, shells, skeleton, file.rig.chains};
   const std::vector<ShellTruth> truth =
       shell_truth(shells, file.answer_key, file.rig.skeleton.size());
   out.name = std::filesystem::path(path).filename().string();
-  out.skeleton = file.rig.skeleton;
+  out.skeleton = skeleton;
   std::size_t rigid = 0;
   for (const ShellTruth& t : truth) rigid += t.rigidity >= 0.95;
   if (rigid == 0) return false;

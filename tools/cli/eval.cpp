@@ -91,6 +91,8 @@ std::string eval_text(const EvalArgs& args, const Scored& s) {
       e.rigid,
       e.unscored ? fmt::format("; {} more without truth, not scored", e.unscored) : std::string(),
       s.file.mesh.vertex_count(), s.file.rig.skeleton.size());
+  const std::string left_out = left_out_summary(s.file.rig.skeleton, s.result.deform.left_out);
+  if (!left_out.empty()) out += left_out + "\n";
   std::string wrong, flagged;
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
     if (is_listed_wrong(s, shell)) wrong += shell_line(s, shell);
@@ -149,6 +151,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
   add_summary_json(out, s.summary);
   out["not_finite_weights"] = s.file.not_finite_weights.vertices.size();
   out["shells_without_some_truth"] = partial_shells_json(s);
+  out["left_out_joints"] = left_out_to_json(s.file.rig.skeleton, s.result.deform.left_out);
   nlohmann::ordered_json wrong = nlohmann::ordered_json::array(),
                          flagged = nlohmann::ordered_json::array();
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
