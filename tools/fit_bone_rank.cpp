@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,12 @@ std::vector<std::vector<char>> candidate_labels(const SkinnedFile& file, const R
     }
     if (!any) break;
     const Weights fresh = Weights::rigid(joints_per_vertex(input, pick));
-    const std::vector<double> error = shell_deform_errors(file, input.shells, fresh);
+    // Every vertex, not the referee's sample of 600 a shell: its sampler draws from one stream
+    // for the shells that need posing, so its sample of a shell depends on what the others were
+    // given; the largest error over every vertex is at least the sampled one, whatever the rest.
+    DeformOptions every_vertex;
+    every_vertex.max_points = std::numeric_limits<std::size_t>::max();
+    const std::vector<double> error = shell_deform_errors(file, input.shells, fresh, every_vertex);
     for (std::size_t s = 0; s < shells.size(); ++s)
       if (k < shells[s].joints.size()) good[s].push_back(error[s] <= DeformOptions{}.tolerance);
   }

@@ -47,8 +47,13 @@ void bin_table(Table& t) {
     for (std::size_t r = 0; r < n; ++r) v[r] = t.at(r, f);
     std::sort(v.begin(), v.end());
     for (std::size_t q = 1; q <= kCuts && n > 0; ++q) {
-      const double c = v[std::min(n - 1, q * n / (kCuts + 1))];
-      if (c < v.back() && (t.cuts[f].empty() || c > t.cuts[f].back())) t.cuts[f].push_back(c);
+      // Halfway from the quantile's value to the next larger one, so that a value met in
+      // training does not sit on the threshold.
+      const double at = v[std::min(n - 1, q * n / (kCuts + 1))];
+      const auto next = std::upper_bound(v.begin(), v.end(), at);
+      if (next == v.end()) continue;
+      const double c = 0.5 * (at + *next);
+      if (t.cuts[f].empty() || c > t.cuts[f].back()) t.cuts[f].push_back(c);
     }
   }
   t.bin.resize(n * t.width);
@@ -408,8 +413,8 @@ std::string forest_text(const std::string& name, const bone_rank::Forest& f) {
     out += fmt::format("{}{}", i ? ", " : "", f.roots[i]);
   out += fmt::format("}};\nout.{}.nodes = {{\n", name);
   for (const bone_rank::TreeNode& n : f.nodes)
-    out += n.feature < 0 ? fmt::format("    {{-1, 0, -1, -1, {:.9g}}},\n", n.value)
-                         : fmt::format("    {{{}, {:.9g}, {}, {}, 0}},\n", n.feature, n.threshold,
+    out += n.feature < 0 ? fmt::format("    {{-1, 0, -1, -1, {:.17g}}},\n", n.value)
+                         : fmt::format("    {{{}, {:.17g}, {}, {}, 0}},\n", n.feature, n.threshold,
                                        n.left, n.right);
   return out + "};\n";
 }
@@ -430,7 +435,7 @@ std::string parameters_text(const Parameters& p, const std::vector<Model>& model
   for (std::size_t m = 0; m < p.members.size(); ++m)
     out += forest_text(fmt::format("members[{}].candidate", m), p.members[m].candidate) +
            forest_text(fmt::format("members[{}].none", m), p.members[m].none);
-  out += fmt::format("out.calibration_scale = {:.9g};\nout.calibration_offset = {:.9g};\n",
+  out += fmt::format("out.calibration_scale = {:.17g};\nout.calibration_offset = {:.17g};\n",
                      p.calibration_scale, p.calibration_offset);
   return out;
 }
