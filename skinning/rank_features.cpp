@@ -23,6 +23,9 @@ using bone_fit::SurfaceSamples;
 constexpr double kSampleSpacing = 0.01;  // x model size, as bone_fit samples
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCap = 4;  // distances over the shell size are capped here
+// The samples a shell's features are measured on, at most (a shell's share of the surface near
+// each bone is then known to within a few percent; the cost is samples x nearby joints).
+constexpr std::size_t kMaxSamples = 96;
 
 enum class Region { behind, along, beyond, leaf };
 
@@ -202,9 +205,28 @@ std::array<double, kCandidateFeatures> candidate_features(const JointBones& bone
   return f;
 }
 
-ShellCandidates shell_features(const JointBones& bones, const SurfaceSamples& samples,
-                               const Box& box, double model_size) {
+// At most kMaxSamples of the samples, evenly through them (they run triangle by triangle, so a
+// stride spreads over the whole surface), each with its own area; the centroid and spread stay
+// those of all of them, so the bounds of joints_to_measure still hold.
+void thin_samples(const SurfaceSamples& all, SurfaceSamples& out) {
+  const std::size_t n = all.points.size();
+  out.points.clear();
+  out.weights.clear();
+  out.total_weight = 0;
+  for (std::size_t k = 0; k < std::min(n, kMaxSamples); ++k) {
+    const std::size_t i = n <= kMaxSamples ? k : k * n / kMaxSamples;
+    out.points.push_back(all.points[i]);
+    out.weights.push_back(all.weights[i]);
+    out.total_weight += all.weights[i];
+  }
+  out.centroid = all.centroid;
+  out.spread = all.spread;
+}
+
+ShellCandidates shell_features(const JointBones& bones, const SurfaceSamples& all, const Box& box,
+                               double model_size, SurfaceSamples& samples) {
   ShellCandidates out;
+  thin_samples(all, samples);
   out.centroid = samples.centroid;
   out.size = std::max((box.hi - box.lo).norm(), 1e-9 * std::max(model_size, 1e-12));
   std::vector<int> measured = joints_to_measure(bones, samples);
@@ -328,12 +350,12 @@ std::vector<ShellCandidates> shell_candidates(const RigidInput& input) {
   const bone_fit::ShellFaces faces = bone_fit::group_faces(input.mesh, input.shells);
   std::vector<Box> boxes(n);
   parallel_ranges(n, [&](std::size_t begin, std::size_t end) {
-    SurfaceSamples samples;
+    SurfaceSamples samples, thinned;
     for (std::size_t s = begin; s < end; ++s) {
       bone_fit::sample_surface(input.mesh, input.shells, faces, s, kSampleSpacing * model_size,
                                samples);
       boxes[s] = bone_fit::shell_box(input.mesh, input.shells, s);
-      out[s] = shell_features(bones, samples, boxes[s], model_size);
+      out[s] = shell_features(bones, samples, boxes[s], model_size, thinned);
     }
   });
   mark_containers(boxes, model_size, out);
