@@ -96,6 +96,7 @@ ordered_json shell_entry(const RigidInput& input, const ShellAssignment& a, std:
   e["candidates"] = std::move(candidates);
   e["flagged"] = a.flagged;
   e["overridden"] = a.overridden;
+  e["equivalent"] = a.equivalent;  // the first two candidates move it the same
   return e;
 }
 

@@ -239,9 +239,11 @@ std::optional<OverrideSet> overrides_from_python(py::handle overrides) {
               "file's format");
 }
 
-// rigid_skin's deform_joints and no_deform keywords (lists of joint names, None for none).
+// rigid_skin's deform_joints and no_deform keywords (lists of joint names, None for none) and
+// ball_joints ("parent" or "child").
 struct DeformKeywords {
   std::optional<std::vector<std::string>> only, never;
+  std::string ball_joints = "parent";
 };
 
 RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold,
@@ -254,6 +256,10 @@ RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double
     options.strategy = *strategy;
   }
   options.review_threshold = review_threshold;
+  if (deform.ball_joints != "parent" && deform.ball_joints != "child")
+    throw Error(options_input, "ball_joints",
+                "expected \"parent\" or \"child\", not \"" + deform.ball_joints + "\"");
+  options.ball_side = deform.ball_joints == "child" ? BallSide::child : BallSide::parent;
   options.deform.only = deform.only.value_or(std::vector<std::string>{});
   options.deform.never = deform.never.value_or(std::vector<std::string>{});
   options.deform.only_option = "deform_joints";
@@ -672,44 +678,47 @@ chains come from the hierarchy, as for an imported glTF.)");
 
   auto rigid_skin_doc =
       R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None, deform_joints=None,
-           no_deform=None)
+           no_deform=None, ball_joints="parent")
 rigid_skin(positions, faces, rig, strategy=None, review_threshold=0.5, overrides=None, face_sizes=None, objects=None,
-           name="<mesh>", deform_joints=None, no_deform=None)
+           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="parent")
 
 Finds the shells, runs the strategy (None: the default; see strategies()), applies the overrides
 (a file path, or a dict in the overrides file's format) and gives one joint per shell and per vertex,
 as `autorig skin` does. deform_joints: a list of the only joints that may take shells; no_deform: a
 list of joints that take none (besides the joints of an imported rig that the name and outside rules
-leave out); the report's "left_out_joints" says which were left out and why.)";
+leave out); the report's "left_out_joints" says which were left out and why. ball_joints: the rig's
+convention for a ball centred on a joint, which the joint and its parent move the same ("parent" or
+"child").)";
   m.def(
       "rigid_skin",
       [](const PyMesh& mesh, const PyRig& rig, const std::optional<std::string>& strategy,
          double review_threshold, py::handle overrides,
          std::optional<std::vector<std::string>> deform_joints,
-         std::optional<std::vector<std::string>> no_deform) {
+         std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints) {
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
-                    {std::move(deform_joints), std::move(no_deform)});
+                    {std::move(deform_joints), std::move(no_deform), ball_joints});
       },
       py::arg("mesh"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("deform_joints") = py::none(),
-      py::arg("no_deform") = py::none(), rigid_skin_doc);
+      py::arg("no_deform") = py::none(), py::arg("ball_joints") = "parent", rigid_skin_doc);
   m.def(
       "rigid_skin",
       [](py::handle positions, py::handle faces, const PyRig& rig,
          const std::optional<std::string>& strategy, double review_threshold, py::handle overrides,
          py::handle face_sizes, py::handle objects, const std::string& name,
          std::optional<std::vector<std::string>> deform_joints,
-         std::optional<std::vector<std::string>> no_deform) {
+         std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints) {
         PyMesh mesh = make_mesh(positions, faces, face_sizes, objects, name);
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
-                    {std::move(deform_joints), std::move(no_deform)});
+                    {std::move(deform_joints), std::move(no_deform), ball_joints});
       },
       py::arg("positions"), py::arg("faces"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("face_sizes") = py::none(),
       py::arg("objects") = py::none(), py::arg("name") = mesh_input,
-      py::arg("deform_joints") = py::none(), py::arg("no_deform") = py::none(), rigid_skin_doc);
+      py::arg("deform_joints") = py::none(), py::arg("no_deform") = py::none(),
+      py::arg("ball_joints") = "parent", rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
   py::class_<PyGltf>(

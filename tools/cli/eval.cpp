@@ -122,6 +122,7 @@ nlohmann::ordered_json shell_json(const Scored& s, std::size_t shell) {
   j["confidence"] = a.confidence;
   j["flagged"] = a.flagged;
   j["overridden"] = a.overridden;
+  j["equivalent"] = a.equivalent;
   j["reason"] = a.reason;
   j["candidates"] = std::move(candidates);
   return j;

@@ -327,6 +327,38 @@ class TestStrategiesAndOverrides(unittest.TestCase):
             self.assertEqual(fixed.unmatched_overrides,
                              [m.replace(path, "<overrides>") for m in support.cli_warnings(stderr)])
 
+    def test_a_ball_on_a_joint_goes_to_the_side_ball_joints_names(self):
+        # A sphere centred on the knee of an imported chain: hip and knee move it the same.
+        import math
+        rig = autorig.rig_from_joints(["hip", "knee", "foot"], [-1, 0, 1],
+                                      [[0, 20, 0], [0, 10, 0], [0, 0, 0]])
+        positions, faces = [[0, 11.5, 0], [0, 8.5, 0]], []
+        rings, segments = 16, 24
+        for r in range(1, rings):
+            for k in range(segments):
+                th, ph = math.pi * r / rings, 2 * math.pi * k / segments
+                positions.append([1.5 * math.sin(th) * math.cos(ph), 10 + 1.5 * math.cos(th),
+                                  1.5 * math.sin(th) * math.sin(ph)])
+        at = lambda r, k: 2 + (r - 1) * segments + k % segments
+        for k in range(segments):
+            faces.append([0, at(1, k + 1), at(1, k)])
+            faces.append([1, at(rings - 1, k), at(rings - 1, k + 1)])
+        for r in range(1, rings - 1):
+            for k in range(segments):
+                faces.append([at(r, k), at(r, k + 1), at(r + 1, k + 1), at(r + 1, k)])
+        # The thigh and the shin, so that both joints lie in the mesh.
+        p1, f1 = box((0, 15, 3), (2, 8, 2), len(positions))
+        p2, f2 = box((0, 5, 3), (2, 8, 2), len(positions) + len(p1))
+        positions, faces = positions + p1 + p2, faces + f1 + f2
+        parent = autorig.rigid_skin(positions, faces, rig)
+        child = autorig.rigid_skin(positions, faces, rig, ball_joints="child")
+        self.assertEqual(parent.shell_joints[0], rig.joint_index("hip"))
+        self.assertEqual(child.shell_joints[0], rig.joint_index("knee"))
+        self.assertTrue(parent.report()["shells"][0]["equivalent"])
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(positions, faces, rig, ball_joints="middle")
+        self.assertIn("ball_joints", str(caught.exception))
+
     def test_joints_that_do_not_deform(self):
         # An imported leg with an IK target: the name rule leaves it out, the keywords add to it.
         names = ["root", "hip", "knee", "foot", "IK_Foot_L"]
