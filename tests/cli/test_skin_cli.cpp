@@ -307,6 +307,21 @@ TEST(SkinGltf, GivesTheSameFilesWhateverWeightsWithEveryStrategy) {
   }
 }
 
+TEST(SkinGltf, TakesTheBallConventionAndRefusesAnUnknownOne) {
+  fs::path dir = fresh_test_dir();
+  auto parent = reskin(dir, true_weights(), {"--ball-joints", "parent"});
+  auto plain = reskin(dir, true_weights());
+  EXPECT_EQ(parent.second, plain.second) << "parent is the default";
+  reskin(dir, true_weights(), {"--ball-joints", "child"});
+  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  CliRun run = run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(),
+                        "--ball-joints", "middle"},
+                       dir);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_NE(run.err.find("--ball-joints"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+}
+
 TEST(SkinGltf, PrintsTheShellCountAndWhereTheFilesWent) {
   fs::path dir = fresh_test_dir();
   write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
