@@ -4,8 +4,11 @@
 // picks bone_fit for a template's rig and bone_rank for an imported one.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "rigid_test_helpers.h"
 #include "skinning/bone_rank_model.h"
+#include "skinning/parallel.h"
 #include "skinning/rank_features.h"
 #include "skinning/rigid.h"
 
@@ -143,4 +146,17 @@ TEST(BoneRank, TheShippedModelHasTreesAndACalibrationThatRisesWithTheProbability
   EXPECT_GT(p.members[0].candidate.roots.size(), 10u);
   EXPECT_GT(p.calibration_scale, 0.0);
   EXPECT_LT(autorig::bone_rank::calibrated(0.3, p), autorig::bone_rank::calibrated(0.9, p));
+}
+
+TEST(ParallelRanges, CoversEveryIndexOnceAndPassesAnExceptionToTheCaller) {
+  std::vector<int> seen(5000, 0);
+  autorig::parallel_ranges(seen.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) ++seen[i];
+  });
+  for (int s : seen) EXPECT_EQ(s, 1);
+  EXPECT_THROW(autorig::parallel_ranges(5000,
+                                        [&](std::size_t, std::size_t e) {
+                                          if (e == 5000) throw std::runtime_error("last range");
+                                        }),
+               std::runtime_error);
 }
