@@ -48,12 +48,13 @@ struct RigidInput {
 };
 
 // Which side of a joint a ball centred on it goes to, where both move it the same: the parent
-// (whose bone ends in it) or the child (whose bone starts in it).
+// (whose bone ends in it) or the child (whose bone starts in it). The child by default: the
+// artists of the shared corpus chose it more often (docs/rigid-skinning.md, "Balls on a joint").
 enum class BallSide { parent, child };
 
 struct RigidOptions {
   double review_threshold = 0.5;  // shells under this confidence are flagged
-  BallSide ball_side = BallSide::parent;
+  BallSide ball_side = BallSide::child;
 };
 
 using RigidStrategy = std::vector<ShellAssignment> (*)(const RigidInput&, const RigidOptions&);

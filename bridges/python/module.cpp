@@ -243,7 +243,7 @@ std::optional<OverrideSet> overrides_from_python(py::handle overrides) {
 // ball_joints ("parent" or "child").
 struct DeformKeywords {
   std::optional<std::vector<std::string>> only, never;
-  std::string ball_joints = "parent";
+  std::string ball_joints = "child";
 };
 
 RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold,
@@ -678,9 +678,9 @@ chains come from the hierarchy, as for an imported glTF.)");
 
   auto rigid_skin_doc =
       R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None, deform_joints=None,
-           no_deform=None, ball_joints="parent")
+           no_deform=None, ball_joints="child")
 rigid_skin(positions, faces, rig, strategy=None, review_threshold=0.5, overrides=None, face_sizes=None, objects=None,
-           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="parent")
+           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="child")
 
 Finds the shells, runs the strategy (None: the default; see strategies()), applies the overrides
 (a file path, or a dict in the overrides file's format) and gives one joint per shell and per vertex,
@@ -701,7 +701,7 @@ convention for a ball centred on a joint, which the joint and its parent move th
       py::arg("mesh"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("deform_joints") = py::none(),
-      py::arg("no_deform") = py::none(), py::arg("ball_joints") = "parent", rigid_skin_doc);
+      py::arg("no_deform") = py::none(), py::arg("ball_joints") = "child", rigid_skin_doc);
   m.def(
       "rigid_skin",
       [](py::handle positions, py::handle faces, const PyRig& rig,
@@ -718,7 +718,7 @@ convention for a ball centred on a joint, which the joint and its parent move th
       py::arg("overrides") = py::none(), py::arg("face_sizes") = py::none(),
       py::arg("objects") = py::none(), py::arg("name") = mesh_input,
       py::arg("deform_joints") = py::none(), py::arg("no_deform") = py::none(),
-      py::arg("ball_joints") = "parent", rigid_skin_doc);
+      py::arg("ball_joints") = "child", rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
   py::class_<PyGltf>(

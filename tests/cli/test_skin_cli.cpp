@@ -309,10 +309,10 @@ TEST(SkinGltf, GivesTheSameFilesWhateverWeightsWithEveryStrategy) {
 
 TEST(SkinGltf, TakesTheBallConventionAndRefusesAnUnknownOne) {
   fs::path dir = fresh_test_dir();
-  auto parent = reskin(dir, true_weights(), {"--ball-joints", "parent"});
+  auto child = reskin(dir, true_weights(), {"--ball-joints", "child"});
   auto plain = reskin(dir, true_weights());
-  EXPECT_EQ(parent.second, plain.second) << "parent is the default";
-  reskin(dir, true_weights(), {"--ball-joints", "child"});
+  EXPECT_EQ(child.second, plain.second) << "child is the default";
+  reskin(dir, true_weights(), {"--ball-joints", "parent"});
   write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
   CliRun run = run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(),
                         "--ball-joints", "middle"},

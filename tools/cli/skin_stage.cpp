@@ -88,7 +88,7 @@ void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
                   "The rig's convention for a ball centred on a joint, which the joint and its "
                   "parent move the same: give it to the parent or the child")
       ->transform(CLI::CheckedTransformer(sides, CLI::ignore_case))
-      ->default_str("parent");
+      ->default_str("child");
   sub->add_option("--deform-joints", args.deform_joints,
                   "Only these joints take shells (names, comma-separated); the name and outside "
                   "rules are then not used")

@@ -350,8 +350,8 @@ class TestStrategiesAndOverrides(unittest.TestCase):
         p1, f1 = box((0, 15, 3), (2, 8, 2), len(positions))
         p2, f2 = box((0, 5, 3), (2, 8, 2), len(positions) + len(p1))
         positions, faces = positions + p1 + p2, faces + f1 + f2
-        parent = autorig.rigid_skin(positions, faces, rig)
-        child = autorig.rigid_skin(positions, faces, rig, ball_joints="child")
+        parent = autorig.rigid_skin(positions, faces, rig, ball_joints="parent")
+        child = autorig.rigid_skin(positions, faces, rig)
         self.assertEqual(parent.shell_joints[0], rig.joint_index("hip"))
         self.assertEqual(child.shell_joints[0], rig.joint_index("knee"))
         self.assertTrue(parent.report()["shells"][0]["equivalent"])
