@@ -49,6 +49,7 @@ using Clock = std::chrono::steady_clock;
 
 // Targets at 10^6 vertices.
 constexpr double target_end_to_end_seconds = 2.0;
+constexpr double target_fast_end_to_end_seconds = 0.5;  // issue 10: the default at 10^6 vertices
 constexpr double target_shells_assignment_seconds = 0.3;
 constexpr double target_scaling = 1.5;
 constexpr double target_bytes_per_vertex = 500;
@@ -191,7 +192,8 @@ struct StageTimes {
 struct SizeResult {
   std::size_t requested = 0, vertices = 0, shells = 0;
   double read = 0, find_shells = 0, write = 0;
-  StageTimes by_strategy[2];  // the default, then u_direction
+  StageTimes by_strategy[2];      // the default, then u_direction
+  double earlier_end_to_end = 0;  // `autorig skin --strategy bone_fit`, the default until issue 10
   std::optional<double> blender;
   bool blender_tried = false;
   std::string blender_note;
@@ -250,6 +252,19 @@ SizeResult bench_size(const BenchOptions& options, const Rig& rig, std::size_t s
                                            run.exit_code, file_text(log)));
     r.by_strategy[s].end_to_end = run.seconds;
     r.by_strategy[s].peak_kib = run.peak_kib;
+  }
+  {
+    const std::string log = (dir / fmt::format("bench_{}.skin_bone_fit.log", size)).string();
+    const ChildRun run =
+        best_child(options.repeat,
+                   {options.autorig, "skin", input, "-o",
+                    (dir / fmt::format("bench_{}.skin_bone_fit.glb", size)).string(), "--strategy",
+                    "bone_fit"},
+                   log);
+    if (run.exit_code != 0)
+      throw std::runtime_error(
+          fmt::format("autorig skin --strategy bone_fit failed (exit {})", run.exit_code));
+    r.earlier_end_to_end = run.seconds;
   }
   if (!blender.empty() && size > options.blender_max)
     r.blender_note = fmt::format("skipped (over --blender-max {})", options.blender_max);
@@ -335,6 +350,10 @@ void print_targets(const SizeResult& first, const SizeResult& last) {
               << last.requested << ")\n";
   std::cout << fmt::format("  {:<60} {:>8.3f} s    {}\n", "autorig skin end to end <= 2 s",
                            d.end_to_end, verdict(d.end_to_end <= target_end_to_end_seconds));
+  std::cout << fmt::format(
+      "  {:<60} {:>8.3f} s    {}   (bone_fit, the earlier default: {:.3f} s)\n",
+      "autorig skin end to end <= 0.5 s", d.end_to_end,
+      verdict(d.end_to_end <= target_fast_end_to_end_seconds), last.earlier_end_to_end);
   std::cout << fmt::format("  {:<60} {:>8.3f} s    {}\n", "shells + assignment <= 0.3 s",
                            shells_assignment,
                            verdict(shells_assignment <= target_shells_assignment_seconds));
