@@ -1,11 +1,12 @@
-// bone_rank, the default rigid strategy: a model fitted on the corpus ranks the few joints whose
-// bones lie nearest each shell, by geometric features of the shell against each bone
-// (rank_features.h: distances, which side of the joint the surface lies on, how far along the bone,
-// what kind of joint it is), and gives the probability that the winner moves the shell the way an
-// artist's weights would (bone_rank_model.h). The confidence is that probability, calibrated on the
-// corpus. A ball centred on a joint moves the same on the joint and on its parent: such a shell is
-// reported as equivalent, and goes to the side the rig convention names (RigidOptions::ball_side).
-// docs/rigid-skinning.md gives the features, the fit and the cross-validated figures.
+// bone_rank, the strategy the default (auto) runs on an imported skeleton: a model fitted on the
+// corpus ranks the few joints whose bones lie nearest each shell, by geometric features of the
+// shell against each bone (rank_features.h: distances, which side of the joint the surface lies
+// on, what kind of joint it is, the piece it sits in), and gives the probability that the winner
+// moves the shell the way an artist's weights would (bone_rank_model.h). The confidence is that
+// probability, calibrated on the corpus. A ball centred on a joint moves the same on the joint and
+// on its parent: such a shell is reported as equivalent, and goes to the side the rig convention
+// names (RigidOptions::ball_side). docs/rigid-skinning.md gives the features, the fit and the
+// cross-validated figures.
 #include <algorithm>
 
 #include <fmt/format.h>
