@@ -46,14 +46,6 @@ int find_aim_axis(const Skeleton& skeleton, const Neighbours& chain, double eps)
   return 2 * *best >= total ? static_cast<int>(best - votes.begin()) : -1;
 }
 
-// The number of joints in each joint's subtree, itself included (parents come first).
-std::vector<int> subtree_sizes(const Skeleton& skeleton) {
-  std::vector<int> subtree(skeleton.size(), 1);
-  for (std::size_t j = skeleton.size(); j-- > 0;)
-    if (skeleton[j].parent >= 0) subtree[skeleton[j].parent] += subtree[j];
-  return subtree;
-}
-
 // Where joint j's bone reaches: its chain's next joint; at a branch, the children in the aim
 // direction (or, without an aim axis, continuing from the previous joint); failing that a root's
 // largest subtree, or every child of a joint that has a parent.
@@ -162,6 +154,13 @@ void add_segments(const Skeleton& skeleton, const Neighbours& chain, double eps,
 }
 
 }  // namespace
+
+std::vector<int> subtree_sizes(const Skeleton& skeleton) {
+  std::vector<int> subtree(skeleton.size(), 1);
+  for (std::size_t j = skeleton.size(); j-- > 0;)
+    if (skeleton[j].parent >= 0) subtree[skeleton[j].parent] += subtree[j];
+  return subtree;
+}
 
 BoneModel build_bone_model(const Skeleton& skeleton, const Neighbours& chain, double model_size) {
   const double eps = 1e-9 * model_size;

@@ -42,6 +42,9 @@ struct BoneModel {
   int aim = -1;                      // 0..5: +X, -X, +Y, -Y, +Z, -Z of the bind orientation
 };
 
+// The number of joints in each joint's subtree, itself included (parents come first).
+std::vector<int> subtree_sizes(const Skeleton& skeleton);
+
 // `model_size` (the diagonal of the mesh's box) scales what counts as one place.
 BoneModel build_bone_model(const Skeleton& skeleton, const rigid_detail::Neighbours& chain,
                            double model_size);

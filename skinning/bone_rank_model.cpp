@@ -9,7 +9,7 @@ namespace autorig::bone_rank {
 const Parameters& shipped_parameters() {
   static const Parameters p = [] {
     Parameters out;
-    // The file sets out.members and the calibration.
+    // The file sets out.candidate, out.none and the calibration.
 #include "skinning/bone_rank_parameters.inc"
     return out;
   }();
@@ -19,19 +19,15 @@ const Parameters& shipped_parameters() {
 Probabilities probabilities(const ShellCandidates& shell, const Parameters& parameters) {
   Probabilities out;
   const std::size_t n = shell.features.size();
-  out.candidate.assign(n, 0.0);
   std::vector<double> score(n + 1);
-  const double share =
-      1.0 / static_cast<double>(std::max<std::size_t>(1, parameters.members.size()));
-  for (const Member& m : parameters.members) {
-    for (std::size_t k = 0; k < n; ++k) score[k] = m.candidate.score(shell.features[k]);
-    score[n] = m.none.score(shell.shell);
-    const double top = *std::max_element(score.begin(), score.end());
-    double sum = 0;
-    for (double& s : score) sum += (s = std::exp(s - top));
-    for (std::size_t k = 0; k < n; ++k) out.candidate[k] += share * score[k] / sum;
-    out.none += share * score[n] / sum;
-  }
+  for (std::size_t k = 0; k < n; ++k) score[k] = parameters.candidate.score(shell.features[k]);
+  score[n] = parameters.none.score(shell.shell);
+  const double top = *std::max_element(score.begin(), score.end());
+  double sum = 0;
+  for (double& s : score) sum += (s = std::exp(s - top));
+  out.candidate.resize(n);
+  for (std::size_t k = 0; k < n; ++k) out.candidate[k] = score[k] / sum;
+  out.none = score[n] / sum;
   return out;
 }
 

@@ -1,7 +1,7 @@
 // The model of bone_rank: a score per candidate joint from its features (rank_features.h) and one
 // for "no candidate is right" from the shell's features, each a sum of small regression trees
 // (gradient boosting), turned into probabilities by a softmax over the shell's candidates and
-// "none", averaged over an ensemble of such models; and a calibration that turns the winner's
+// "none"; and a calibration that turns the winner's
 // probability into a confidence that means what it says. The shipped parameters are fitted offline
 // on the corpus by tools/fit_bone_rank.cpp, which writes bone_rank_parameters.inc; CI refits them
 // and checks that they match.
@@ -43,16 +43,9 @@ struct Forest {
   }
 };
 
-// One model of the ensemble: its forests over the candidates and over the shell ("none").
-struct Member {
+struct Parameters {
   Forest candidate;  // over CandidateFeature
   Forest none;       // over ShellFeature
-};
-
-struct Parameters {
-  // Each member is fitted leaving a different part of the corpus out; their probabilities are
-  // averaged, so a shell on which characters' conventions disagree gets a lower probability.
-  std::vector<Member> members;
   // confidence = sigmoid(scale * logit(p) + offset), p the winner's probability.
   double calibration_scale = 1, calibration_offset = 0;
 };

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <limits>
 
+#include "skinning/bone_fit.h"
 #include "skinning/bone_model.h"
 #include "skinning/parallel.h"
-#include "skinning/spatial_grid.h"
 #include "skinning/surface_samples.h"
 
 namespace autorig::bone_rank {
@@ -77,12 +77,10 @@ void complete_bones(JointBones& b, double model_size) {
   const std::size_t n = sk.size();
   b.leaf_segment.assign(n, Segment{-1, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0});
   b.shares_place.assign(n, 0);
-  std::vector<double> subtree(n, 1);
-  for (std::size_t j = n; j-- > 0;)
-    if (sk[j].parent >= 0) subtree[sk[j].parent] += subtree[j];
+  const std::vector<int> subtree = bone_fit::subtree_sizes(sk);
   b.log_subtree.resize(n);
   for (std::size_t j = 0; j < n; ++j) {
-    b.log_subtree[j] = std::log(subtree[j] / static_cast<double>(n));
+    b.log_subtree[j] = std::log(static_cast<double>(subtree[j]) / static_cast<double>(n));
     for (std::size_t k = 0; k < n; ++k)
       if (k != j && (sk[k].position - sk[j].position).norm() <= 1e-4 * model_size)
         b.shares_place[j] = 1;
@@ -165,10 +163,6 @@ std::vector<Tally> tally_samples(const JointBones& bones, const SurfaceSamples& 
   return t;
 }
 
-bool inside(const Box& box, const Vec3& p) {
-  return (p.array() >= box.lo.array()).all() && (p.array() <= box.hi.array()).all();
-}
-
 double clamp_log(double x, double lo, double hi) {
   return std::clamp(std::log(std::max(x, 1e-12)), lo, hi);
 }
@@ -189,9 +183,9 @@ std::array<double, kCandidateFeatures> candidate_features(const JointBones& bone
   f[leaf_share] = t.leaf;
   f[point_distance] = std::min(kCap, t.point / size);
   f[log_point_ratio] = clamp_log((t.point + eps) / (least_point + eps), 0, 5);
-  f[joint_inside] = inside(box, sk[j].position);
+  f[joint_inside] = contains(box, sk[j].position);
   for (int c : bones.model.reaches[j])
-    f[child_inside] = f[child_inside] || inside(box, sk[c].position);
+    f[child_inside] = f[child_inside] || contains(box, sk[c].position);
   f[is_leaf] = kids.empty();
   f[is_branching] = kids.size() >= 2;
   f[is_root] = sk[j].parent < 0;
@@ -227,7 +221,6 @@ ShellCandidates shell_features(const JointBones& bones, const SurfaceSamples& al
                                double model_size, SurfaceSamples& samples) {
   ShellCandidates out;
   thin_samples(all, samples);
-  out.centroid = samples.centroid;
   out.size = std::max((box.hi - box.lo).norm(), 1e-9 * std::max(model_size, 1e-12));
   std::vector<int> measured = joints_to_measure(bones, samples);
   const std::vector<Tally> tally = tally_samples(bones, samples, measured, 1e-6 * out.size);
@@ -263,38 +256,23 @@ ShellCandidates shell_features(const JointBones& bones, const SurfaceSamples& al
   g[best_distance] = out.features[0][distance];
   g[log_size] = clamp_log(out.size / std::max(model_size, 1e-12), -12, 0);
   double inside_count = 0;
-  for (int j : bones.takers) inside_count += inside(box, bones.skeleton[j].position);
+  for (int j : bones.takers) inside_count += contains(box, bones.skeleton[j].position);
   g[joints_inside] = std::log1p(inside_count);
   g[second_share] = out.features.size() > 1 ? out.features[1][nearest_share] : 0.0;
   for (const auto& f : out.features) g[split_bones] += f[nearest_share] >= 0.2;
   return out;
 }
 
-// The share of box a's volume inside box b (an axis along which a is flat counts whole when it
-// lies within b's extent).
-double box_volume_inside(const Box& a, const Box& b) {
-  double v = 1;
-  for (int i = 0; i < 3; ++i) {
-    const double lo = std::max(a.lo[i], b.lo[i]), hi = std::min(a.hi[i], b.hi[i]);
-    const double side = a.hi[i] - a.lo[i];
-    if (side <= 0)
-      v *= a.lo[i] >= b.lo[i] && a.lo[i] <= b.hi[i] ? 1.0 : 0.0;
-    else
-      v *= std::clamp(hi - lo, 0.0, side) / side;
-  }
-  return v;
-}
-
 // container_best: for each shell inside a piece at least half again its size (half its box or
 // more within that piece's box), the largest such piece's nearest joint.
-void mark_containers(const std::vector<Box>& boxes, double model_size,
+void mark_containers(std::vector<Box> boxes, double model_size,
                      std::vector<ShellCandidates>& shells) {
-  const BoxGrid grid(boxes, 1e-6 * model_size);
+  const bone_fit::PieceBoxes pieces(std::move(boxes), model_size);
   for (std::size_t s = 0; s < shells.size(); ++s) {
     std::size_t holder = s;
-    for (std::size_t t : grid.meeting(s)) {
+    for (std::size_t t : pieces.meeting(s)) {
       if (shells[t].size < 1.5 * shells[s].size) continue;
-      if (box_volume_inside(boxes[s], boxes[t]) < 0.5) continue;
+      if (pieces.share_inside(s, t) < 0.5) continue;
       if (holder == s || shells[t].size > shells[holder].size) holder = t;
     }
     if (holder == s) continue;
@@ -358,7 +336,7 @@ std::vector<ShellCandidates> shell_candidates(const RigidInput& input) {
       out[s] = shell_features(bones, samples, boxes[s], model_size, thinned);
     }
   });
-  mark_containers(boxes, model_size, out);
+  mark_containers(std::move(boxes), model_size, out);
   return out;
 }
 

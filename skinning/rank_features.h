@@ -69,8 +69,7 @@ struct ShellCandidates {
   // |distance from the joint - mean distance| / size. Near 0, turning about the joint leaves the
   // surface where it was, so the joint and its parent move it the same.
   std::vector<double> sphere_error;
-  Vec3 centroid = Vec3::Zero();  // of the surface samples
-  double size = 0;               // the shell's box diagonal
+  double size = 0;  // the shell's box diagonal
 };
 
 // Every shell's candidates (the deforming joints; all joints where none deforms) and features.

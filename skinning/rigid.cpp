@@ -89,6 +89,16 @@ std::string short_number(double value) {
   return fmt::format("{:.3g}", value);
 }
 
+std::vector<ShellAssignment> no_joints(std::size_t shells, const RigidOptions& options) {
+  std::vector<ShellAssignment> out(shells);
+  for (ShellAssignment& a : out) {
+    a.confidence = 0;
+    a.reason = "the skeleton has no joints";
+  }
+  apply_threshold(out, options);
+  return out;
+}
+
 void apply_threshold(std::vector<ShellAssignment>& shells, const RigidOptions& options) {
   for (ShellAssignment& a : shells) a.flagged = a.confidence < options.review_threshold;
 }

@@ -94,21 +94,11 @@ Decision fit_shell(const FitModel& m, std::size_t s, FitScratch& scratch, Vec3& 
   return decide_by_fit(ranking, share);
 }
 
-std::vector<ShellAssignment> no_joints(std::size_t shells, const RigidOptions& options) {
-  std::vector<ShellAssignment> out(shells);
-  for (ShellAssignment& a : out) {
-    a.confidence = 0;
-    a.reason = "the skeleton has no joints";
-  }
-  rigid_detail::apply_threshold(out, options);
-  return out;
-}
-
 }  // namespace
 
 std::vector<ShellAssignment> rigid_bone_fit(const RigidInput& input, const RigidOptions& options) {
   const Skeleton& skeleton = input.skeleton;
-  if (skeleton.size() == 0) return no_joints(input.shells.count(), options);
+  if (skeleton.size() == 0) return rigid_detail::no_joints(input.shells.count(), options);
   const FitModel m(input);
 
   std::vector<Decision> decisions(input.shells.count());

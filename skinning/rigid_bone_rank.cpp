@@ -110,20 +110,14 @@ ShellAssignment decide(const Skeleton& skeleton, const ShellCandidates& c,
 }  // namespace bone_rank
 
 std::vector<ShellAssignment> rigid_bone_rank(const RigidInput& input, const RigidOptions& options) {
+  if (input.skeleton.size() == 0) return rigid_detail::no_joints(input.shells.count(), options);
   std::vector<ShellAssignment> out(input.shells.count());
-  if (input.skeleton.size() == 0) {
-    for (ShellAssignment& a : out) {
-      a.confidence = 0;
-      a.reason = "the skeleton has no joints";
-    }
-  } else {
-    const std::vector<ShellCandidates> shells = bone_rank::shell_candidates(input);
-    const bone_rank::Parameters& parameters = bone_rank::shipped_parameters();
-    parallel_ranges(out.size(), [&](std::size_t begin, std::size_t end) {
-      for (std::size_t s = begin; s < end; ++s)
-        out[s] = bone_rank::decide(input.skeleton, shells[s], parameters, options);
-    });
-  }
+  const std::vector<ShellCandidates> shells = bone_rank::shell_candidates(input);
+  const bone_rank::Parameters& parameters = bone_rank::shipped_parameters();
+  parallel_ranges(out.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t s = begin; s < end; ++s)
+      out[s] = bone_rank::decide(input.skeleton, shells[s], parameters, options);
+  });
   rigid_detail::apply_threshold(out, options);
   return out;
 }

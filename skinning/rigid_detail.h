@@ -54,4 +54,8 @@ std::string short_number(double value);
 // Sets flagged from the confidence and the threshold.
 void apply_threshold(std::vector<ShellAssignment>& shells, const RigidOptions& options);
 
+// What a strategy gives every shell when the skeleton has no joints: no joint, confidence 0, that
+// reason, flagged.
+std::vector<ShellAssignment> no_joints(std::size_t shells, const RigidOptions& options);
+
 }  // namespace autorig::rigid_detail

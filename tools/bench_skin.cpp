@@ -239,33 +239,24 @@ SizeResult bench_size(const BenchOptions& options, const Rig& rig, std::size_t s
       r.write = best_seconds(options.repeat, [&] { write_reskinned_glb(*file, weights, output); });
     }
   }
-  for (int s = 0; s < 2; ++s) {
-    const std::string output =
-        (dir / fmt::format("bench_{}.skin_{}.glb", size, strategies[s])).string();
-    const std::string log =
-        (dir / fmt::format("bench_{}.skin_{}.log", size, strategies[s])).string();
-    ChildRun run = best_child(
-        options.repeat, {options.autorig, "skin", input, "-o", output, "--strategy", strategies[s]},
-        log);
+  // `autorig skin` end to end: the default, u_direction, and bone_fit, the default until issue 10.
+  auto time_skin = [&](const std::string& strategy) {
+    const std::string output = (dir / fmt::format("bench_{}.skin_{}.glb", size, strategy)).string();
+    const std::string log = (dir / fmt::format("bench_{}.skin_{}.log", size, strategy)).string();
+    ChildRun run =
+        best_child(options.repeat,
+                   {options.autorig, "skin", input, "-o", output, "--strategy", strategy}, log);
     if (run.exit_code != 0)
       throw std::runtime_error(fmt::format("autorig skin failed (exit {}); its output:\n{}",
                                            run.exit_code, file_text(log)));
+    return run;
+  };
+  for (int s = 0; s < 2; ++s) {
+    const ChildRun run = time_skin(strategies[s]);
     r.by_strategy[s].end_to_end = run.seconds;
     r.by_strategy[s].peak_kib = run.peak_kib;
   }
-  {
-    const std::string log = (dir / fmt::format("bench_{}.skin_bone_fit.log", size)).string();
-    const ChildRun run =
-        best_child(options.repeat,
-                   {options.autorig, "skin", input, "-o",
-                    (dir / fmt::format("bench_{}.skin_bone_fit.glb", size)).string(), "--strategy",
-                    "bone_fit"},
-                   log);
-    if (run.exit_code != 0)
-      throw std::runtime_error(
-          fmt::format("autorig skin --strategy bone_fit failed (exit {})", run.exit_code));
-    r.earlier_end_to_end = run.seconds;
-  }
+  r.earlier_end_to_end = time_skin("bone_fit").seconds;
   if (!blender.empty() && size > options.blender_max)
     r.blender_note = fmt::format("skipped (over --blender-max {})", options.blender_max);
   if (!blender.empty() && size <= options.blender_max) {

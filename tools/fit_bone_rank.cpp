@@ -5,6 +5,9 @@
 //   fit_bone_rank [--write FILE | --check FILE] [--quiet] [--skip-if-missing] MODEL_OR_FOLDER...
 //
 // --skip-if-missing: exit 77 (a skipped test) when a model or folder is not there.
+// --errors: also list the rigid shells the cross-validation got wrong (model, shell, the joint it
+// gave, its probability, the joints that would have moved it right).
+// --dump FILE: write every candidate's labels and features, one line each, for study elsewhere.
 //
 // Each model's weights are the answer: for every shell and each of its candidate joints, whether
 // giving the shell wholly to that joint moves it right (the referee's deformation measure,
@@ -14,7 +17,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -141,7 +143,7 @@ Args parse(int argc, char** argv) {
     else if (!s.empty() && s[0] == '-')
       throw Error("", s,
                   "unknown option; usage: fit_bone_rank [--write FILE | --check FILE] "
-                  "[--quiet] MODEL_OR_FOLDER...");
+                  "[--quiet] [--errors] [--dump FILE] MODEL_OR_FOLDER...");
     else
       a.inputs.push_back(s);
   }
@@ -173,7 +175,6 @@ int run(const Args& args) {
   const std::string text = parameters_text(fit.parameters, models);
   if (!args.quiet) fmt::print("{}", fit.report);
   if (args.errors) fmt::print("Wrong in the cross-validation:\n{}", fit.errors);
-  if (std::getenv("CVDUMP")) write_file_atomically(std::getenv("CVDUMP"), fit.cv_table);
   if (!args.write_path.empty()) write_file_atomically(args.write_path, text);
   if (!args.check_path.empty()) {
     if (read_file(args.check_path) != text) {

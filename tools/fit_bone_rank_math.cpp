@@ -192,14 +192,14 @@ void gradients(const Data& d, const std::vector<double>& sc, const std::vector<d
   }
 }
 
-bone_rank::Member train(const Shells& shells) {
+Parameters train(const Shells& shells) {
   const Data d = data_of(shells);
   const std::size_t nc = d.candidates.rows(), ns = d.shells.rows();
   std::vector<double> sc(nc, 0.0), sn(ns, 0.0), gc(nc), hc(nc), gn(ns), hn(ns);
   std::vector<std::size_t> all_c(nc), all_s(ns);
   for (std::size_t r = 0; r < nc; ++r) all_c[r] = r;
   for (std::size_t r = 0; r < ns; ++r) all_s[r] = r;
-  bone_rank::Member p;
+  Parameters p;
   for (int round = 0; round < kRounds; ++round) {
     gradients(d, sc, sn, gc, hc, gn, hn);
     p.candidate.roots.push_back(grow(d.candidates, all_c, gc, hc, kDepth, p.candidate));
@@ -210,24 +210,13 @@ bone_rank::Member train(const Shells& shells) {
   return p;
 }
 
-constexpr std::size_t kMembers = 1;
-
-// The ensemble fitted on every model but `leave_out`: member g leaves out, besides, every
-// kMembers-th of the remaining models starting at the g-th (one member on all of them when
-// kMembers is 1).
+// The trees fitted on every model but `leave_out` (on all of them when it is models.size()).
 Parameters fit_parameters(const std::vector<Model>& models, std::size_t leave_out) {
-  Parameters p;
-  for (std::size_t g = 0; g < kMembers; ++g) {
-    Shells shells;
-    std::size_t position = 0;
-    for (std::size_t m = 0; m < models.size(); ++m) {
-      if (m == leave_out) continue;
-      if (kMembers == 1 || position++ % kMembers != g)
-        for (const LabelledShell& x : models[m].shells) shells.push_back(&x);
-    }
-    p.members.push_back(train(shells));
-  }
-  return p;
+  Shells shells;
+  for (std::size_t m = 0; m < models.size(); ++m)
+    if (m != leave_out)
+      for (const LabelledShell& x : models[m].shells) shells.push_back(&x);
+  return train(shells);
 }
 
 // What the strategy decides for a shell, scored: the winner's raw probability and whether it moves
@@ -237,7 +226,6 @@ struct Prediction {
   double probability;
   bool right, rigid;
   int joint;
-  double second = 0, none = 0;
 };
 
 std::vector<Prediction> predict(const std::vector<Model>& models, std::size_t m, Parameters p) {
@@ -250,12 +238,7 @@ std::vector<Prediction> predict(const std::vector<Model>& models, std::size_t m,
         bone_rank::decide(models[m].skeleton, x.candidates, p, RigidOptions{});
     const auto& j = x.candidates.joints;
     const std::size_t k = std::find(j.begin(), j.end(), a.joint) - j.begin();
-    const bone_rank::Probabilities pr = bone_rank::probabilities(x.candidates, p);
-    std::vector<double> c = pr.candidate;
-    std::sort(c.rbegin(), c.rend());
-    out.push_back({m, s, a.confidence, x.good[k] != 0, x.rigid, a.joint,
-                   a.equivalent ? (c.size() > 2 ? c[2] : 0.0) : (c.size() > 1 ? c[1] : 0.0),
-                   pr.none});
+    out.push_back({m, s, a.confidence, x.good[k] != 0, x.rigid, a.joint});
   }
   return out;
 }
@@ -385,17 +368,6 @@ Fit fit_all(const std::vector<Model>& models) {
     fit.errors += fmt::format("{} shell {}: {} ({:.2f}); right:{}\n", m.name, p.shell,
                               m.skeleton[p.joint].id, p.probability, good);
   }
-  for (const Prediction& p : cv) {
-    const LabelledShell& x = models[p.model].shells[p.shell];
-    RigidOptions o;
-    Parameters q = fit.parameters;
-    (void)o;
-    (void)q;
-    fit.cv_table +=
-        fmt::format("{}\t{}\t{:.6g}\t{}\t{}\t{:.6g}\t{:.6g}\t{:.6g}\n", models[p.model].name,
-                    p.shell, p.probability, p.right ? 1 : 0, p.rigid ? 1 : 0, p.second, p.none,
-                    x.candidates.shell[bone_rank::log_size]);
-  }
   fit.report = figures_block(
       "Leave one model out (each model decided by parameters and a calibration fitted without it):",
       models, cv, cv_calibration);
@@ -431,10 +403,7 @@ std::string parameters_text(const Parameters& p, const std::vector<Model>& model
       "// Features: see rank_features.h (candidate features by CandidateFeature, none by "
       "ShellFeature).\n",
       models.size(), names);
-  out += fmt::format("out.members.resize({});\n", p.members.size());
-  for (std::size_t m = 0; m < p.members.size(); ++m)
-    out += forest_text(fmt::format("members[{}].candidate", m), p.members[m].candidate) +
-           forest_text(fmt::format("members[{}].none", m), p.members[m].none);
+  out += forest_text("candidate", p.candidate) + forest_text("none", p.none);
   out += fmt::format("out.calibration_scale = {:.17g};\nout.calibration_offset = {:.17g};\n",
                      p.calibration_scale, p.calibration_offset);
   return out;

@@ -27,8 +27,7 @@ struct Model {
 struct Fit {
   bone_rank::Parameters parameters;  // fitted on every model, calibrated on the cross-validation
   std::string report;                // cross-validated and in-sample figures, per model and total
-  std::string errors;
-  std::string cv_table;  // the rigid shells the cross-validation got wrong
+  std::string errors;                // the rigid shells the cross-validation got wrong
 };
 
 Fit fit_all(const std::vector<Model>& models);

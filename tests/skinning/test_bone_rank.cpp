@@ -142,8 +142,7 @@ TEST(BoneRank, AutoUsesBoneFitOnATemplatesRigAndBoneRankOnAnImportedOne) {
 
 TEST(BoneRank, TheShippedModelHasTreesAndACalibrationThatRisesWithTheProbability) {
   const autorig::bone_rank::Parameters& p = autorig::bone_rank::shipped_parameters();
-  ASSERT_FALSE(p.members.empty());
-  EXPECT_GT(p.members[0].candidate.roots.size(), 10u);
+  EXPECT_GT(p.candidate.roots.size(), 10u);
   EXPECT_GT(p.calibration_scale, 0.0);
   EXPECT_LT(autorig::bone_rank::calibrated(0.3, p), autorig::bone_rank::calibrated(0.9, p));
 }
