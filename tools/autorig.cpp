@@ -4,6 +4,10 @@
 #include <exception>
 #include <iostream>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <CLI/CLI.hpp>
 
 #include "cli/command.h"
@@ -40,9 +44,24 @@ int run(const Action& action) {
   }
 }
 
+// A run allocates a few large buffers a stage (the file, the welded mesh, the shells, the weights,
+// the output) and frees each before the next stage. By default glibc maps every large block afresh
+// and returns it to the system when it is freed, so each stage pays again for the kernel to hand
+// over and zero its pages (a fifth of `skin`'s time at 10^6 vertices, bench_skin). Keeping freed
+// memory in the process for reuse costs nothing in peak memory, since the stages do not overlap.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  constexpr int big = 1 << 30;
+  mallopt(M_MMAP_THRESHOLD, big);  // large blocks from the heap, not from fresh mappings
+  mallopt(M_TRIM_THRESHOLD, big);  // and not given back to the system when freed
+  mallopt(M_TOP_PAD, 64 << 20);    // the heap grows in steps of 64 MiB, not page by page
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory();
   CLI::App app(
       "autorig: build skeletons from modular rig templates (JSON) and rigid-skin meshes to them.",
       "autorig");

@@ -78,7 +78,8 @@ double best_seconds(int repeat, F&& run) {
 struct ChildRun {
   int exit_code = -1;
   double seconds = 0;
-  long peak_kib = 0;  // ru_maxrss: kibibytes on Linux
+  double slowest_seconds = 0;  // of the runs best_child made
+  long peak_kib = 0;           // ru_maxrss: kibibytes on Linux
 };
 
 // Runs `argv` with stdout and stderr into `log`, waits with wait4 for its resource usage.
@@ -106,7 +107,7 @@ ChildRun run_child(const std::vector<std::string>& argv, const std::string& log)
   return out;
 }
 
-// The best time of `repeat` runs, with the peak memory of the largest of them.
+// The best time of `repeat` runs and the slowest, with the peak memory of the largest of them.
 ChildRun best_child(int repeat, const std::vector<std::string>& argv, const std::string& log) {
   ChildRun best;
   best.seconds = std::numeric_limits<double>::infinity();
@@ -115,6 +116,7 @@ ChildRun best_child(int repeat, const std::vector<std::string>& argv, const std:
     if (run.exit_code != 0) return run;
     best.exit_code = 0;
     best.seconds = std::min(best.seconds, run.seconds);
+    best.slowest_seconds = std::max(best.slowest_seconds, run.seconds);
     best.peak_kib = std::max(best.peak_kib, run.peak_kib);
   }
   return best;
@@ -185,7 +187,7 @@ std::optional<double> time_blender(const std::string& blender, const std::string
 }
 
 struct StageTimes {
-  double assignment = 0, end_to_end = 0;
+  double assignment = 0, end_to_end = 0, slowest_end_to_end = 0;
   long peak_kib = 0;
 };
 
@@ -254,6 +256,7 @@ SizeResult bench_size(const BenchOptions& options, const Rig& rig, std::size_t s
   for (int s = 0; s < 2; ++s) {
     const ChildRun run = time_skin(strategies[s]);
     r.by_strategy[s].end_to_end = run.seconds;
+    r.by_strategy[s].slowest_end_to_end = run.slowest_seconds;
     r.by_strategy[s].peak_kib = run.peak_kib;
   }
   r.earlier_end_to_end = time_skin("bone_fit").seconds;
@@ -325,7 +328,7 @@ void print_size(const SizeResult& r, const SizeResult& first, const std::string&
         *r.blender, *r.blender / d.assignment, *r.blender / d.end_to_end);
 }
 
-void print_targets(const SizeResult& first, const SizeResult& last) {
+void print_targets(const SizeResult& first, const SizeResult& last, int repeat) {
   auto verdict = [](bool ok) { return ok ? "ok" : "MISSED"; };
   const StageTimes& d = last.by_strategy[0];
   const StageTimes& fd = first.by_strategy[0];
@@ -341,10 +344,13 @@ void print_targets(const SizeResult& first, const SizeResult& last) {
               << last.requested << ")\n";
   std::cout << fmt::format("  {:<60} {:>8.3f} s    {}\n", "autorig skin end to end <= 2 s",
                            d.end_to_end, verdict(d.end_to_end <= target_end_to_end_seconds));
+  // "Stays under": every run, so the slowest of them is what is judged.
   std::cout << fmt::format(
-      "  {:<60} {:>8.3f} s    {}   (bone_fit, the earlier default: {:.3f} s)\n",
-      "autorig skin end to end <= 0.5 s", d.end_to_end,
-      verdict(d.end_to_end <= target_fast_end_to_end_seconds), last.earlier_end_to_end);
+      "  {:<60} {:>8.3f} s    {}   (the slowest of {} runs; the best {:.3f} s; bone_fit, the "
+      "earlier default: {:.3f} s)\n",
+      "autorig skin end to end <= 0.5 s, every run", d.slowest_end_to_end,
+      verdict(d.slowest_end_to_end <= target_fast_end_to_end_seconds), repeat,
+      d.end_to_end, last.earlier_end_to_end);
   std::cout << fmt::format("  {:<60} {:>8.3f} s    {}\n", "shells + assignment <= 0.3 s",
                            shells_assignment,
                            verdict(shells_assignment <= target_shells_assignment_seconds));
@@ -380,7 +386,7 @@ int run(const BenchOptions& options) {
     print_size(results.back(), results.front(), default_rigid_strategy());
     std::cout.flush();
   }
-  if (!results.empty()) print_targets(results.front(), results.back());
+  if (!results.empty()) print_targets(results.front(), results.back(), options.repeat);
   // Against Blender, on the largest file both ran on.
   for (auto it = results.rbegin(); it != results.rend(); ++it) {
     if (!it->blender) continue;
