@@ -349,8 +349,8 @@ void print_targets(const SizeResult& first, const SizeResult& last, int repeat) 
       "  {:<60} {:>8.3f} s    {}   (the slowest of {} runs; the best {:.3f} s; bone_fit, the "
       "earlier default: {:.3f} s)\n",
       "autorig skin end to end <= 0.5 s, every run", d.slowest_end_to_end,
-      verdict(d.slowest_end_to_end <= target_fast_end_to_end_seconds), repeat,
-      d.end_to_end, last.earlier_end_to_end);
+      verdict(d.slowest_end_to_end <= target_fast_end_to_end_seconds), repeat, d.end_to_end,
+      last.earlier_end_to_end);
   std::cout << fmt::format("  {:<60} {:>8.3f} s    {}\n", "shells + assignment <= 0.3 s",
                            shells_assignment,
                            verdict(shells_assignment <= target_shells_assignment_seconds));
