@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
 
 #include "framework/error.h"
 #include "skinning/pose_random.h"
@@ -81,6 +83,18 @@ bool same_weights(const Shells& shells, std::size_t s, const DeformPair& pair,
   return true;
 }
 
+// Linear blend skinning of vertex v at bind position p, scaled by `scale` (empty: 1); a vertex
+// without weights goes to the origin, as the referee's skin() takes it.
+Vec3 skin_vertex(const Weights& w, std::uint32_t v, const Vec3& p, const std::vector<double>& scale,
+                 const std::vector<PoseMatrix>& pose) {
+  Vec3 sum = Vec3::Zero();
+  for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i) {
+    const PoseMatrix& m = pose[static_cast<std::size_t>(w.influences[i].joint)];
+    sum += static_cast<double>(w.influences[i].weight) * (m.linear * p + m.translation);
+  }
+  return scale.empty() ? sum : sum * scale[v];
+}
+
 // Linear blend skinning of the shell's vertices, each scaled by `scale` (empty: 1).
 std::vector<Vec3> skin_shell(const Mesh& mesh, const Shells& shells, std::size_t s,
                              const Weights& w, const std::vector<double>& scale,
@@ -89,15 +103,37 @@ std::vector<Vec3> skin_shell(const Mesh& mesh, const Shells& shells, std::size_t
   out.reserve(shells.size(s));
   for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
     const std::uint32_t v = shells.members[k];
-    const Vec3 p = mesh.positions[v].cast<double>();
-    Vec3 sum = Vec3::Zero();
-    for (std::uint32_t i = w.start[v]; i < w.start[v + 1]; ++i) {
-      const PoseMatrix& m = pose[static_cast<std::size_t>(w.influences[i].joint)];
-      sum += static_cast<double>(w.influences[i].weight) * (m.linear * p + m.translation);
-    }
-    out.push_back(scale.empty() ? sum : sum * scale[v]);
+    out.push_back(skin_vertex(w, v, mesh.positions[v].cast<double>(), scale, pose));
   }
   return out;
+}
+
+// Every pose's skinning matrices.
+std::vector<std::vector<PoseMatrix>> all_poses(const PoseRig& rig, const DeformOptions& options) {
+  std::vector<std::vector<PoseMatrix>> poses;
+  for (int p = 0; p < options.poses; ++p)
+    poses.push_back(pose_matrices(rig, p, options.max_degrees));
+  return poses;
+}
+
+// Per vertex, the sum its weights are stored with: `sums` spread out, empty when there are none.
+std::vector<double> stored_sums(const std::vector<std::pair<std::uint32_t, double>>* sums,
+                                std::size_t vertices) {
+  std::vector<double> scale;
+  if (!sums || sums->empty()) return scale;
+  scale.assign(vertices, 1.0);
+  for (const auto& [v, sum] : *sums) scale[v] = sum;
+  return scale;
+}
+
+void check_weights(const Mesh& mesh, const PoseRig& rig, const DeformPair& weights) {
+  if (weights.truth.vertex_count() != mesh.vertex_count() ||
+      weights.fresh.vertex_count() != mesh.vertex_count())
+    throw Error(mesh.file, "", "the weights to compare do not have one list per vertex");
+  for (const Weights* w : {&weights.truth, &weights.fresh})
+    for (const Influence& inf : w->influences)
+      if (inf.joint < 0 || static_cast<std::size_t>(inf.joint) >= rig.names.size())
+        throw Error(mesh.file, "", "the weights to compare name a joint the rig lacks");
 }
 
 // max(worst, the largest distance from the sampled `points` to the surface's triangles).
@@ -170,7 +206,8 @@ struct ShellPoses {
   const Mesh& mesh;
   const Shells& shells;
   const DeformPair& weights;
-  const std::vector<double>& scale;  // the truth's stored sums per vertex; empty: all 1
+  const std::vector<double>& scale;        // the truth's stored sums per vertex; empty: all 1
+  const std::vector<double>& fresh_scale;  // the same for the new weights
   const std::vector<std::vector<PoseMatrix>>& poses;
 };
 
@@ -180,7 +217,8 @@ double shell_error(const ShellPoses& in, std::size_t s, const std::vector<std::u
   double worst = 0;
   for (const std::vector<PoseMatrix>& pose : in.poses) {
     const std::vector<Vec3> a = skin_shell(in.mesh, in.shells, s, in.weights.truth, in.scale, pose);
-    const std::vector<Vec3> b = skin_shell(in.mesh, in.shells, s, in.weights.fresh, {}, pose);
+    const std::vector<Vec3> b =
+        skin_shell(in.mesh, in.shells, s, in.weights.fresh, in.fresh_scale, pose);
     worst = one_sided(b, sample, a, triangles, worst);
     worst = one_sided(a, sample, b, triangles, worst);
   }
@@ -243,20 +281,13 @@ std::vector<double> shell_deform_errors(const Mesh& mesh, const Shells& shells,
                                         const std::vector<std::uint32_t>& referee_order,
                                         const PoseRig& rig, const DeformPair& weights,
                                         const DeformOptions& options) {
-  if (weights.truth.vertex_count() != mesh.vertex_count() ||
-      weights.fresh.vertex_count() != mesh.vertex_count())
-    throw Error(mesh.file, "", "the weights to compare do not have one list per vertex");
-  std::vector<std::vector<PoseMatrix>> poses;
-  for (int p = 0; p < options.poses; ++p)
-    poses.push_back(pose_matrices(rig, p, options.max_degrees));
-  std::vector<double> scale;
-  if (!weights.truth_sums.empty()) {
-    scale.assign(mesh.vertex_count(), 1.0);
-    for (const auto& [v, sum] : weights.truth_sums) scale[v] = sum;
-  }
+  check_weights(mesh, rig, weights);
+  const std::vector<std::vector<PoseMatrix>> poses = all_poses(rig, options);
+  const std::vector<double> scale = stored_sums(&weights.truth_sums, mesh.vertex_count());
+  const std::vector<double> fresh_scale = stored_sums(weights.fresh_sums, mesh.vertex_count());
   const std::vector<std::vector<Triangle>> triangles = shell_triangles(mesh, shells);
   const Lacking lacking(weights, shells);
-  const ShellPoses in{mesh, shells, weights, scale, poses};
+  const ShellPoses in{mesh, shells, weights, scale, fresh_scale, poses};
   std::vector<double> error(shells.count(), 0.0);
   NumpyRandom sampler({7});
   for (std::uint32_t s : referee_order) {
@@ -283,6 +314,94 @@ std::vector<double> shell_deform_errors(const SkinnedFile& file, const Shells& s
                         &file.not_finite_weights.vertices};
   return shell_deform_errors(file.mesh, shells, referee_shell_order(file.mesh, shells), rig, pair,
                              options);
+}
+
+std::vector<double> vertex_deform_errors(const Mesh& mesh, const PoseRig& rig,
+                                         const DeformPair& weights, const DeformOptions& options) {
+  check_weights(mesh, rig, weights);
+  const std::size_t n = mesh.vertex_count();
+  std::vector<double> error(n, 0.0);
+  if (n == 0) return error;
+  const std::vector<std::vector<PoseMatrix>> poses = all_poses(rig, options);
+  const std::vector<double> scale = stored_sums(&weights.truth_sums, n);
+  const std::vector<double> fresh_scale = stored_sums(weights.fresh_sums, n);
+  Vec3 lo = mesh.positions[0].cast<double>(), hi = lo;
+  for (const Vec3f& p : mesh.positions) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  const double diagonal = (hi - lo).norm() == 0 ? 1.0 : (hi - lo).norm();
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const Vec3 p = mesh.positions[v].cast<double>();
+    double worst = 0;
+    for (const std::vector<PoseMatrix>& pose : poses) {
+      const Vec3 a = skin_vertex(weights.truth, v, p, scale, pose);
+      const Vec3 b = skin_vertex(weights.fresh, v, p, fresh_scale, pose);
+      worst = std::max(worst, (a - b).norm());
+    }
+    error[v] = worst / diagonal;
+  }
+  if (weights.no_truth)
+    for (std::uint32_t v : *weights.no_truth)
+      if (v < n) error[v] = std::numeric_limits<double>::quiet_NaN();
+  return error;
+}
+
+std::vector<double> vertex_deform_errors(const SkinnedFile& file, const Weights& fresh,
+                                         const DeformOptions& options) {
+  const DeformPair pair{file.answer_key, file.answer_key_sums, fresh,
+                        &file.not_finite_weights.vertices};
+  return vertex_deform_errors(file.mesh, pose_rig(file.rig.skeleton), pair, options);
+}
+
+double numpy_percentile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  // numpy: virtual index (n - 1) * quantile, the quantile being q / 100.
+  const double at = static_cast<double>(values.size() - 1) * (q / 100);
+  const double below = std::floor(at);
+  const auto i = static_cast<std::size_t>(below);
+  const std::size_t j = std::min(i + 1, values.size() - 1);
+  const double t = at - below, a = values[i], b = values[j], diff = b - a;
+  return t >= 0.5 ? b - diff * (1 - t) : a + diff * t;
+}
+
+VertexErrorSummary summarize_vertex_errors(const std::vector<double>& errors) {
+  VertexErrorSummary out;
+  std::vector<double> kept;
+  kept.reserve(errors.size());
+  for (double e : errors)
+    if (std::isnan(e))
+      ++out.left_out;
+    else
+      kept.push_back(e);
+  out.vertices = kept.size();
+  double sum = 0;
+  for (double e : kept) sum += e;
+  out.mean = kept.empty() ? std::numeric_limits<double>::quiet_NaN()
+                          : sum / static_cast<double>(kept.size());
+  out.p95 = numpy_percentile(std::move(kept), 95);
+  return out;
+}
+
+ReskinnedWeights reskinned_weights(const SkinnedFile& original, const SkinnedFile& copy) {
+  if (copy.mesh.vertex_count() != original.mesh.vertex_count())
+    throw Error(copy.mesh.file, "",
+                "refused: it has " + std::to_string(copy.mesh.vertex_count()) +
+                    " skinned vertices, the original " +
+                    std::to_string(original.mesh.vertex_count()));
+  const Skeleton& theirs = copy.rig.skeleton;
+  std::vector<int> joint_of(theirs.size(), -1);
+  for (std::size_t j = 0; j < theirs.size(); ++j) {
+    const std::optional<int> k = original.rig.skeleton.find(theirs[j].id);
+    if (!k)
+      throw Error(copy.mesh.file, "", "refused: joint " + theirs[j].id + " is not in the original");
+    joint_of[j] = *k;
+  }
+  ReskinnedWeights out{copy.answer_key, copy.answer_key_sums, copy.not_finite_weights.vertices};
+  for (Influence& inf : out.weights.influences)
+    inf.joint = joint_of[static_cast<std::size_t>(inf.joint)];
+  return out;
 }
 
 }  // namespace autorig

@@ -102,11 +102,12 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 // The numbers of a per-file line: correct, shells, rigid correct, rigid, rigid moves right,
-// flagged, wrong but not flagged.
+// flagged, wrong but not flagged (the vertex error after them is not read here).
 std::vector<int> line_figures(const std::string& line) {
   static const std::regex pattern(
       ": correct ([0-9]+)/([0-9]+)  rigid correct ([0-9]+)/([0-9]+)  rigid moves right "
-      "([0-9]+)/[0-9]+  flagged ([0-9]+)  wrong but not flagged ([0-9]+)$");
+      "([0-9]+)/[0-9]+  flagged ([0-9]+)  wrong but not flagged ([0-9]+)  vertex error mean "
+      "[0-9.]+, p95 [0-9.]+$");
   std::smatch m;
   if (!std::regex_search(line, m, pattern)) return {};
   std::vector<int> out;
@@ -118,6 +119,12 @@ std::string first_line(const std::string& text) {
   return text.substr(0, text.find('\n'));
 }
 
+std::string four_decimals(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4f", x);
+  return text;
+}
+
 TEST(EvalCorpus, GivesEachFileItsEvalLineThenTheTotalsAndTheCalibrationTable) {
   const fs::path dir = fresh_test_dir();
   const fs::path corpus = make_corpus(dir);
@@ -126,21 +133,28 @@ TEST(EvalCorpus, GivesEachFileItsEvalLineThenTheTotalsAndTheCalibrationTable) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::vector<std::string> lines = lines_of(run.out);
   ASSERT_EQ(lines.size(), 3u + 1u + 1u + 11u) << run.out;
-  // Sorted by name; each line is what `eval FILE` prints first.
+  // Sorted by name; each line is what `eval FILE` prints first, then the figures of its second
+  // line.
   const char* names[] = {"a_right.glb", "b_upper_on_j2.glb", "c_right.gltf"};
   std::vector<int> sum(7, 0);
+  double vertex_mean = 0, vertex_p95 = 0;
   for (std::size_t f = 0; f < 3; ++f) {
     EXPECT_EQ(lines[f].rfind(std::string(names[f]) + ": correct ", 0), 0u) << lines[f];
     CliRun single = run_cli({"eval", (corpus / names[f]).string()}, dir);
     ASSERT_EQ(single.exit_code, 0) << single.err;
-    EXPECT_EQ(lines[f], first_line(single.out));
+    const std::string second = lines_of(single.out).at(1);
+    EXPECT_EQ(lines[f], first_line(single.out) + "  " + second.substr(0, second.find(" (")));
+    CliRun json_run = run_cli({"eval", (corpus / names[f]).string(), "--json"}, dir);
+    ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
+    vertex_mean += json::parse(json_run.out).at("vertex_error_mean").get<double>() / 3;
+    vertex_p95 += json::parse(json_run.out).at("vertex_error_p95").get<double>() / 3;
     const std::vector<int> figures = line_figures(lines[f]);
     ASSERT_EQ(figures.size(), 7u) << lines[f];
     for (std::size_t k = 0; k < 7; ++k) sum[k] += figures[k];
   }
   EXPECT_EQ(lines[0],
             "a_right.glb: correct 2/2  rigid correct 2/2  rigid moves right 2/2  "
-            "flagged 0  wrong but not flagged 0");
+            "flagged 0  wrong but not flagged 0  vertex error mean 0.0000, p95 0.0000");
   EXPECT_EQ(sum[1], 6);  // shells
   EXPECT_EQ(lines[3].rfind("total (", 0), 0u) << lines[3];
   auto share = [](int part, int whole) {
@@ -155,7 +169,8 @@ TEST(EvalCorpus, GivesEachFileItsEvalLineThenTheTotalsAndTheCalibrationTable) {
       "  rigid moves right " + std::to_string(sum[4]) + "/" + std::to_string(sum[3]) + " (" +
       share(sum[4], sum[3]) + ")  flagged " + std::to_string(sum[5]) + " (" +
       share(sum[5], sum[1]) + " of shells)  silent errors " + std::to_string(sum[6]) + " (" +
-      share(sum[6], sum[1]) + " of shells)";
+      share(sum[6], sum[1]) + " of shells)  vertex error mean " + four_decimals(vertex_mean) +
+      ", p95 " + four_decimals(vertex_p95) + " (means over files)";
   EXPECT_EQ(total, expected);
   // The table: a heading, ten bins that hold every shell once, and the row of 0.9 and more.
   EXPECT_EQ(lines[4].rfind("confidence", 0), 0u) << lines[4];
@@ -275,6 +290,8 @@ TEST(NotFiniteWeights, EvalLeavesThoseVerticesOutWithAWarning) {
   ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
   const json doc = json::parse(json_run.out);
   EXPECT_EQ(doc.at("not_finite_weights"), 2);
+  EXPECT_EQ(doc.at("vertex_error_left_out"), 2);  // the referee would give them NaN
+  EXPECT_NE(run.out.find("; 2 vertices without truth left out)\n"), std::string::npos) << run.out;
   ASSERT_EQ(doc.at("shells_without_some_truth").size(), 1u);
   EXPECT_EQ(doc["shells_without_some_truth"][0].at("left_out"), 2);
   EXPECT_EQ(doc["shells_without_some_truth"][0].at("scored"), true);

@@ -28,8 +28,8 @@ fs::path model(const std::string& name) {
 // `eval`'s text without the file's name and the figures that come from the rigidity of the
 // file's weights (Skeleton.glb lost the FBX's Neck weights in its conversion: see
 // docs/rigid-skinning.md, "Skinned input files"), and so without how the shells move against
-// those weights: the counts, each shell's deformation, and the shells listed as wrong only for
-// how they move (their joint is their truth).
+// those weights: the counts, each shell's deformation, the vertex error, and the shells listed as
+// wrong only for how they move (their joint is their truth).
 std::string without_name_and_rigidity(std::string text, const std::string& name) {
   if (text.rfind(name + ": ", 0) == 0) text = text.substr(name.size());
   const std::size_t flagged = text.find("flagged shells:");
@@ -44,6 +44,9 @@ std::string without_name_and_rigidity(std::string text, const std::string& name)
       text, std::regex(", (does not move|moves) right \\(deform error [0-9.]+\\)"), "");
   text = std::regex_replace(text, std::regex("rigid correct [0-9]+/[0-9]+"), "rigid correct -");
   text = std::regex_replace(text, std::regex("\\([0-9]+ rigid\\)"), "(- rigid)");
+  // The vertex error compares every vertex's skinning with those weights too.
+  text = std::regex_replace(text, std::regex("vertex error mean [0-9.]+, p95 [0-9.]+"),
+                            "vertex error -");
   return std::regex_replace(text, std::regex("rigidity [0-9.]+"), "rigidity -");
 }
 

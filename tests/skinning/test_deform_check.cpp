@@ -156,3 +156,77 @@ TEST(DeformCheck, ABallOnAJointMovesRightOnEitherSide) {
   EXPECT_GT(e[0], 0);
   EXPECT_LE(e[0], 0.02);
 }
+
+// ---- the vertex error (deform.py, vertex_errors)
+
+TEST(DeformCheck, TheVertexErrorIsTheReferees) {
+  // Four vertices, the last used by no face: the arm's tip given to the root, a blend given to the
+  // root, a root vertex whose stored weights summed to 0.9, and one the new weights leave without
+  // any (skinned to the origin, as the referee's skin() leaves it). Numbers from deform.py.
+  Mesh mesh;
+  for (const Vec3& p : {Vec3(0, 2, 0), Vec3(0.5, 0.5, 0), Vec3(0, -1, 0), Vec3(1, 1, 1)})
+    add_vertex(mesh, p);
+  mesh.add_face({0, 1, 2});
+  const PoseRig rig = two_joints(Vec3(0, 1, 0));
+  Weights truth;
+  truth.start = {0, 1, 3, 4, 5};
+  truth.influences = {{1, 1.0f}, {0, 0.5f}, {1, 0.5f}, {0, 1.0f}, {1, 1.0f}};
+  const std::vector<std::pair<std::uint32_t, double>> sums = {{2, 0.9}};
+  const Weights fresh = Weights::rigid({0, 0, 0, -1});
+  const std::vector<double> e =
+      autorig::vertex_deform_errors(mesh, rig, DeformPair{truth, sums, fresh});
+  const double expected[] = {0.17953608926191011, 0.07006847766385806, 0.030151134457776372,
+                             0.5997595638684154};
+  ASSERT_EQ(e.size(), 4u);
+  for (std::size_t v = 0; v < 4; ++v) EXPECT_NEAR(e[v], expected[v], 1e-15) << v;
+  const autorig::VertexErrorSummary s = autorig::summarize_vertex_errors(e);
+  EXPECT_NEAR(s.mean, 0.21987881631299, 1e-15);
+  EXPECT_NEAR(s.p95, 0.5367260426774395, 1e-15);
+  EXPECT_EQ(s.vertices, 4u);
+  EXPECT_EQ(s.left_out, 0u);
+  // The same weights on both sides: no error anywhere.
+  const std::vector<std::pair<std::uint32_t, double>> none;
+  for (double x : autorig::vertex_deform_errors(mesh, rig, DeformPair{truth, none, truth}))
+    EXPECT_EQ(x, 0);
+}
+
+TEST(DeformCheck, VerticesWithoutTruthHaveNoVertexErrorAndTheSummaryLeavesThemOut) {
+  Mesh mesh;
+  add_box(mesh, Vec3(-0.2, 1.5, -0.2), Vec3(0.2, 3, 0.2));
+  const PoseRig rig = two_joints(Vec3(0, 1, 0));
+  std::vector<int> joints(8, 1);
+  joints[3] = -1;  // the file's weights were NaN: nothing in the answer key
+  const Weights truth = Weights::rigid(joints);
+  const std::vector<std::uint32_t> no_truth = {3};
+  const std::vector<std::pair<std::uint32_t, double>> sums;
+  const Weights fresh = Weights::rigid(std::vector<int>(8, 0));
+  // The file's own weights given back as the new ones.
+  const Weights stored = one_joint(8, {1}, 8);
+  const std::vector<double> e =
+      autorig::vertex_deform_errors(mesh, rig, DeformPair{truth, sums, fresh, &no_truth});
+  EXPECT_TRUE(std::isnan(e[3]));
+  const autorig::VertexErrorSummary s = autorig::summarize_vertex_errors(e);
+  EXPECT_EQ(s.vertices, 7u);
+  EXPECT_EQ(s.left_out, 1u);
+  EXPECT_GT(s.mean, 0.02);
+  const autorig::VertexErrorSummary same = autorig::summarize_vertex_errors(
+      autorig::vertex_deform_errors(mesh, rig, DeformPair{truth, sums, stored, &no_truth}));
+  EXPECT_EQ(same.mean, 0);
+  EXPECT_EQ(same.p95, 0);
+}
+
+TEST(DeformCheck, PercentilesAreNumpys) {
+  // np.percentile(x, q), numpy 1.24.
+  const std::vector<double> x = {0.3, 0.1, 0.7, 0.2, 0.25, 0.9, 0.05};
+  EXPECT_EQ(autorig::numpy_percentile(x, 95), 0.8399999999999999);
+  EXPECT_EQ(autorig::numpy_percentile(x, 50), 0.25);
+  EXPECT_EQ(autorig::numpy_percentile({0.3, 0.1}, 95), 0.29);
+  std::vector<double> sevenths;
+  for (int k = 0; k < 21; ++k) sevenths.push_back(k / 7.0);
+  EXPECT_EQ(autorig::numpy_percentile(sevenths, 95), 2.7142857142857144);
+  EXPECT_EQ(autorig::numpy_percentile({4.0}, 95), 4.0);
+  EXPECT_TRUE(std::isnan(autorig::numpy_percentile({}, 95)));
+  const autorig::VertexErrorSummary empty = autorig::summarize_vertex_errors({});
+  EXPECT_TRUE(std::isnan(empty.mean));
+  EXPECT_EQ(empty.vertices, 0u);
+}

@@ -4,13 +4,17 @@
 // shell's truth is its dominant joint, rigid shells are those at 0.95 or more on it. The first line
 // has the form of `referee.py score ORIGINAL.glb RESKINNED.glb`, with the same figures, and adds
 // how many rigid shells move right (`referee.py deform`'s measure, skinning/deform_check.h; "wrong
-// but not flagged" counts the shells that do not move right and are not flagged); then the shells
+// but not flagged" counts the shells that do not move right and are not flagged). The second line
+// gives the figure for smooth weights that `referee.py deform` prints beside: the vertex error's
+// mean and 95th percentile (each vertex's largest distance between the two skinnings over the
+// poses, of the model's bind-pose bounding-box diagonal); then the shells
 // the strategy got wrong (by label or by how they move) and the ones it flagged. Vertices whose
 // weights in the file are not finite numbers have no truth: they are left out, with a warning, and
 // a shell made only of them is not scored. `--corpus DIR...` scores every skinned file of the
 // folders (eval_corpus.cpp).
 #include "cli/eval.h"
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -86,6 +90,11 @@ std::string eval_text(const EvalArgs& args, const Scored& s) {
   const EvalSummary& e = s.summary;
   std::string out =
       summary_line(std::filesystem::path(args.input_path).filename().string(), s.summary);
+  out += vertex_error_figures(s.vertex_error) + " (of the model's size" +
+         (s.vertex_error.left_out
+              ? fmt::format("; {} vertices without truth left out", s.vertex_error.left_out)
+              : std::string()) +
+         ")\n";
   out += fmt::format(
       "strategy {}: {} shells ({} rigid{}), {} vertices, {} joints\n", s.result.strategy, e.shells,
       e.rigid,
@@ -150,6 +159,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
   out["strategy"] = s.result.strategy;
   out["vertices"] = s.file.mesh.vertex_count();
   add_summary_json(out, s.summary);
+  add_vertex_error_json(out, s.vertex_error);
   out["not_finite_weights"] = s.file.not_finite_weights.vertices.size();
   out["shells_without_some_truth"] = partial_shells_json(s);
   out["left_out_joints"] = left_out_to_json(s.file.rig.skeleton, s.result.deform.left_out);
@@ -177,7 +187,7 @@ Scored score_file(const std::string& path, const StrategyArgs& strategy,
                   const std::string& overrides_path, bool name_warnings) {
   const std::string name = std::filesystem::path(path).filename().string();
   auto say = [&](const std::string& w) { warn(name_warnings ? name + ": " + w : w); };
-  Scored s{read_skinned_file(path), {}, {}, {}, {}, {}, {}};
+  Scored s{read_skinned_file(path), {}, {}, {}, {}, {}, {}, {}};
   for (const std::string& w : s.file.warnings) say(w);
   s.result = skin_mesh(s.file.mesh, s.file.rig, strategy, overrides_path);
   for (const std::string& w : s.result.unmatched_overrides) say(w);
@@ -190,6 +200,7 @@ Scored score_file(const std::string& path, const StrategyArgs& strategy,
   for (std::size_t r = 0; r < order.size(); ++r)
     s.referee_number[order[r]] = static_cast<std::uint32_t>(r);
   s.summary = evaluate(s.truth, s.result.assignments, s.moves_right);
+  s.vertex_error = summarize_vertex_errors(vertex_deform_errors(s.file, s.result.weights));
   if (!s.file.not_finite_weights.vertices.empty()) warn(not_finite_warning(name, s));
   return s;
 }
@@ -212,6 +223,19 @@ void add_summary_json(nlohmann::ordered_json& out, const EvalSummary& e) {
   out["rigid_moves_right"] = e.rigid_moves_right;
   out["flagged"] = e.flagged;
   out["wrong_unflagged"] = e.wrong_unflagged;
+}
+
+std::string vertex_error_figures(const VertexErrorSummary& v) {
+  return fmt::format("vertex error mean {:.4f}, p95 {:.4f}", v.mean, v.p95);
+}
+
+void add_vertex_error_json(nlohmann::ordered_json& out, const VertexErrorSummary& v) {
+  auto number = [](double x) {
+    return std::isnan(x) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(x);
+  };
+  out["vertex_error_mean"] = number(v.mean);
+  out["vertex_error_p95"] = number(v.p95);
+  out["vertex_error_left_out"] = v.left_out;
 }
 
 void add_eval_command(CLI::App& app, Action& action) {

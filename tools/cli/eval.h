@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/skin_stage.h"
+#include "skinning/deform_check.h"
 #include "skinning/evaluation.h"
 
 namespace autorig::cli {
@@ -23,6 +24,7 @@ struct Scored {
   std::vector<char> moves_right;
   std::vector<std::uint32_t> referee_number;  // per shell, its number in the referee's output
   EvalSummary summary;
+  VertexErrorSummary vertex_error;  // the referee's vertex error (skinning/deform_check.h)
 };
 
 // Reads the skinned file at `path`, re-skins it with `strategy` (and the overrides file, when a
@@ -36,6 +38,11 @@ Scored score_file(const std::string& path, const StrategyArgs& strategy,
 std::string summary_line(const std::string& name, const EvalSummary& e);
 // The summary's counts as JSON members, in the order `eval --json` gives them.
 void add_summary_json(nlohmann::ordered_json& out, const EvalSummary& e);
+// "vertex error mean 0.0123, p95 0.0456", `referee.py deform`'s figures with its four decimals.
+std::string vertex_error_figures(const VertexErrorSummary& v);
+// The vertex error as JSON members: vertex_error_mean, vertex_error_p95 (null when no vertex has
+// truth) and vertex_error_left_out (the vertices without truth, left out of both).
+void add_vertex_error_json(nlohmann::ordered_json& out, const VertexErrorSummary& v);
 
 // `eval --corpus`: every skinned file (.glb, .gltf, .fbx) of the folders, by name, one line each,
 // then the totals and the calibration table (or all of it as one JSON document). Returns

@@ -1,7 +1,9 @@
 // `autorig eval --corpus DIR... [--strategy NAME] [--json]` (eval.h): the developer's instrument
 // over many characters. Each skinned file of the folders is scored as `eval IN` scores it, and gets
-// that command's first line; a file that cannot be read gets a line with the reason instead, and
-// the rest still run. Then one line of totals over the files that were scored, and the calibration
+// that command's first line with its vertex error after it (the mean and 95th percentile of the
+// second line); a file that cannot be read gets a line with the reason instead, and the rest still
+// run. Then one line of totals over the files that were scored (the vertex error there is the mean,
+// over those files, of their means and of their 95th percentiles), and the calibration
 // table: the scored shells binned by the strategy's confidence, each bin with its shell count and
 // the share of them that moves right, so that a confidence can be read as a promise.
 #include <algorithm>
@@ -25,6 +27,7 @@ struct FileScore {
   std::string path, name;
   std::string error;  // why it could not be scored; empty when it was
   EvalSummary summary;
+  VertexErrorSummary vertex_error;
   std::size_t vertices = 0;
   std::vector<double> confidence;  // per scored shell
   std::vector<char> moves_right;   // per scored shell
@@ -64,10 +67,11 @@ std::string reason(const Error& e, const std::string& path) {
 }
 
 FileScore score_one(const fs::path& path, const StrategyArgs& strategy) {
-  FileScore f{path.string(), path.filename().string(), {}, {}, 0, {}, {}};
+  FileScore f{path.string(), path.filename().string(), {}, {}, {}, 0, {}, {}};
   try {
     const Scored s = score_file(f.path, strategy, "", true);
     f.summary = s.summary;
+    f.vertex_error = s.vertex_error;
     f.vertices = s.file.mesh.vertex_count();
     for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
       if (!s.truth[shell].known) continue;
@@ -83,6 +87,7 @@ FileScore score_one(const fs::path& path, const StrategyArgs& strategy) {
 struct Totals {
   std::size_t files = 0, failed = 0;
   EvalSummary sum;
+  VertexErrorSummary vertex_error;  // the means over the scored files with a vertex error
 };
 
 Totals totals(const std::vector<FileScore>& files) {
@@ -103,7 +108,15 @@ Totals totals(const std::vector<FileScore>& files) {
     t.sum.moves_right += e.moves_right;
     t.sum.rigid_moves_right += e.rigid_moves_right;
     t.sum.wrong_unflagged += e.wrong_unflagged;
+    t.vertex_error.left_out += f.vertex_error.left_out;
+    if (std::isnan(f.vertex_error.mean)) continue;
+    t.vertex_error.mean += f.vertex_error.mean;
+    t.vertex_error.p95 += f.vertex_error.p95;
+    ++t.vertex_error.vertices;  // here: the files
   }
+  const auto counted = static_cast<double>(t.vertex_error.vertices);
+  t.vertex_error.mean = counted ? t.vertex_error.mean / counted : std::nan("");
+  t.vertex_error.p95 = counted ? t.vertex_error.p95 / counted : std::nan("");
   return t;
 }
 
@@ -155,19 +168,25 @@ std::string total_line(const std::string& strategy, const Totals& t) {
   const EvalSummary& e = t.sum;
   return fmt::format(
       "total ({}, {} files{}): shells {}  rigid {}  rigid moves right {}/{} ({})  flagged {} ({} "
-      "of shells)  silent errors {} ({} of shells){}\n",
+      "of shells)  silent errors {} ({} of shells){}  {} (means over files)\n",
       strategy, t.files, t.failed ? fmt::format(", {} could not be scored", t.failed) : "",
       e.shells, e.rigid, e.rigid_moves_right, e.rigid, percent(e.rigid_moves_right, e.rigid),
       e.flagged, percent(e.flagged, e.shells), e.wrong_unflagged,
       percent(e.wrong_unflagged, e.shells),
-      e.unscored ? fmt::format("  ({} shells without truth not scored)", e.unscored) : "");
+      e.unscored ? fmt::format("  ({} shells without truth not scored)", e.unscored) : "",
+      vertex_error_figures(t.vertex_error));
 }
 
 std::string corpus_text(const std::string& strategy, const std::vector<FileScore>& files) {
   std::string out;
   for (const FileScore& f : files)
-    out += f.error.empty() ? summary_line(f.name, f.summary)
-                           : fmt::format("{}: error: {}\n", f.name, f.error);
+    if (f.error.empty()) {
+      std::string line = summary_line(f.name, f.summary);
+      line.pop_back();  // its newline
+      out += line + "  " + vertex_error_figures(f.vertex_error) + "\n";
+    } else {
+      out += fmt::format("{}: error: {}\n", f.name, f.error);
+    }
   out += total_line(strategy, totals(files));
   out += fmt::format("{:<12}{:>8}  {:>10}\n", "confidence", "shells", "move right");
   for (const Bin& bin : calibration(files))
@@ -188,6 +207,9 @@ nlohmann::ordered_json totals_json(const std::string& strategy, const Totals& t)
   out["files"] = t.files;
   out["failed"] = t.failed;
   add_summary_json(out, t.sum);
+  // The means over the files of their vertex errors' means and 95th percentiles, and every
+  // vertex left out.
+  add_vertex_error_json(out, t.vertex_error);
   out["rigid_moves_right_share"] = share(t.sum.rigid_moves_right, t.sum.rigid);
   out["flagged_share"] = share(t.sum.flagged, t.sum.shells);
   out["silent_errors"] = t.sum.wrong_unflagged;
@@ -205,6 +227,7 @@ std::string corpus_json(const std::string& strategy, const std::vector<FileScore
     } else {
       j["vertices"] = f.vertices;
       add_summary_json(j, f.summary);
+      add_vertex_error_json(j, f.vertex_error);
     }
     list.push_back(std::move(j));
   }
