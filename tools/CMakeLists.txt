@@ -27,14 +27,32 @@ add_executable(make_example make_example.cpp)
 target_compile_definitions(make_example PRIVATE AUTORIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(make_example PRIVATE autorig_creature CLI11::CLI11 fmt::fmt autorig_warnings)
 
+# What the benchmark programs share: child processes timed, Blender's automatic weights script.
+add_library(autorig_bench_child STATIC bench_child.cpp)
+target_include_directories(autorig_bench_child PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(autorig_bench_child PUBLIC autorig_framework PRIVATE autorig_warnings)
+
 # bench_skin: times the skinning stages and `autorig skin` at 10^4 .. 10^6 vertices (not a test).
 add_executable(bench_skin bench_skin.cpp)
 target_compile_definitions(bench_skin PRIVATE
   AUTORIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AUTORIG_BENCH_DIR="${PROJECT_BINARY_DIR}/bench"
   AUTORIG_CLI="$<TARGET_FILE:autorig>")
-target_link_libraries(bench_skin PRIVATE autorig_creature CLI11::CLI11 fmt::fmt autorig_warnings)
+target_link_libraries(bench_skin PRIVATE autorig_creature autorig_bench_child CLI11::CLI11 fmt::fmt
+  autorig_warnings)
 add_dependencies(bench_skin autorig)
+
+# bench_smooth: smooth weights against the artist's (the referee's vertex error) and Blender's
+# automatic weights on the organic corpus, and `autorig skin`'s time on a model subdivided to 5*10^4
+# and 10^6 vertices (not a test).
+add_executable(bench_smooth bench_smooth.cpp)
+target_compile_definitions(bench_smooth PRIVATE
+  AUTORIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AUTORIG_BENCH_DIR="${PROJECT_BINARY_DIR}/bench_smooth"
+  AUTORIG_CLI="$<TARGET_FILE:autorig>")
+target_link_libraries(bench_smooth PRIVATE autorig_bench_child autorig_skinning autorig_framework
+  CLI11::CLI11 fmt::fmt autorig_warnings)
+add_dependencies(bench_smooth autorig)
 
 # fit_bone_rank: fits the default strategy's parameters (skinning/bone_rank_parameters.inc) on
 # the shared corpus and reports their leave-one-model-out figures; CI checks the shipped ones.

@@ -11,12 +11,6 @@
 // and `autorig skin IN.glb -o OUT.glb` end to end as a child process, with its peak resident memory
 // (wait4's ru_maxrss) per vertex. Where `blender` is on PATH it also times Blender's "Parent with
 // Automatic Weights" on the same file. The targets (at 10^6 vertices) are checked at the end.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +26,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "bench_child.h"
 #include "creature_mesh.h"
 #include "framework/error.h"
 #include "framework/file_io.h"
@@ -39,13 +34,16 @@
 #include "skinning/rigid.h"
 #include "skinning/shells.h"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
 using namespace autorig;
 using Clock = std::chrono::steady_clock;
+using tools::best_child;
+using tools::ChildRun;
+using tools::file_text;
+using tools::find_on_path;
+using tools::run_child;
 
 // Targets at 10^6 vertices.
 constexpr double target_end_to_end_seconds = 2.0;
@@ -75,115 +73,15 @@ double best_seconds(int repeat, F&& run) {
   return best;
 }
 
-struct ChildRun {
-  int exit_code = -1;
-  double seconds = 0;
-  double slowest_seconds = 0;  // of the runs best_child made
-  long peak_kib = 0;           // ru_maxrss: kibibytes on Linux
-};
-
-// Runs `argv` with stdout and stderr into `log`, waits with wait4 for its resource usage.
-ChildRun run_child(const std::vector<std::string>& argv, const std::string& log) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  ChildRun out;
-  pid_t pid = 0;
-  auto start = Clock::now();
-  int error = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) return out;
-  int status = 0;
-  rusage usage{};
-  if (wait4(pid, &status, 0, &usage) < 0) return out;
-  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  out.peak_kib = usage.ru_maxrss;
-  return out;
-}
-
-// The best time of `repeat` runs and the slowest, with the peak memory of the largest of them.
-ChildRun best_child(int repeat, const std::vector<std::string>& argv, const std::string& log) {
-  ChildRun best;
-  best.seconds = std::numeric_limits<double>::infinity();
-  for (int r = 0; r < repeat; ++r) {
-    ChildRun run = run_child(argv, log);
-    if (run.exit_code != 0) return run;
-    best.exit_code = 0;
-    best.seconds = std::min(best.seconds, run.seconds);
-    best.slowest_seconds = std::max(best.slowest_seconds, run.seconds);
-    best.peak_kib = std::max(best.peak_kib, run.peak_kib);
-  }
-  return best;
-}
-
-// A child's log; empty when it wrote none.
-std::string file_text(const std::string& path) {
-  try {
-    return read_file(path);
-  } catch (const Error&) {
-    return "";
-  }
-}
-
-std::optional<std::string> find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return std::nullopt;
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    fs::path candidate = fs::path(dir) / name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-  }
-  return std::nullopt;
-}
-
 // Blender's "Parent with Automatic Weights" (bone heat) on the imported file; the operator alone is
-// timed inside Blender.
-// Blender 3.4's glTF importer still uses numpy's `bool` alias, which numpy 1.24 (Debian 12)
-// removed; the script puts it back for its own run only.
-constexpr const char* blender_script = R"(import numpy
-if not hasattr(numpy, 'bool'):
-    numpy.bool = bool
-import bpy, sys, time
-path = sys.argv[sys.argv.index('--') + 1]
-bpy.ops.wm.read_factory_settings(use_empty=True)
-bpy.ops.import_scene.gltf(filepath=path)
-objects = list(bpy.context.scene.objects)
-armature = next(o for o in objects if o.type == 'ARMATURE')
-meshes = [o for o in objects if o.type == 'MESH']
-for m in meshes:
-    m.vertex_groups.clear()
-    for modifier in list(m.modifiers):
-        m.modifiers.remove(modifier)
-    world = m.matrix_world.copy()
-    m.parent = None
-    m.matrix_world = world
-bpy.ops.object.select_all(action='DESELECT')
-for m in meshes:
-    m.select_set(True)
-armature.select_set(True)
-bpy.context.view_layer.objects.active = armature
-start = time.perf_counter()
-bpy.ops.object.parent_set(type='ARMATURE_AUTO')
-print('AUTORIG_BLENDER_SECONDS %.6f' % (time.perf_counter() - start))
-)";
-
+// timed inside Blender (bench_child.h).
 std::optional<double> time_blender(const std::string& blender, const std::string& glb,
                                    const std::string& log) {
-  ChildRun run = run_child(
-      {blender, "-b", "--factory-startup", "--python-expr", blender_script, "--", glb}, log);
+  ChildRun run = run_child({blender, "-b", "--factory-startup", "--python-expr",
+                            tools::blender_auto_weights_script, "--", glb},
+                           log);
   if (run.exit_code != 0) return std::nullopt;
-  std::string text = file_text(log);
-  std::size_t at = text.find("AUTORIG_BLENDER_SECONDS ");
-  if (at == std::string::npos) return std::nullopt;
-  return std::stod(text.substr(at + 24));
+  return tools::blender_seconds(file_text(log));
 }
 
 struct StageTimes {
@@ -437,10 +335,5 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   options.blender = !no_blender;
   std::sort(options.sizes.begin(), options.sizes.end());
-  try {
-    return run(options);
-  } catch (const std::exception& e) {
-    std::cerr << "bench_skin: error: " << e.what() << std::endl;
-    return 1;
-  }
+  return tools::exit_status_of("bench_skin", [&] { return run(options); });
 }
