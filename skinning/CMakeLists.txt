@@ -7,5 +7,11 @@ find_package(assimp REQUIRED)
 file(GLOB SKINNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(autorig_skinning STATIC ${SKINNING_SOURCES})
 find_package(Threads REQUIRED)
-target_link_libraries(autorig_skinning PUBLIC autorig_framework Threads::Threads PRIVATE autorig_warnings assimp::assimp)
+# Smooth weights solve one sparse positive definite system per bending shell (smooth_weights.cpp):
+# SuiteSparse's CHOLMOD (Debian libsuitesparse-dev) factorises a 10^6-vertex surface supernodally,
+# several times faster than Eigen's own simplicial Cholesky. Debian ships no CMake package for it.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(autorig_skinning SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(autorig_skinning PUBLIC autorig_framework Threads::Threads PRIVATE autorig_warnings assimp::assimp ${CHOLMOD_LIBRARY})
 set_target_properties(autorig_skinning PROPERTIES POSITION_INDEPENDENT_CODE ON)

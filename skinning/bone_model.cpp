@@ -22,11 +22,6 @@ Vec3 unit(const Vec3& v) {
   return n > 1e-300 ? Vec3(v / n) : Vec3::Zero();
 }
 
-Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim) {
-  const Mat3 r = skeleton[joint].orientation.toRotationMatrix();
-  return r.col(aim / 2) * (aim % 2 == 0 ? 1.0 : -1.0);
-}
-
 // The aim axis: the signed local axis that points at the children of at least half the joints;
 // -1 when none does. Children within `eps` of their parent have no direction and do not vote.
 int find_aim_axis(const Skeleton& skeleton, const Neighbours& chain, double eps) {
@@ -154,6 +149,11 @@ void add_segments(const Skeleton& skeleton, const Neighbours& chain, double eps,
 }
 
 }  // namespace
+
+Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim) {
+  const Mat3 r = skeleton[joint].orientation.toRotationMatrix();
+  return r.col(aim / 2) * (aim % 2 == 0 ? 1.0 : -1.0);
+}
 
 std::vector<int> subtree_sizes(const Skeleton& skeleton) {
   std::vector<int> subtree(skeleton.size(), 1);

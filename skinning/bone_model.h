@@ -42,6 +42,10 @@ struct BoneModel {
   int aim = -1;                      // 0..5: +X, -X, +Y, -Y, +Z, -Z of the bind orientation
 };
 
+// The signed local axis `aim` (0..5: +X, -X, +Y, -Y, +Z, -Z) of a joint's bind orientation, in
+// world space: where its bone points when the rig's joints aim down that axis.
+Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim);
+
 // The number of joints in each joint's subtree, itself included (parents come first).
 std::vector<int> subtree_sizes(const Skeleton& skeleton);
 

@@ -83,6 +83,18 @@ std::vector<LeftOutJoint> imported_matching(const Skeleton& skeleton,
   return out;
 }
 
+// Per joint: whether a child of it has no control word in its name. Such a joint is a bone of the
+// hierarchy the mesh hangs on, whatever its name says: Blender's animal rigs (the quadrupeds of
+// the organic corpus) root each foot at an "IKFrontLeg.L" whose child is the hoof, and the artist
+// weighted both. A control that moves no mesh (a pole, an IK target, a handle) is a leaf, or
+// parents only other controls (a reverse-foot rig's pivots).
+std::vector<char> parents_deforming_bone(const Skeleton& skeleton) {
+  std::vector<char> out(skeleton.size(), 0);
+  for (const Joint& j : skeleton.joints())
+    if (j.parent >= 0 && non_deforming_token(j.id).empty()) out[j.parent] = 1;
+  return out;
+}
+
 // Turns the joints off, unless that would leave none that deforms (then nothing changes).
 void apply_automatic(const std::vector<LeftOutJoint>& marked, DeformJoints& d) {
   std::vector<char> trial = d.deform;
@@ -173,11 +185,13 @@ DeformJoints decide_deform_joints(const Skeleton& skeleton, const Box& box,
   for (const Joint& j : skeleton.joints()) d.deform.push_back(j.deform ? 1 : 0);
   // A list of the joints that deform is the whole answer: no rule adds to it.
   if (options.automatic && options.only.empty()) {
+    const std::vector<char> parents_a_bone = parents_deforming_bone(skeleton);
     apply_automatic(imported_matching(skeleton, d.deform, LeftOutRule::name,
-                                      [](const Joint& j, std::string& why) {
+                                      [&](const Joint& j, std::string& why) {
                                         const std::string token = non_deforming_token(j.id);
                                         why = "name: " + token;
-                                        return !token.empty();
+                                        const int index = *skeleton.find(j.id);
+                                        return !token.empty() && !parents_a_bone[index];
                                       }),
                     d);
     const double limit = options.outside_fraction * (box.hi - box.lo).norm();

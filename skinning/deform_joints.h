@@ -4,7 +4,8 @@
 // rigid-skin stage (pipeline.h) decides each joint's flag from the rig alone, never from a file's
 // weights:
 //   - by name: a joint of an imported skeleton whose name holds a control word as a whole token
-//     (non_deforming_token below) does not deform;
+//     (non_deforming_token below) does not deform, unless a child of it has no such word (it is
+//     then a bone the mesh hangs on: the IK-named foot roots of Blender's quadruped rigs);
 //   - by place: a joint of an imported skeleton further from the mesh's bounding box than
 //     outside_fraction of its diagonal does not deform;
 //   - by option: `--deform-joints A,B` (only these deform) and `--no-deform C,D` (these do not).

@@ -39,14 +39,28 @@ void check_keys(const json& object, const std::vector<std::string>& known, const
 
 Override parse_override(const json& j, const std::string& file, const std::string& pointer) {
   if (!j.is_object())
-    throw Error(file, pointer, "an override must be an object with \"shell\" and \"joint\"");
-  check_keys(j, {"shell", "joint", "note"}, file, pointer);
+    throw Error(file, pointer,
+                "an override must be an object with \"shell\" and \"joint\" or \"treatment\"");
+  check_keys(j, {"shell", "joint", "treatment", "note"}, file, pointer);
   Override o;
   o.pointer = pointer;
   if (!j.contains("shell"))
     throw Error(file, pointer, "missing \"shell\": {\"center\": [x, y, z], \"vertices\": N}");
-  if (!j.contains("joint"))
-    throw Error(file, pointer, "missing \"joint\": the name of the joint the shell goes to");
+  if (!j.contains("joint") && !j.contains("treatment"))
+    throw Error(file, pointer,
+                "missing \"joint\" (the joint the shell goes to, whole) or \"treatment\" "
+                "(\"rigid\" or \"smooth\")");
+  if (j.contains("treatment")) {
+    const json& t = j["treatment"];
+    const std::string text = t.is_string() ? t.get<std::string>() : "";
+    if (text != "rigid" && text != "smooth")
+      throw Error(file, pointer + "/treatment", "expected \"rigid\" or \"smooth\"");
+    o.treatment = text == "smooth" ? ForcedTreatment::smooth : ForcedTreatment::rigid;
+    if (o.treatment == ForcedTreatment::smooth && j.contains("joint"))
+      throw Error(file, pointer + "/joint",
+                  "a smooth shell is blended over several joints: give \"joint\" only with "
+                  "\"treatment\": \"rigid\" (or none)");
+  }
   const json& shell = j["shell"];
   const std::string sp = pointer + "/shell";
   if (!shell.is_object())
@@ -71,10 +85,13 @@ Override parse_override(const json& j, const std::string& file, const std::strin
     throw Error(file, sp + "/vertices",
                 "expected a positive whole number (the shell's welded vertex count)");
   o.shell.welded_vertices = static_cast<std::size_t>(n.get<long long>());
-  const json& joint = j["joint"];
-  if (!joint.is_string() || joint.get<std::string>().empty())
-    throw Error(file, pointer + "/joint", "expected the name of a joint");
-  o.joint = joint.get<std::string>();
+  if (j.contains("joint")) {
+    const json& joint = j["joint"];
+    if (!joint.is_string() || joint.get<std::string>().empty())
+      throw Error(file, pointer + "/joint", "expected the name of a joint");
+    o.joint = joint.get<std::string>();
+    o.treatment = ForcedTreatment::rigid;
+  }
   if (j.contains("note")) {
     if (!j["note"].is_string()) throw Error(file, pointer + "/note", "expected text");
     o.note = j["note"].get<std::string>();
@@ -127,7 +144,8 @@ ShellKey shell_key(const Mesh& mesh, const Shells& shells, std::size_t shell) {
 }
 
 std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInput& input,
-                                         std::vector<ShellAssignment>& assignments) {
+                                         std::vector<ShellAssignment>& assignments,
+                                         std::vector<ForcedTreatment>* forced) {
   const Skeleton& skeleton = input.skeleton;
   // Every joint name first: a broken file changes nothing.
   std::vector<int> joint_of(set.overrides.size());
@@ -135,6 +153,10 @@ std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInpu
   for (const Joint& j : skeleton.joints()) names.push_back(j.id);
   for (std::size_t i = 0; i < set.overrides.size(); ++i) {
     const Override& o = set.overrides[i];
+    if (o.joint.empty()) {
+      joint_of[i] = -1;
+      continue;
+    }
     const auto j = skeleton.find(o.joint);
     if (!j) {
       std::string message = "the skeleton has no joint '" + o.joint + "'";
@@ -157,6 +179,7 @@ std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInpu
     by_count[key.welded_vertices].push_back({s, key.center});
   }
   const double tolerance = std::max(1e-4 * model_size(input.mesh), 1e-12);
+  if (forced) forced->assign(input.shells.count(), ForcedTreatment::none);
   std::vector<std::string> unmatched;
   for (std::size_t i = 0; i < set.overrides.size(); ++i) {
     const Override& o = set.overrides[i];
@@ -166,6 +189,8 @@ std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInpu
       for (const auto& [s, centre] : it->second) {
         if ((centre - o.shell.center).norm() > tolerance) continue;
         matched = true;
+        if (forced) (*forced)[s] = o.treatment;
+        if (joint_of[i] < 0) continue;  // a treatment alone: the strategy's joint stands
         ShellAssignment& a = assignments[s];
         a.joint = joint_of[i];
         a.confidence = 1.0;
@@ -175,8 +200,11 @@ std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInpu
             "override (" + set.file + " " + o.pointer + ")" + (o.note.empty() ? "" : ": " + o.note);
       }
     if (!matched)
-      unmatched.push_back(fmt::format("{}: at {}: the override of {} (to {}) matches no shell",
-                                      set.file, o.pointer, key_text(o.shell), o.joint));
+      unmatched.push_back(fmt::format(
+          "{}: at {}: the override of {} ({}) matches no shell", set.file, o.pointer,
+          key_text(o.shell),
+          !o.joint.empty() ? "to " + o.joint
+                           : (o.treatment == ForcedTreatment::smooth ? "smooth" : "rigid")));
   }
   return unmatched;
 }

@@ -4,7 +4,12 @@
 // order do not change either). An override that matches no shell is reported, not dropped silently.
 //
 //   {"overrides": [{"shell": {"center": [x, y, z], "vertices": 120}, "joint": "arm_L_elbow",
-//                   "note": "the elbow guard"}]}
+//                   "note": "the elbow guard"},
+//                  {"shell": {...}, "treatment": "smooth", "note": "the sleeve bends"}]}
+//
+// "joint" puts the shell whole on that joint (rigid). "treatment" forces the shell's mode:
+// "smooth" (blended weights, smooth_weights.h; no "joint" then) or "rigid" (whole, to "joint" when
+// given, else to the strategy's joint).
 #pragma once
 
 #include <string>
@@ -21,9 +26,12 @@ struct ShellKey {
   std::size_t welded_vertices = 0;
 };
 
+enum class ForcedTreatment : signed char { none, rigid, smooth };
+
 struct Override {
   ShellKey shell;
-  std::string joint;
+  std::string joint;  // empty: the shell keeps the strategy's joint
+  ForcedTreatment treatment = ForcedTreatment::none;
   std::string note;
   std::string pointer;  // where in the file, for messages
 };
@@ -39,8 +47,10 @@ OverrideSet overrides_from_json(const nlohmann::json& document, const std::strin
 ShellKey shell_key(const Mesh& mesh, const Shells& shells, std::size_t shell);
 
 // Applies the overrides to `assignments`; returns one message per override that matched no shell
-// (or named a joint the skeleton lacks: that one throws Error, it is a broken file).
+// (or named a joint the skeleton lacks: that one throws Error, it is a broken file). `forced`,
+// when given, gets one entry per shell: the treatment an override forces (a joint forces rigid).
 std::vector<std::string> apply_overrides(const OverrideSet& set, const RigidInput& input,
-                                         std::vector<ShellAssignment>& assignments);
+                                         std::vector<ShellAssignment>& assignments,
+                                         std::vector<ForcedTreatment>* forced = nullptr);
 
 }  // namespace autorig

@@ -49,6 +49,24 @@ DeformJoints deform_decision(const Mesh& mesh, const Skeleton& skeleton,
   return d;
 }
 
+// Each vertex's list: its smooth influences where its shell is smooth, else its shell's joint.
+Weights combine(const std::vector<int>& rigid, const std::vector<SmoothInfluences>& smooth) {
+  Weights w;
+  w.start.reserve(rigid.size() + 1);
+  w.influences.reserve(rigid.size());
+  w.start.push_back(0);
+  for (std::size_t v = 0; v < rigid.size(); ++v) {
+    if (!smooth.empty() && smooth[v][0].joint >= 0) {
+      for (const Influence& i : smooth[v])
+        if (i.joint >= 0) w.influences.push_back(i);
+    } else if (rigid[v] >= 0) {
+      w.influences.push_back({rigid[v], 1.0f});
+    }
+    w.start.push_back(static_cast<std::uint32_t>(w.influences.size()));
+  }
+  return w;
+}
+
 }  // namespace
 
 RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOptions& options,
@@ -65,9 +83,29 @@ RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOpti
   rigid_options.review_threshold = options.review_threshold;
   rigid_options.ball_side = options.ball_side;
   result.assignments = info.run(input, rigid_options);
+  std::vector<ForcedTreatment> forced;
   if (overrides)
-    result.unmatched_overrides = apply_overrides(*overrides, input, result.assignments);
-  result.weights = Weights::rigid(joints_per_vertex(input, result.assignments));
+    result.unmatched_overrides = apply_overrides(*overrides, input, result.assignments, &forced);
+  // The seed's rules put every shell whole on one joint, as the seed did: `auto` keeps them so
+  // (an explicit --mode smooth still blends).
+  const SkinMode mode =
+      !info.honours_deform && options.mode == SkinMode::automatic ? SkinMode::rigid : options.mode;
+  SkinModes modes = skin_modes(input, result.assignments, mode, forced);
+  result.treatments = std::move(modes.treatments);
+  for (std::size_t s = 0; s < result.treatments.size() && !modes.smooth.empty(); ++s) {
+    // A shell tried and found rigid keeps its smooth entries out of the weights. A smooth shell
+    // keeps the rigid stage's flag: no one joint was sure to move it, and its blend is a guess a
+    // rigger should look at too.
+    if (result.treatments[s].smooth) {
+      // Its label is where most of its weight went, as a skinned file's reader sees it.
+      if (result.treatments[s].strongest >= 0)
+        result.assignments[s].joint = result.treatments[s].strongest;
+      continue;
+    }
+    for (std::uint32_t k = result.shells.start[s]; k < result.shells.start[s + 1]; ++k)
+      modes.smooth[result.shells.members[k]][0].joint = -1;
+  }
+  result.weights = combine(joints_per_vertex(input, result.assignments), modes.smooth);
   return result;
 }
 

@@ -12,6 +12,7 @@
 #include "skinning/overrides.h"
 #include "skinning/rigid.h"
 #include "skinning/shells.h"
+#include "skinning/smooth_weights.h"
 #include "skinning/weights.h"
 
 namespace autorig {
@@ -31,6 +32,7 @@ struct RigidSkinOptions {
   double review_threshold = RigidOptions{}.review_threshold;
   BallSide ball_side = RigidOptions{}.ball_side;  // where a ball centred on a joint goes
   DeformJointOptions deform;                      // which joints may take a shell (deform_joints.h)
+  SkinMode mode = SkinMode::automatic;
 };
 
 struct RigidSkinResult {
@@ -39,7 +41,8 @@ struct RigidSkinResult {
   std::vector<ShellAssignment> assignments;      // one per shell
   std::vector<std::string> unmatched_overrides;  // one message per override that matched no shell
   DeformJoints deform;  // each joint's flag as the strategy saw it, and the joints left out
-  Weights weights;      // one list per mesh vertex, in the mesh's order
+  std::vector<ShellTreatment> treatments;  // one per shell
+  Weights weights;                         // one list per mesh vertex, in the mesh's order
 };
 
 // Which joints deform (decide_deform_joints, for a strategy that honours the flag; a seed rule

@@ -38,6 +38,9 @@ struct ShellAssignment {
   // The first two candidates move the shell the same (a ball centred on the joint between them):
   // either is right, and the rig's convention (RigidOptions::ball_side) chose.
   bool equivalent = false;
+  // The strategy's probability that no one joint moves the shell as the artist would (a piece
+  // whose skin bends); -1 where the strategy does not say (bone_rank says).
+  double blended = -1;
 };
 
 struct RigidInput {

@@ -99,6 +99,7 @@ ShellAssignment decide(const Skeleton& skeleton, const ShellCandidates& c,
   a.joint = c.joints[order[0]];
   a.confidence = calibrated(std::min(probability, 1.0), parameters);
   a.equivalent = mate >= 0;
+  a.blended = p.none;
   for (std::size_t k : order) {
     a.candidates.push_back(c.joints[k]);
     a.candidate_scores.push_back(c.mean_distances[k]);

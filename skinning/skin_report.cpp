@@ -3,6 +3,7 @@
 // shortest round-trip form. Then the summary a rigger reads.
 #include "skinning/skin_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -121,14 +122,21 @@ ordered_json flagged_entry(const Skeleton& skeleton, const ShellAssignment& a, s
 ordered_json shell_report_to_json(const RigidInput& input,
                                   const std::vector<ShellAssignment>& shells,
                                   const std::string& strategy,
-                                  const std::vector<LeftOutJoint>& left_out) {
-  std::size_t flagged = 0, overridden = 0, in_no_shell = 0;
+                                  const std::vector<LeftOutJoint>& left_out,
+                                  const std::vector<ShellTreatment>& treatments) {
+  std::size_t flagged = 0, overridden = 0, in_no_shell = 0, smooth = 0;
   for (std::int32_t s : input.shells.shell_of) in_no_shell += s < 0;
   ordered_json list = ordered_json::array(), flagged_list = ordered_json::array();
   for (std::size_t s = 0; s < shells.size() && s < input.shells.count(); ++s) {
     const ShellAssignment& a = shells[s];
     const ShellKey key = shell_key(input.mesh, input.shells, s);
-    list.push_back(shell_entry(input, a, s, key));
+    ordered_json entry = shell_entry(input, a, s, key);
+    if (s < treatments.size()) {
+      entry["treatment"] = treatments[s].smooth ? "smooth" : "rigid";
+      entry["treatment_reason"] = treatments[s].reason;
+      smooth += treatments[s].smooth;
+    }
+    list.push_back(std::move(entry));
     flagged += a.flagged;
     overridden += a.overridden;
     if (a.flagged) flagged_list.push_back(flagged_entry(input.skeleton, a, s, key));
@@ -146,6 +154,7 @@ ordered_json shell_report_to_json(const RigidInput& input,
   summary["overridden"] = overridden;
   summary["joints"] = input.skeleton.size();
   summary["left_out_joints"] = left_out.size();
+  if (!treatments.empty()) summary["smooth_shells"] = smooth;
   out["summary"] = std::move(summary);
   out["left_out_joints"] = left_out_to_json(input.skeleton, left_out);
   out["flagged"] = std::move(flagged_list);
@@ -180,6 +189,13 @@ std::string skin_summary(const std::string& mesh_name, const Mesh& mesh, const R
   if (!left_out.empty()) out += left_out + "\n";
   if (overridden > 0)
     out += fmt::format("{} shell{} set by overrides\n", overridden, overridden == 1 ? "" : "s");
+  const std::size_t smooth =
+      static_cast<std::size_t>(std::count_if(result.treatments.begin(), result.treatments.end(),
+                                             [](const ShellTreatment& t) { return t.smooth; }));
+  if (smooth > 0)
+    out += fmt::format(
+        "{} shell{} smooth (blended over the joints where {} skin bends), {} rigid\n", smooth,
+        smooth == 1 ? "" : "s", smooth == 1 ? "its" : "their", result.shells.count() - smooth);
   if (flagged == 0) {
     out += "no shell flagged for review\n";
     return out;

@@ -22,10 +22,13 @@ namespace autorig {
 nlohmann::ordered_json weights_to_json(const Skeleton& skeleton, const Weights& weights);
 // `left_out`: the joints the deform step turned off (RigidSkinResult::deform), listed in the
 // report as "left_out_joints".
+// `treatments` (RigidSkinResult::treatments, one per shell), when given, adds each shell's
+// "treatment" ("rigid" or "smooth") and "treatment_reason", and the summary's "smooth_shells".
 nlohmann::ordered_json shell_report_to_json(const RigidInput& input,
                                             const std::vector<ShellAssignment>& shells,
                                             const std::string& strategy,
-                                            const std::vector<LeftOutJoint>& left_out = {});
+                                            const std::vector<LeftOutJoint>& left_out = {},
+                                            const std::vector<ShellTreatment>& treatments = {});
 // [{"joint": "IK_Foot_L", "index": 3, "rule": "name", "why": "name: IK"}, ...]: the report's and
 // eval's list of the joints left out.
 nlohmann::ordered_json left_out_to_json(const Skeleton& skeleton,
@@ -42,7 +45,8 @@ std::string joint_name(const Skeleton& skeleton, int joint);
 constexpr std::size_t summary_flagged_listed = 40;
 
 // The summary every skinning command prints: the mesh (as `mesh_name` names it), shells and
-// strategy, the joints left out (left_out_summary), then the flagged shells (id, joint, the best
+// strategy, the joints left out (left_out_summary), how many shells got smooth weights, then the
+// flagged shells (id, joint, the best
 // two candidates, the reason), the first summary_flagged_listed of them.
 std::string skin_summary(const std::string& mesh_name, const Mesh& mesh, const Rig& rig,
                          const RigidSkinResult& result);

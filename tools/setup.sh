@@ -16,6 +16,8 @@ PACKAGES=(
   cmake ninja-build g++
   nlohmann-json3-dev libfmt-dev libgtest-dev libcli11-dev
   libeigen3-dev python3-numpy
+  # Smooth weights (skinning/smooth_weights.cpp): CHOLMOD's supernodal Cholesky factorisation.
+  libsuitesparse-dev
   # FBX input (Assimp); the Python module (pybind11 against Debian's python3); the Blender bridge's
   # tests run Debian's Blender headless.
   libassimp-dev pybind11-dev python3-dev blender

@@ -222,10 +222,12 @@ def apply_weights(mesh_object, armature_object, joint_names, vertex_weights):
 
 
 def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None, strategy=None,
-                     overrides=None, review_threshold=0.5, y_up=True, module_dir=None):
-    """Rigid-skins `mesh_object` to a rig built from `template` (+ `guides`), making a new armature, or
-    to `armature_object`'s rest-pose bones (by default the armature the mesh is parented to when no
-    template is given). Returns (armature object, autorig.SkinResult)."""
+                     overrides=None, review_threshold=0.5, y_up=True, module_dir=None, mode="auto"):
+    """Skins `mesh_object` to a rig built from `template` (+ `guides`), making a new armature, or to
+    `armature_object`'s rest-pose bones (by default the armature the mesh is parented to when no
+    template is given). `mode`: "auto" (each piece whole on one bone, except pieces whose skin bends
+    at a joint, which get weights blended over several bones), "rigid" or "smooth". Returns (armature
+    object, autorig.SkinResult)."""
     autorig = import_autorig(module_dir)
     if mesh_object is None or mesh_object.type != 'MESH':
         raise ValueError("select a mesh object")
@@ -246,7 +248,7 @@ def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None
     result = autorig.rigid_skin(points, face_vertices, rig, strategy=strategy or None,
                                 review_threshold=review_threshold,
                                 overrides=bpy.path.abspath(overrides) if overrides else None,
-                                face_sizes=face_sizes, name=mesh_object.name)
+                                face_sizes=face_sizes, name=mesh_object.name, mode=mode)
     if template:
         armature_object = build_armature(result.skeleton(), mesh_object, y_up)
         world = mesh_object.matrix_world.copy()
@@ -279,15 +281,22 @@ class AutorigSettings(bpy.types.PropertyGroup):
     overrides: StringProperty(name="Overrides", subtype='FILE_PATH', description="Manual fixes (JSON), optional")
     strategy: EnumProperty(name="Strategy", items=strategy_items)
     review_threshold: FloatProperty(name="Review threshold", default=0.5, min=0.0, max=1.0)
+    mode: EnumProperty(
+        name="Mode", default='AUTO',
+        items=[('AUTO', "Auto", "Each piece whole on one bone, except pieces whose skin bends at a joint: "
+                                "those get weights blended over several bones"),
+               ('RIGID', "Rigid", "Every piece whole on one bone"),
+               ('SMOOTH', "Smooth", "Every piece blended over the bones near it")])
     up_axis: EnumProperty(name="Template up axis", default='Y',
                           items=[('Y', "Y up", "Template in Y-up (glTF, OBJ): converted to Blender's Z-up"),
                                  ('Z', "Z up", "Template already in the mesh's own coordinates")])
 
 
 class OBJECT_OT_autorig_skin(bpy.types.Operator):
-    """Rigid-skin the selected mesh with autorig: every piece follows exactly one bone"""
+    """Skin the selected mesh with autorig: every rigid piece follows exactly one bone, skin that bends
+    gets blended weights"""
     bl_idname = "object.autorig_skin"
-    bl_label = "autorig: Rigid Skin"
+    bl_label = "autorig: Skin"
     bl_options = {'REGISTER', 'UNDO'}
 
     @classmethod
@@ -301,7 +310,7 @@ class OBJECT_OT_autorig_skin(bpy.types.Operator):
             arm, result = skin_mesh_object(
                 context.active_object, template=s.template if s.source == 'TEMPLATE' else None, guides=s.guides,
                 strategy=None if s.strategy == "DEFAULT" else s.strategy, overrides=s.overrides or None, review_threshold=s.review_threshold,
-                y_up=s.up_axis == 'Y')
+                y_up=s.up_axis == 'Y', mode=s.mode.lower())
         except AutorigMissing as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
@@ -311,8 +320,9 @@ class OBJECT_OT_autorig_skin(bpy.types.Operator):
                 return {'CANCELLED'}
             raise
         flagged = len(result.flagged)
+        smooth = len(result.smooth_shells)
         self.report({'INFO'}, f"autorig: {len(result.shells)} shells on {len(result.rig)} joints ({result.strategy}); "
-                              f"{flagged} flagged for review (see the text 'autorig_report.json')")
+                              f"{smooth} smooth; {flagged} flagged for review (see the text 'autorig_report.json')")
         return {'FINISHED'}
 
 
@@ -330,6 +340,7 @@ class VIEW3D_PT_autorig(bpy.types.Panel):
             layout.prop(s, "template")
             layout.prop(s, "guides")
             layout.prop(s, "up_axis")
+        layout.prop(s, "mode")
         layout.prop(s, "strategy")
         layout.prop(s, "review_threshold")
         layout.prop(s, "overrides")

@@ -239,11 +239,12 @@ std::optional<OverrideSet> overrides_from_python(py::handle overrides) {
               "file's format");
 }
 
-// rigid_skin's deform_joints and no_deform keywords (lists of joint names, None for none) and
-// ball_joints ("parent" or "child").
+// rigid_skin's deform_joints and no_deform keywords (lists of joint names, None for none),
+// ball_joints ("parent" or "child") and mode ("auto", "rigid" or "smooth").
 struct DeformKeywords {
   std::optional<std::vector<std::string>> only, never;
   std::string ball_joints = "child";
+  std::string mode = "auto";
 };
 
 RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold,
@@ -260,6 +261,12 @@ RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double
     throw Error(options_input, "ball_joints",
                 "expected \"parent\" or \"child\", not \"" + deform.ball_joints + "\"");
   options.ball_side = deform.ball_joints == "child" ? BallSide::child : BallSide::parent;
+  if (deform.mode != "auto" && deform.mode != "rigid" && deform.mode != "smooth")
+    throw Error(options_input, "mode",
+                "expected \"auto\", \"rigid\" or \"smooth\", not \"" + deform.mode + "\"");
+  options.mode = deform.mode == "auto"    ? SkinMode::automatic
+                 : deform.mode == "rigid" ? SkinMode::rigid
+                                          : SkinMode::smooth;
   options.deform.only = deform.only.value_or(std::vector<std::string>{});
   options.deform.never = deform.never.value_or(std::vector<std::string>{});
   options.deform.only_option = "deform_joints";
@@ -576,7 +583,8 @@ chains come from the hierarchy, as for an imported glTF.)");
 
   // ---- Skin result
   py::class_<PySkin>(m, "SkinResult",
-                     "What rigid_skin gives: one joint per shell, weights per vertex.")
+                     "What rigid_skin gives: per shell a joint (or, for a smooth shell, a blend), "
+                     "weights per vertex.")
       .def_property_readonly("strategy", [](const PySkin& s) { return s.result->strategy; })
       .def_property_readonly("vertex_count",
                              [](const PySkin& s) { return s.result->weights.vertex_count(); })
@@ -631,7 +639,8 @@ chains come from the hierarchy, as for an imported glTF.)");
           "report",
           [](const PySkin& s) {
             return to_python(shell_report_to_json(s.input(), s.result->assignments,
-                                                  s.result->strategy, s.result->deform.left_out));
+                                                  s.result->strategy, s.result->deform.left_out,
+                                                  s.result->treatments));
           },
           "the per-shell report as a dict equal to what `--report` writes")
       .def(
@@ -649,6 +658,15 @@ chains come from the hierarchy, as for an imported glTF.)");
                                  out.push_back(a.joint);
                                return array_1d(out);
                              })
+      .def_property_readonly(
+          "smooth_shells",
+          [](const PySkin& s) {
+            std::vector<std::size_t> out;
+            for (std::size_t k = 0; k < s.result->treatments.size(); ++k)
+              if (s.result->treatments[k].smooth) out.push_back(k);
+            return out;
+          },
+          "the shells that got smooth weights (the report's \"treatment\" says why)")
       .def_property_readonly(
           "flagged",
           [](const PySkin& s) {
@@ -678,9 +696,9 @@ chains come from the hierarchy, as for an imported glTF.)");
 
   auto rigid_skin_doc =
       R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None, deform_joints=None,
-           no_deform=None, ball_joints="child")
+           no_deform=None, ball_joints="child", mode="auto")
 rigid_skin(positions, faces, rig, strategy=None, review_threshold=0.5, overrides=None, face_sizes=None, objects=None,
-           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="child")
+           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="child", mode="auto")
 
 Finds the shells, runs the strategy (None: the default; see strategies()), applies the overrides
 (a file path, or a dict in the overrides file's format) and gives one joint per shell and per vertex,
@@ -688,37 +706,43 @@ as `autorig skin` does. deform_joints: a list of the only joints that may take s
 list of joints that take none (besides the joints of an imported rig that the name and outside rules
 leave out); the report's "left_out_joints" says which were left out and why. ball_joints: the rig's
 convention for a ball centred on a joint, which the joint and its parent move the same ("parent" or
-"child").)";
+"child"). mode: "auto" (the default) gives smooth weights, blended over several joints, to each
+shell whose skin bends at a joint inside it and keeps the rest rigid; "rigid" puts every shell whole
+on one joint; "smooth" blends every shell. The result's smooth_shells and the report's "treatment"
+say which shells were blended and why.)";
   m.def(
       "rigid_skin",
       [](const PyMesh& mesh, const PyRig& rig, const std::optional<std::string>& strategy,
          double review_threshold, py::handle overrides,
          std::optional<std::vector<std::string>> deform_joints,
-         std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints) {
+         std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints,
+         const std::string& mode) {
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
-                    {std::move(deform_joints), std::move(no_deform), ball_joints});
+                    {std::move(deform_joints), std::move(no_deform), ball_joints, mode});
       },
       py::arg("mesh"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("deform_joints") = py::none(),
-      py::arg("no_deform") = py::none(), py::arg("ball_joints") = "child", rigid_skin_doc);
+      py::arg("no_deform") = py::none(), py::arg("ball_joints") = "child", py::arg("mode") = "auto",
+      rigid_skin_doc);
   m.def(
       "rigid_skin",
       [](py::handle positions, py::handle faces, const PyRig& rig,
          const std::optional<std::string>& strategy, double review_threshold, py::handle overrides,
          py::handle face_sizes, py::handle objects, const std::string& name,
          std::optional<std::vector<std::string>> deform_joints,
-         std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints) {
+         std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints,
+         const std::string& mode) {
         PyMesh mesh = make_mesh(positions, faces, face_sizes, objects, name);
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
-                    {std::move(deform_joints), std::move(no_deform), ball_joints});
+                    {std::move(deform_joints), std::move(no_deform), ball_joints, mode});
       },
       py::arg("positions"), py::arg("faces"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("face_sizes") = py::none(),
       py::arg("objects") = py::none(), py::arg("name") = mesh_input,
       py::arg("deform_joints") = py::none(), py::arg("no_deform") = py::none(),
-      py::arg("ball_joints") = "child", rigid_skin_doc);
+      py::arg("ball_joints") = "child", py::arg("mode") = "auto", rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
   py::class_<PyGltf>(

@@ -1,7 +1,7 @@
 // `autorig eval`'s vertex error against the referee's (../shared/referee/deform.py,
 // vertex_errors, as `referee.py deform` prints it) on every organic model of the shared corpus:
-// each model is re-skinned by `autorig skin` (today's rigid weights, far from the artist's blend,
-// so the errors are large) and the copy scored by the referee. `referee.py deform` also measures
+// each model is re-skinned by `autorig skin` (the default: smooth weights where the skin bends,
+// rigid pieces whole) and the copy scored by the referee. `referee.py deform` also measures
 // every shell's surface, which takes it a quarter of a minute a model; the test runs the referee's
 // own `deform` with that one part replaced by zeros, and has it print the vertex error's mean and
 // 95th percentile in full beside its own line.
@@ -106,7 +106,7 @@ TEST(VertexErrorReferee, EvalGivesTheRefereesVertexErrorOnEveryOrganicModel) {
     // vertex may differ by that share of its distance from the origin.
     EXPECT_NEAR(ours.mean, full.mean, 5e-7) << name;
     EXPECT_NEAR(ours.p95, full.p95, 5e-7) << name;
-    EXPECT_GT(ours.mean, 0.02) << name << ": rigid weights on an organic model";
+    EXPECT_TRUE(ours.mean >= 0 && ours.mean <= ours.p95 + 1e-12 && ours.p95 < 1) << name;
     // As printed, four decimals each: the same up to the last one's rounding.
     EXPECT_NEAR(printed.mean, theirs_printed.mean, 0.00011) << name << "\n" << text_run.out;
     EXPECT_NEAR(printed.p95, theirs_printed.p95, 0.00011) << name << "\n" << text_run.out;

@@ -35,8 +35,8 @@ std::string json_text(const nlohmann::ordered_json& json) {
 
 std::string report_text(const Mesh& mesh, const Rig& rig, const SkinResult& result) {
   const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
-  return json_text(
-      shell_report_to_json(input, result.assignments, result.strategy, result.deform.left_out));
+  return json_text(shell_report_to_json(input, result.assignments, result.strategy,
+                                        result.deform.left_out, result.treatments));
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {

@@ -89,6 +89,13 @@ void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
                   "parent move the same: give it to the parent or the child")
       ->transform(CLI::CheckedTransformer(sides, CLI::ignore_case))
       ->default_str("child");
+  const std::map<std::string, SkinMode> modes{
+      {"auto", SkinMode::automatic}, {"rigid", SkinMode::rigid}, {"smooth", SkinMode::smooth}};
+  sub->add_option("--mode", args.mode,
+                  "Per shell, whole to one joint (rigid) or blended over the joints where its "
+                  "skin bends (smooth); auto decides shell by shell")
+      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
+      ->default_str("auto");
   sub->add_option("--deform-joints", args.deform_joints,
                   "Only these joints take shells (names, comma-separated); the name and outside "
                   "rules are then not used")
@@ -110,6 +117,7 @@ SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strat
   options.strategy = strategy.strategy;
   options.review_threshold = strategy.review_threshold;
   options.ball_side = strategy.ball_side;
+  options.mode = strategy.mode;
   options.deform.only = strategy.deform_joints;
   options.deform.never = strategy.no_deform;
   try {

@@ -31,6 +31,7 @@ struct StrategyArgs {
   double review_threshold = RigidOptions{}.review_threshold;
   std::vector<std::string> deform_joints, no_deform;  // joint names
   BallSide ball_side = RigidOptions{}.ball_side;      // --ball-joints
+  SkinMode mode = SkinMode::automatic;                // --mode
 };
 void add_strategy_options(CLI::App* sub, StrategyArgs& args);
 

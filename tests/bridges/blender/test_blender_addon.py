@@ -34,7 +34,7 @@ parser.add_argument("--module-dir", required=True)
 parser.add_argument("--source-dir", required=True)
 parser.add_argument("--example-dir", default="")
 parser.add_argument("--shared-dir", default="")
-parser.add_argument("--case", required=True, choices=["template", "armature", "gltf"])
+parser.add_argument("--case", required=True, choices=["template", "armature", "smooth", "gltf"])
 ARGS = parser.parse_args(argv)
 sys.dont_write_bytecode = True  # no __pycache__ beside the add-on in the source tree
 
@@ -365,7 +365,8 @@ def case_armature_models():
         if not check(meshes, f"{label}: no mesh parented to an armature"):
             continue
         gltf = autorig.read_skinned_gltf(model)
-        theirs = autorig.rigid_skin(gltf.mesh, gltf.rig)
+        # The rigid path: every vertex in one group (case_smooth checks the blended one).
+        theirs = autorig.rigid_skin(gltf.mesh, gltf.rig, mode="rigid")
         # autorig's joint at every position of the file (in Blender's Z-up).
         file_points = y_up_to_z_up(gltf.mesh.positions)
         size = float(numpy.linalg.norm(file_points.max(axis=0) - file_points.min(axis=0)))
@@ -378,6 +379,7 @@ def case_armature_models():
                 obj.vertex_groups.remove(g)  # the file's own weights are not kept
             select_only(obj)
             bpy.context.scene.autorig.source = 'ARMATURE'
+            bpy.context.scene.autorig.mode = 'RIGID'
             if not check(bpy.ops.object.autorig_skin() == {'FINISHED'}, f"{label}: the operator did not finish"):
                 continue
             names = [b.name for b in arm.data.bones]
@@ -410,7 +412,8 @@ def case_armature_models():
             to_arm = arm.matrix_world.inverted() @ obj.matrix_world
             bn, bp, bh, bo, bd = autorig_blender.armature_joints(arm)
             expected = autorig.rigid_skin(autorig_blender.transform_points(to_arm, positions), faces,
-                                          autorig.rig_from_joints(bn, bp, bh, bo, deform=bd), face_sizes=sizes)
+                                          autorig.rig_from_joints(bn, bp, bh, bo, deform=bd), face_sizes=sizes,
+                                          mode="rigid")
             compare_groups(obj, expected, expected.rig.joint_names, f"{label} / {obj.name}")
             check_rigid_under_pose(obj, arm, expected, expected.rig.joint_names, f"{label} / {obj.name}",
                                    joints_with_shells(expected, expected.rig.joint_names, 4))
@@ -422,6 +425,42 @@ def case_armature_models():
 
 
     check(compared > 0, "no imported model could be compared with autorig's re-skin by position")
+
+
+def case_smooth():
+    """An organic character (one connected skin) skinned through the operator in the default mode:
+    its vertices get several groups each, exactly the module's blended weights."""
+    model = os.path.join(ARGS.shared_dir, "models", "corpus", "organic", "q_deer.glb") if ARGS.shared_dir else ""
+    if not os.path.isfile(model):
+        report("no shared organic model: the smooth case is skipped")
+        return
+    reset_scene()
+    objects = import_gltf(model)
+    meshes = [o for o in objects if o.type == 'MESH' and autorig_blender.parent_armature(o) is not None]
+    if not check(meshes, "smooth: no mesh parented to an armature"):
+        return
+    for obj in meshes:
+        arm = autorig_blender.parent_armature(obj)
+        for g in list(obj.vertex_groups):
+            obj.vertex_groups.remove(g)
+        select_only(obj)
+        bpy.context.scene.autorig.source = 'ARMATURE'
+        bpy.context.scene.autorig.mode = 'AUTO'
+        if not check(bpy.ops.object.autorig_skin() == {'FINISHED'}, "smooth: the operator did not finish"):
+            continue
+        positions, faces, sizes = autorig_blender.mesh_arrays(obj.data)
+        to_arm = arm.matrix_world.inverted() @ obj.matrix_world
+        bn, bp, bh, bo, bd = autorig_blender.armature_joints(arm)
+        expected = autorig.rigid_skin(autorig_blender.transform_points(to_arm, positions), faces,
+                                      autorig.rig_from_joints(bn, bp, bh, bo, deform=bd), face_sizes=sizes)
+        check(expected.smooth_shells, "smooth: autorig gave the deer no smooth shell")
+        compare_groups(obj, expected, expected.rig.joint_names, f"smooth / {obj.name}")
+        groups = groups_per_vertex(obj, set(expected.rig.joint_names))
+        blended = sum(len(g) > 1 for g in groups)
+        check(blended > len(groups) // 2, f"smooth: only {blended} of {len(groups)} vertices in several groups")
+        check(all(g and len(g) <= 4 and abs(sum(w for _, w in g) - 1) < 1e-5 for g in groups),
+              "smooth: a vertex without groups, in more than 4, or whose weights do not sum to 1")
+        report(f"smooth / {obj.name}: {len(groups)} vertices, {blended} in several groups, as autorig weighted them")
 
 
 def case_gltf():
@@ -478,6 +517,8 @@ def main():
             case_template()
         elif ARGS.case == "armature":
             case_armature_models()
+        elif ARGS.case == "smooth":
+            case_smooth()
         else:
             case_gltf()
     except SystemExit:

@@ -1,0 +1,486 @@
+// Bone heat on the welded surface (smooth_weights.h).
+#include "skinning/smooth_weights.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+
+#include <fmt/format.h>
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "skinning/bone_model.h"
+#include "skinning/parallel.h"
+#include "skinning/surface_samples.h"
+
+namespace autorig {
+namespace {
+
+using bone_fit::Segment;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Triplet = Eigen::Triplet<double>;
+
+// Bones this close to the nearest (relatively) share its heat: a point on the plane between two
+// bones (the far side of a ball joint) is warmed by both, so neither takes it alone.
+constexpr double kTie = 1e-3;
+// The heat's strength c in H = c / d^2. Baran and Popovic use 1; the artists' weights of the
+// organic corpus are sharper, and leave-one-model-out over its 8 models picks 4 from {0.25 .. 16}
+// for every fold (docs/smooth-skinning.md). AUTORIG_HEAT_C overrides it for such studies.
+double heat_scale() {
+  static const double c = [] {
+    const char* s = std::getenv("AUTORIG_HEAT_C");
+    const double v = s ? std::atof(s) : 0.0;
+    return v > 0 ? v : 4.0;
+  }();
+  return c;
+}
+
+// A vertex on a bone is no nearer than this (x model size): H stays finite.
+constexpr double kNearest = 1e-6;
+
+// A child this close to the aim axis (cos) continues the joint's own bone.
+constexpr double kAlongAim = 0.9;
+
+// Whether another joint with children stands where leaf j does (within 1e-6 of the model size).
+bool carried_on(const Skeleton& sk, const rigid_detail::Neighbours& chain, int j,
+                double model_size) {
+  for (std::size_t k = 0; k < sk.size(); ++k)
+    if (static_cast<int>(k) != j && !chain.children(static_cast<int>(k)).empty() &&
+        (sk[k].position - sk[j].position).norm() <= 1e-6 * model_size)
+      return true;
+  return false;
+}
+
+// A leaf's bone runs down its axis as far as its parent's, but ends at another deforming joint
+// that lies ahead on that axis (within a narrow cone): a foot or IK root that the rig keeps apart
+// from the leg chain (Blender's quadrupeds, the Quaternius mechs) begins where the shin ends.
+double leaf_length(const Skeleton& sk, int j, const Vec3& aim, double length) {
+  constexpr double kCone = 0.25;  // the cone's radius at distance t is kCone * t
+  std::vector<char> ancestor(sk.size(), 0);
+  for (int a = sk[j].parent; a >= 0; a = sk[a].parent) ancestor[a] = 1;
+  for (std::size_t k = 0; k < sk.size(); ++k) {
+    if (static_cast<int>(k) == j || ancestor[k] || !sk[k].deform) continue;
+    const Vec3 d = sk[k].position - sk[j].position;
+    const double t = d.dot(aim);
+    if (t <= 0 || t >= length) continue;
+    if ((d - t * aim).norm() <= kCone * t) length = t;
+  }
+  return length;
+}
+
+// The bones that take weight, one or more segments per deforming joint. Where the rig's joints aim
+// down a local axis (bone_fit's aim axis: Blender's bones point down +Y), a joint's bone is that
+// axis: to each child along it, or where none lies along it (a hub whose children all branch off,
+// a leaf) a segment down the axis as long as its mean child (a leaf: as long as its parent's
+// bone). That is the bone the artist drew, and where the authoring tool's own bone heat would put
+// its weight: a frog's body hub that points up out of the body gets none of the belly. Without an
+// aim axis: bone_fit's segments. Where no joint has a bone, each deforming joint is a point.
+std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
+  const Skeleton& sk = input.skeleton;
+  const rigid_detail::Neighbours chain(sk, input.chains);
+  const bone_fit::BoneModel model = bone_fit::build_bone_model(sk, chain, model_size);
+  std::vector<Segment> out;
+  auto add = [&](int j, const Vec3& b) {
+    const Vec3 a = sk[j].position;
+    out.push_back({j, a, b, b - a, (b - a).squaredNorm()});
+  };
+  const double eps = 1e-9 * model_size;
+  for (int j = 0; j < static_cast<int>(sk.size()); ++j) {
+    // Not a deforming joint, or a leaf that only marks where a bone ends: a template chain's end
+    // marker, or a leaf at the place of a joint that carries on.
+    if (!sk[j].deform || sk[j].chain_end_marker) continue;
+    if (chain.children(j).empty() && carried_on(sk, chain, j, model_size)) continue;
+    if (model.aim < 0) {
+      for (std::size_t g : model.segments_of[j]) out.push_back(model.segments[g]);
+      continue;
+    }
+    // A root that branches places the rig (a centre of gravity on the ground, a body hub): its
+    // children's bones cover the body around it, and artists leave it without weight.
+    if (sk[j].parent < 0 && chain.children(j).size() >= 2) continue;
+    const Vec3 aim = bone_fit::aim_direction(sk, j, model.aim);
+    double length = 0;
+    int counted = 0;
+    bool along = false;
+    for (int c : chain.children(j)) {
+      if (!sk[c].deform) continue;
+      const Vec3 d = sk[c].position - sk[j].position;
+      const double len = d.norm();
+      if (len <= eps) continue;
+      length += len;
+      ++counted;
+      if (d.dot(aim) >= kAlongAim * len) {
+        add(j, sk[c].position);
+        along = true;
+      }
+    }
+    if (along) continue;
+    if (counted > 0) {
+      length /= counted;
+    } else if (sk[j].parent >= 0) {
+      length = leaf_length(sk, j, aim, (sk[j].position - sk[sk[j].parent].position).norm());
+    }
+    // A joint with no length to go by (a root on its own: the detached feet of the Quaternius
+    // mechs) is a point.
+    add(j, sk[j].position + (length > eps ? length : 0.0) * aim);
+  }
+  if (!out.empty()) return out;
+  for (std::size_t j = 0; j < sk.size(); ++j)
+    if (sk[j].deform)
+      out.push_back({static_cast<int>(j), sk[j].position, sk[j].position, Vec3::Zero(), 0});
+  return out;
+}
+
+// One shell's welded surface: its distinct welded vertices (input indices of the weld's
+// representatives) and its triangles over them (faces as fans from their first vertex).
+struct Surface {
+  std::vector<std::uint32_t> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;  // local indices
+};
+
+Surface welded_surface(const Mesh& mesh, const Shells& shells, const bone_fit::ShellFaces& faces,
+                       std::size_t s, std::vector<std::int32_t>& local) {
+  Surface out;
+  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
+    const std::uint32_t rep = shells.weld[shells.members[k]];
+    if (local[rep] >= 0) continue;
+    local[rep] = static_cast<std::int32_t>(out.vertices.size());
+    out.vertices.push_back(rep);
+  }
+  for (std::uint32_t k = faces.start[s]; k < faces.start[s + 1]; ++k) {
+    const std::uint32_t f = faces.faces[k];
+    const std::uint32_t* v = mesh.face_vertices.data() + mesh.face_start[f];
+    const std::uint32_t n = mesh.face_start[f + 1] - mesh.face_start[f];
+    for (std::uint32_t c = 1; c + 1 < n; ++c) {
+      const std::array<std::uint32_t, 3> t{
+          static_cast<std::uint32_t>(local[shells.weld[v[0]]]),
+          static_cast<std::uint32_t>(local[shells.weld[v[c]]]),
+          static_cast<std::uint32_t>(local[shells.weld[v[c + 1]]])};
+      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.triangles.push_back(t);
+    }
+  }
+  return out;
+}
+
+// The cotangent stiffness (clamped at 0) as its lower triangle, off the diagonal (the solvers read
+// the lower triangle only), its diagonal, and the lumped area of each vertex.
+void stiffness_and_area(const Mesh& mesh, const Surface& surface, std::vector<Triplet>& lower,
+                        std::vector<double>& diagonal, std::vector<double>& area) {
+  const std::size_t n = surface.vertices.size();
+  area.assign(n, 0.0);
+  diagonal.assign(n, 0.0);
+  lower.reserve(3 * surface.triangles.size() + n);
+  auto at = [&](std::uint32_t i) { return rigid_detail::position(mesh, surface.vertices[i]); };
+  for (const auto& t : surface.triangles) {
+    const Vec3 p[3] = {at(t[0]), at(t[1]), at(t[2])};
+    const double twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    if (!(twice_area > 0)) continue;
+    for (int c = 0; c < 3; ++c) area[t[c]] += twice_area / 6;
+    for (int c = 0; c < 3; ++c) {
+      // The angle at corner c faces the edge (c+1, c+2).
+      const int i = (c + 1) % 3, j = (c + 2) % 3;
+      const double cot = (p[i] - p[c]).dot(p[j] - p[c]) / twice_area;
+      const double w = 0.5 * std::max(cot, 0.0);
+      if (w == 0) continue;
+      lower.emplace_back(std::max(t[i], t[j]), std::min(t[i], t[j]), -w);
+      diagonal[t[i]] += w;
+      diagonal[t[j]] += w;
+    }
+  }
+  // A vertex of no area (on degenerate triangles only) still needs a mass: the mean one.
+  double total = 0;
+  for (double x : area) total += x;
+  const double fallback = total > 0 ? total / static_cast<double>(n) : 1.0;
+  for (double& x : area)
+    if (!(x > 0)) x = fallback;
+}
+
+// Per vertex: the bones nearest it (within kTie) and its heat H = 1 / d^2.
+struct Heat {
+  std::vector<double> h;                  // per vertex
+  std::vector<std::vector<int>> nearest;  // per vertex: owners of the nearest bones
+};
+
+Heat nearest_bones(const Mesh& mesh, const Surface& surface, const std::vector<Segment>& bones,
+                   double model_size) {
+  Heat out;
+  const std::size_t n = surface.vertices.size();
+  out.h.resize(n);
+  out.nearest.resize(n);
+  std::vector<double> d(bones.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 p = rigid_detail::position(mesh, surface.vertices[i]);
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < bones.size(); ++b) {
+      d[b] = bone_fit::segment_distance(p, bones[b]);
+      best = std::min(best, d[b]);
+    }
+    best = std::max(best, kNearest * model_size);
+    out.h[i] = heat_scale() / (best * best);
+    for (std::size_t b = 0; b < bones.size(); ++b) {
+      if (d[b] > best * (1 + kTie)) continue;
+      const int j = bones[b].owner;
+      if (std::find(out.nearest[i].begin(), out.nearest[i].end(), j) == out.nearest[i].end())
+        out.nearest[i].push_back(j);
+    }
+  }
+  return out;
+}
+
+// The strongest few influences of one vertex, kept as the joints' solutions come in.
+struct Strongest {
+  std::array<Influence, 4> best{{{-1, 0}, {-1, 0}, {-1, 0}, {-1, 0}}};
+  std::array<double, 4> weight{};
+
+  void add(int joint, double w) {
+    if (!(w > weight.back())) return;
+    std::size_t k = best.size() - 1;
+    // Ties go to the lower joint index, which comes first (joints arrive in ascending order).
+    for (; k > 0 && w > weight[k - 1]; --k) {
+      weight[k] = weight[k - 1];
+      best[k] = best[k - 1];
+    }
+    weight[k] = w;
+    best[k] = {joint, 0};
+  }
+
+  // The first `max_influences`, those under `min_weight` dropped (the strongest always kept),
+  // renormalised.
+  SmoothInfluences normalised(const SmoothOptions& options) const {
+    SmoothInfluences out;
+    out.fill({-1, 0.0f});
+    const std::size_t keep = std::min(options.max_influences, best.size());
+    double sum = 0;
+    std::size_t k = 0;
+    for (; k < keep && best[k].joint >= 0; ++k) {
+      if (k > 0 && weight[k] < options.min_weight) break;
+      sum += weight[k];
+    }
+    for (std::size_t q = 0; q < k; ++q)
+      out[q] = {best[q].joint, static_cast<float>(weight[q] / sum)};
+    return out;
+  }
+};
+
+// A factorised system: CHOLMOD's supernodal Cholesky for a large surface, Eigen's simplicial one
+// for a small piece (where CHOLMOD's setup costs more than the factorisation).
+constexpr std::size_t kSupernodalFrom = 20000;  // welded vertices
+constexpr std::size_t kBlock = 4;               // right-hand sides solved together
+
+class Factorised {
+ public:
+  virtual ~Factorised() = default;
+  // False when the factorisation failed.
+  virtual bool solve(const Eigen::MatrixXd& rhs, Eigen::MatrixXd& out) const = 0;
+};
+
+template <class Solver>
+class FactorisedWith : public Factorised {
+ public:
+  explicit FactorisedWith(const SparseMatrix& a) { solver_.compute(a); }
+  bool solve(const Eigen::MatrixXd& rhs, Eigen::MatrixXd& out) const override {
+    if (solver_.info() != Eigen::Success) return false;
+    out = solver_.solve(rhs);
+    return true;
+  }
+
+ private:
+  Solver solver_;
+};
+
+std::unique_ptr<Factorised> factorise(const SparseMatrix& a) {
+  if (static_cast<std::size_t>(a.rows()) >= kSupernodalFrom)
+    return std::make_unique<FactorisedWith<Eigen::CholmodSupernodalLLT<SparseMatrix>>>(a);
+  return std::make_unique<FactorisedWith<Eigen::SimplicialLDLT<SparseMatrix>>>(a);
+}
+
+// Solves one shell and writes its vertices' influences (every member of a welded vertex the same).
+void solve_shell(const RigidInput& input, const bone_fit::ShellFaces& faces,
+                 const std::vector<Segment>& bones, double model_size, std::size_t s,
+                 std::vector<std::int32_t>& local, const SmoothOptions& options,
+                 std::vector<SmoothInfluences>& out) {
+  const Surface surface = welded_surface(input.mesh, input.shells, faces, s, local);
+  const std::size_t n = surface.vertices.size();
+  std::vector<Triplet> entries;
+  std::vector<double> diagonal, area;
+  stiffness_and_area(input.mesh, surface, entries, diagonal, area);
+  const Heat heat = nearest_bones(input.mesh, surface, bones, model_size);
+  Eigen::VectorXd mass_heat(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    mass_heat[static_cast<Eigen::Index>(i)] = area[i] * heat.h[i];
+    entries.emplace_back(static_cast<int>(i), static_cast<int>(i),
+                         diagonal[i] + area[i] * heat.h[i]);
+  }
+  SparseMatrix a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  a.setFromTriplets(entries.begin(), entries.end());
+  std::vector<int> joints;
+  for (const auto& near : heat.nearest) joints.insert(joints.end(), near.begin(), near.end());
+  std::sort(joints.begin(), joints.end());
+  joints.erase(std::unique(joints.begin(), joints.end()), joints.end());
+  // Joint by joint, block by block: the right-hand side is the heat each vertex takes from that
+  // joint's bone (its nearest, shared among equally near ones), times its area.
+  std::vector<Strongest> top(n);
+  Eigen::MatrixXd rhs, w;
+  const auto solver = factorise(a);
+  for (std::size_t first = 0; first < joints.size(); first += kBlock) {
+    const std::size_t count = std::min(kBlock, joints.size() - first);
+    rhs.setZero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(count));
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& near = heat.nearest[i];
+      for (int j : near) {
+        const auto at =
+            std::lower_bound(joints.begin() + static_cast<std::ptrdiff_t>(first),
+                             joints.begin() + static_cast<std::ptrdiff_t>(first + count), j);
+        if (at == joints.begin() + static_cast<std::ptrdiff_t>(first + count) || *at != j) continue;
+        rhs(static_cast<Eigen::Index>(i),
+            at - joints.begin() - static_cast<std::ptrdiff_t>(first)) =
+            mass_heat[static_cast<Eigen::Index>(i)] / static_cast<double>(near.size());
+      }
+    }
+    // Where the factorisation fails (it cannot on a positive definite system, but a mesh of
+    // nothing but degenerate triangles is met in the wild), each vertex keeps its nearest bones.
+    if (!solver->solve(rhs, w)) w = rhs.array().colwise() / mass_heat.array();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < count; ++c)
+        top[i].add(joints[first + c],
+                   w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)));
+  }
+  std::vector<SmoothInfluences> by_local(n);
+  for (std::size_t i = 0; i < n; ++i) by_local[i] = top[i].normalised(options);
+  for (std::uint32_t k = input.shells.start[s]; k < input.shells.start[s + 1]; ++k) {
+    const std::uint32_t v = input.shells.members[k];
+    out[v] = by_local[static_cast<std::size_t>(local[input.shells.weld[v]])];
+  }
+}
+
+}  // namespace
+
+std::vector<SmoothInfluences> smooth_weights(const RigidInput& input,
+                                             const std::vector<std::uint32_t>& which,
+                                             const SmoothOptions& options) {
+  SmoothInfluences none;
+  none.fill({-1, 0.0f});
+  std::vector<SmoothInfluences> out(input.mesh.vertex_count(), none);
+  if (which.empty()) return out;
+  const double model_size = bone_fit::model_size(input.mesh);
+  const std::vector<Segment> bones = weight_bones(input, model_size);
+  if (bones.empty()) return out;
+  const bone_fit::ShellFaces faces = bone_fit::group_faces(input.mesh, input.shells);
+  // Each welded vertex belongs to one shell, so one table of local indices serves every shell.
+  std::vector<std::int32_t> local(input.mesh.vertex_count(), -1);
+  parallel_ranges(which.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k)
+      solve_shell(input, faces, bones, model_size, which[k], local, options, out);
+  });
+  return out;
+}
+
+}  // namespace autorig
+
+namespace autorig {
+
+namespace {
+
+// The share of shell s's vertices' weight on its strongest joint (the referee's rigidity).
+double strongest_share(const Shells& shells, std::size_t s,
+                       const std::vector<SmoothInfluences>& smooth, int& joint) {
+  std::vector<std::pair<int, double>> sums;
+  double total = 0;
+  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k)
+    for (const Influence& i : smooth[shells.members[k]]) {
+      if (i.joint < 0) continue;
+      auto it =
+          std::find_if(sums.begin(), sums.end(), [&](const auto& x) { return x.first == i.joint; });
+      if (it == sums.end())
+        sums.push_back({i.joint, i.weight});
+      else
+        it->second += i.weight;
+      total += i.weight;
+    }
+  joint = -1;
+  double best = 0;
+  for (const auto& [j, w] : sums)
+    if (w > best) {
+      best = w;
+      joint = j;
+    }
+  return total > 0 ? best / total : 1.0;
+}
+
+// Whether a shell that bone heat spreads (share under kRigidShare) is one whose skin bends: the
+// rigid strategy's own probability that no one joint moves it, where it gives one (bone_rank), is
+// at least kBlendedFrom; without it, bone heat puts under half of it on any one joint and two or
+// more joints lie inside it.
+bool bends(const ShellAssignment& a, double share, std::size_t joints_inside) {
+  if (a.blended >= 0) return a.blended >= kBlendedFrom;
+  return share < 0.5 && joints_inside >= 2;
+}
+
+// The deforming joints inside each shell's box.
+std::vector<std::vector<int>> joints_inside(const RigidInput& input) {
+  std::vector<std::vector<int>> out(input.shells.count());
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    const Box box = bone_fit::shell_box(input.mesh, input.shells, s);
+    for (std::size_t j = 0; j < input.skeleton.size(); ++j)
+      if (input.skeleton[j].deform && contains(box, input.skeleton[j].position))
+        out[s].push_back(static_cast<int>(j));
+  }
+  return out;
+}
+
+}  // namespace
+
+SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>& assignments,
+                     SkinMode mode, const std::vector<ForcedTreatment>& forced,
+                     const SmoothOptions& options) {
+  const std::size_t n = input.shells.count();
+  auto forced_as = [&](std::size_t s) {
+    return s < forced.size() ? forced[s] : ForcedTreatment::none;
+  };
+  SkinModes out;
+  out.treatments.resize(n);
+  std::vector<std::vector<int>> inside;
+  if (mode == SkinMode::automatic) inside = joints_inside(input);
+  std::vector<std::uint32_t> tried;
+  for (std::size_t s = 0; s < n; ++s) {
+    const ForcedTreatment f = forced_as(s);
+    if (f == ForcedTreatment::rigid)
+      out.treatments[s] = {false, "rigid: an override says so"};
+    else if (f == ForcedTreatment::smooth || mode == SkinMode::smooth ||
+             (mode == SkinMode::automatic && !inside[s].empty()))
+      tried.push_back(static_cast<std::uint32_t>(s));
+    else if (mode == SkinMode::rigid)
+      out.treatments[s] = {false, "rigid (--mode rigid)"};
+    else
+      out.treatments[s] = {false, "rigid: no joint lies inside it, so none bends it"};
+  }
+  if (tried.empty()) return out;
+  out.smooth = smooth_weights(input, tried, options);
+  bool any = false;
+  for (std::uint32_t s : tried) {
+    int joint = -1;
+    const double share = strongest_share(input.shells, s, out.smooth, joint);
+    const std::string on = fmt::format("{:.0f}% on {}", 100 * share,
+                                       joint >= 0 ? input.skeleton[joint].id : "no joint");
+    ShellTreatment& t = out.treatments[s];
+    if (forced_as(s) == ForcedTreatment::smooth)
+      t = {true, "smooth: an override says so; " + on};
+    else if (mode == SkinMode::smooth)
+      t = {true, "smooth (--mode smooth); " + on};
+    else if (share < kRigidShare && bends(assignments[s], share, inside[s].size()))
+      t = {true,
+           fmt::format("smooth: its skin bends at the {} joint{} inside it; bone heat puts {}",
+                       inside[s].size(), inside[s].size() == 1 ? "" : "s", on)};
+    else
+      t = {false, "rigid: bone heat puts " + on};
+    if (t.smooth) t.strongest = joint;
+    any = any || t.smooth;
+  }
+  if (!any) out.smooth.clear();
+  return out;
+}
+
+}  // namespace autorig
