@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <unordered_map>
 
 #include <fmt/format.h>
 #include <Eigen/CholmodSupport>
@@ -137,7 +138,8 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
 // One shell's welded surface: its distinct welded vertices (input indices of the weld's
 // representatives) and its triangles over them (faces as fans from their first vertex).
 struct Surface {
-  std::vector<std::uint32_t> vertices;
+  std::vector<std::uint32_t> vertices;                  // input indices (welded representatives)
+  std::vector<Vec3> positions;                          // per local vertex
   std::vector<std::array<std::uint32_t, 3>> triangles;  // local indices
 };
 
@@ -149,6 +151,7 @@ Surface welded_surface(const Mesh& mesh, const Shells& shells, const bone_fit::S
     if (local[rep] >= 0) continue;
     local[rep] = static_cast<std::int32_t>(out.vertices.size());
     out.vertices.push_back(rep);
+    out.positions.push_back(rigid_detail::position(mesh, rep));
   }
   for (std::uint32_t k = faces.start[s]; k < faces.start[s + 1]; ++k) {
     const std::uint32_t f = faces.faces[k];
@@ -167,13 +170,13 @@ Surface welded_surface(const Mesh& mesh, const Shells& shells, const bone_fit::S
 
 // The cotangent stiffness (clamped at 0) as its lower triangle, off the diagonal (the solvers read
 // the lower triangle only), its diagonal, and the lumped area of each vertex.
-void stiffness_and_area(const Mesh& mesh, const Surface& surface, std::vector<Triplet>& lower,
+void stiffness_and_area(const Surface& surface, std::vector<Triplet>& lower,
                         std::vector<double>& diagonal, std::vector<double>& area) {
-  const std::size_t n = surface.vertices.size();
+  const std::size_t n = surface.positions.size();
   area.assign(n, 0.0);
   diagonal.assign(n, 0.0);
   lower.reserve(3 * surface.triangles.size() + n);
-  auto at = [&](std::uint32_t i) { return rigid_detail::position(mesh, surface.vertices[i]); };
+  auto at = [&](std::uint32_t i) -> const Vec3& { return surface.positions[i]; };
   for (const auto& t : surface.triangles) {
     const Vec3 p[3] = {at(t[0]), at(t[1]), at(t[2])};
     const double twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
@@ -204,15 +207,14 @@ struct Heat {
   std::vector<std::vector<int>> nearest;  // per vertex: owners of the nearest bones
 };
 
-Heat nearest_bones(const Mesh& mesh, const Surface& surface, const std::vector<Segment>& bones,
-                   double model_size) {
+Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, double model_size) {
   Heat out;
-  const std::size_t n = surface.vertices.size();
+  const std::size_t n = surface.positions.size();
   out.h.resize(n);
   out.nearest.resize(n);
   std::vector<double> d(bones.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 p = rigid_detail::position(mesh, surface.vertices[i]);
+    const Vec3& p = surface.positions[i];
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < bones.size(); ++b) {
       d[b] = bone_fit::segment_distance(p, bones[b]);
@@ -297,17 +299,62 @@ std::unique_ptr<Factorised> factorise(const SparseMatrix& a) {
   return std::make_unique<FactorisedWith<Eigen::SimplicialLDLT<SparseMatrix>>>(a);
 }
 
-// Solves one shell and writes its vertices' influences (every member of a welded vertex the same).
-void solve_shell(const RigidInput& input, const bone_fit::ShellFaces& faces,
-                 const std::vector<Segment>& bones, double model_size, std::size_t s,
-                 std::vector<std::int32_t>& local, const SmoothOptions& options,
-                 std::vector<SmoothInfluences>& out) {
-  const Surface surface = welded_surface(input.mesh, input.shells, faces, s, local);
-  const std::size_t n = surface.vertices.size();
+// The surface with its vertices merged cell by cell on a grid whose cells each hold about
+// 1 / `target` of its area, triangles mapped to the cells' vertices (those left with fewer than
+// three cells dropped, repeats kept once). `cell_of` gets each vertex's coarse vertex.
+Surface coarsened(const Surface& fine, std::size_t target, std::vector<std::uint32_t>& cell_of) {
+  double area = 0;
+  Vec3 lo = fine.positions.front(), hi = lo;
+  for (const Vec3& p : fine.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (const auto& t : fine.triangles)
+    area += 0.5 * (fine.positions[t[1]] - fine.positions[t[0]])
+                      .cross(fine.positions[t[2]] - fine.positions[t[0]])
+                      .norm();
+  const double cell = std::max(std::sqrt(area / static_cast<double>(target)),
+                               1e-9 * std::max((hi - lo).norm(), 1e-300));
+  std::unordered_map<std::uint64_t, std::uint32_t> cells;
+  Surface out;
+  std::vector<double> count;
+  cell_of.resize(fine.positions.size());
+  for (std::size_t i = 0; i < fine.positions.size(); ++i) {
+    const Vec3 q = ((fine.positions[i] - lo) / cell).array().floor();
+    const std::uint64_t key = (static_cast<std::uint64_t>(q.x()) << 42) ^
+                              (static_cast<std::uint64_t>(q.y()) << 21) ^
+                              static_cast<std::uint64_t>(q.z());
+    const auto [it, added] =
+        cells.try_emplace(key, static_cast<std::uint32_t>(out.positions.size()));
+    if (added) {
+      out.positions.push_back(Vec3::Zero());
+      count.push_back(0);
+    }
+    cell_of[i] = it->second;
+    out.positions[it->second] += fine.positions[i];
+    count[it->second] += 1;
+  }
+  for (std::size_t c = 0; c < out.positions.size(); ++c) out.positions[c] /= count[c];
+  for (const auto& t : fine.triangles) {
+    std::array<std::uint32_t, 3> m{cell_of[t[0]], cell_of[t[1]], cell_of[t[2]]};
+    if (m[0] == m[1] || m[1] == m[2] || m[0] == m[2]) continue;
+    std::rotate(m.begin(), std::min_element(m.begin(), m.end()), m.end());
+    out.triangles.push_back(m);
+  }
+  std::sort(out.triangles.begin(), out.triangles.end());
+  out.triangles.erase(std::unique(out.triangles.begin(), out.triangles.end()), out.triangles.end());
+  return out;
+}
+
+// The weights of every vertex of `surface`.
+std::vector<SmoothInfluences> solve_surface(const Surface& surface,
+                                            const std::vector<Segment>& bones, double model_size,
+                                            const SmoothOptions& options) {
+  const std::size_t n = surface.positions.size();
   std::vector<Triplet> entries;
   std::vector<double> diagonal, area;
-  stiffness_and_area(input.mesh, surface, entries, diagonal, area);
-  const Heat heat = nearest_bones(input.mesh, surface, bones, model_size);
+  stiffness_and_area(surface, entries, diagonal, area);
+  const Heat heat = nearest_bones(surface, bones, model_size);
   Eigen::VectorXd mass_heat(static_cast<Eigen::Index>(n));
   for (std::size_t i = 0; i < n; ++i) {
     mass_heat[static_cast<Eigen::Index>(i)] = area[i] * heat.h[i];
@@ -348,8 +395,33 @@ void solve_shell(const RigidInput& input, const bone_fit::ShellFaces& faces,
         top[i].add(joints[first + c],
                    w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)));
   }
-  std::vector<SmoothInfluences> by_local(n);
-  for (std::size_t i = 0; i < n; ++i) by_local[i] = top[i].normalised(options);
+  std::vector<SmoothInfluences> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = top[i].normalised(options);
+  return out;
+}
+
+// A surface of more welded vertices than this is solved on a coarser one (coarsened), each vertex
+// taking its cell's weights: bone heat varies over the length of a bone, far more slowly than
+// from vertex to vertex, and the factorisation's cost grows faster than the surface.
+constexpr std::size_t kFinestSolved = 200000;
+
+// Solves one shell and writes its vertices' influences (every member of a welded vertex the same).
+void solve_shell(const RigidInput& input, const bone_fit::ShellFaces& faces,
+                 const std::vector<Segment>& bones, double model_size, std::size_t s,
+                 std::vector<std::int32_t>& local, const SmoothOptions& options,
+                 std::vector<SmoothInfluences>& out) {
+  const Surface surface = welded_surface(input.mesh, input.shells, faces, s, local);
+  const std::size_t n = surface.positions.size();
+  std::vector<SmoothInfluences> by_local;
+  if (n > kFinestSolved) {
+    std::vector<std::uint32_t> cell_of;
+    const std::vector<SmoothInfluences> by_cell =
+        solve_surface(coarsened(surface, kFinestSolved / 2, cell_of), bones, model_size, options);
+    by_local.resize(n);
+    for (std::size_t i = 0; i < n; ++i) by_local[i] = by_cell[cell_of[i]];
+  } else {
+    by_local = solve_surface(surface, bones, model_size, options);
+  }
   for (std::uint32_t k = input.shells.start[s]; k < input.shells.start[s + 1]; ++k) {
     const std::uint32_t v = input.shells.members[k];
     out[v] = by_local[static_cast<std::size_t>(local[input.shells.weld[v]])];
