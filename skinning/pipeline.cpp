@@ -92,19 +92,12 @@ RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOpti
       !info.honours_deform && options.mode == SkinMode::automatic ? SkinMode::rigid : options.mode;
   SkinModes modes = skin_modes(input, result.assignments, mode, forced);
   result.treatments = std::move(modes.treatments);
-  for (std::size_t s = 0; s < result.treatments.size() && !modes.smooth.empty(); ++s) {
-    // A shell tried and found rigid keeps its smooth entries out of the weights. A smooth shell
-    // keeps the rigid stage's flag: no one joint was sure to move it, and its blend is a guess a
-    // rigger should look at too.
-    if (result.treatments[s].smooth) {
-      // Its label is where most of its weight went, as a skinned file's reader sees it.
-      if (result.treatments[s].strongest >= 0)
-        result.assignments[s].joint = result.treatments[s].strongest;
-      continue;
-    }
-    for (std::uint32_t k = result.shells.start[s]; k < result.shells.start[s + 1]; ++k)
-      modes.smooth[result.shells.members[k]][0].joint = -1;
-  }
+  // A smooth shell's label is where most of its weight went, as a skinned file's reader sees it.
+  // It keeps the rigid stage's flag: no one joint was sure to move it, and its blend is a guess a
+  // rigger should look at too.
+  for (std::size_t s = 0; s < result.treatments.size(); ++s)
+    if (result.treatments[s].smooth && result.treatments[s].strongest >= 0)
+      result.assignments[s].joint = result.treatments[s].strongest;
   result.weights = combine(joints_per_vertex(input, result.assignments), modes.smooth);
   return result;
 }

@@ -486,6 +486,11 @@ double strongest_share(const Shells& shells, std::size_t s,
 // rigid strategy's own probability that no one joint moves it, where it gives one (bone_rank), is
 // at least kBlendedFrom; without it, bone heat puts under half of it on any one joint and two or
 // more joints lie inside it.
+// Before any solve: a shell the rigid strategy is sure one joint moves stays rigid.
+bool may_bend(const ShellAssignment& a) {
+  return a.blended < 0 || a.blended >= kBlendedFrom;
+}
+
 bool bends(const ShellAssignment& a, double share, std::size_t joints_inside) {
   if (a.blended >= 0) return a.blended >= kBlendedFrom;
   return share < 0.5 && joints_inside >= 2;
@@ -522,12 +527,14 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
     if (f == ForcedTreatment::rigid)
       out.treatments[s] = {false, "rigid: an override says so"};
     else if (f == ForcedTreatment::smooth || mode == SkinMode::smooth ||
-             (mode == SkinMode::automatic && !inside[s].empty()))
+             (mode == SkinMode::automatic && !inside[s].empty() && may_bend(assignments[s])))
       tried.push_back(static_cast<std::uint32_t>(s));
     else if (mode == SkinMode::rigid)
       out.treatments[s] = {false, "rigid (--mode rigid)"};
-    else
+    else if (inside[s].empty())
       out.treatments[s] = {false, "rigid: no joint lies inside it, so none bends it"};
+    else
+      out.treatments[s] = {false, "rigid: the rigid strategy is sure one joint moves it"};
   }
   if (tried.empty()) return out;
   out.smooth = smooth_weights(input, tried, options);
@@ -550,6 +557,9 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
       t = {false, "rigid: bone heat puts " + on};
     if (t.smooth) t.strongest = joint;
     any = any || t.smooth;
+    if (!t.smooth)  // tried and found rigid: its vertices take the rigid joint
+      for (std::uint32_t k = input.shells.start[s]; k < input.shells.start[s + 1]; ++k)
+        out.smooth[input.shells.members[k]][0].joint = -1;
   }
   if (!any) out.smooth.clear();
   return out;

@@ -64,7 +64,9 @@ std::vector<SmoothInfluences> smooth_weights(const RigidInput& input,
 // The modes of every shell and the smooth weights of those that are smooth.
 struct SkinModes {
   std::vector<ShellTreatment> treatments;  // one per shell
-  std::vector<SmoothInfluences> smooth;    // per input vertex (smooth_weights); empty: none smooth
+  // Per input vertex: its influences where its shell is smooth, joint -1 elsewhere; empty when no
+  // shell is smooth.
+  std::vector<SmoothInfluences> smooth;
 };
 
 // Per shell, rigid or smooth under `mode`, and why. `automatic`: a shell is smooth when its skin
