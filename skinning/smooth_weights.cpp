@@ -545,7 +545,9 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
     const std::string on = fmt::format("{:.0f}% on {}", 100 * share,
                                        joint >= 0 ? input.skeleton[joint].id : "no joint");
     ShellTreatment& t = out.treatments[s];
-    if (forced_as(s) == ForcedTreatment::smooth)
+    if (joint < 0)  // no deforming joint has a bone to blend over
+      t = {false, "rigid: no deforming joint has a bone to blend it over"};
+    else if (forced_as(s) == ForcedTreatment::smooth)
       t = {true, "smooth: an override says so; " + on};
     else if (mode == SkinMode::smooth)
       t = {true, "smooth (--mode smooth); " + on};
