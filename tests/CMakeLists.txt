@@ -30,7 +30,7 @@ endfunction()
 autorig_test_suite(framework autorig_framework autorig::modules)
 autorig_test_suite(modules autorig_framework autorig::modules)
 autorig_test_suite(skinning autorig_skinning autorig_framework autorig::modules)
-autorig_test_suite(cli autorig_framework autorig::modules)
+autorig_test_suite(cli autorig_skinning autorig_framework autorig::modules)
 # The tests of the Maya deformerWeights writer read its XML with expat (libexpat1-dev).
 find_package(EXPAT REQUIRED)
 foreach(suite test_skinning test_cli)

@@ -1,0 +1,574 @@
+// Smooth weights (skinning/smooth_weights.h) on small meshes made here: tubes and capsules around
+// joint chains, straight and bent over a middle joint. What every smooth shell's weights must be
+// (each vertex covered, at most the influences asked for, summing to 1, each in (0, 1]), the two
+// sides of a UV seam alike, ends on their own bone and the bend blended with no jump between
+// neighbours, the same weights at any scale, broken meshes (holes, non-manifold edges, pieces,
+// degenerate triangles, unused vertices) weighted without a throw, joints that do not deform left
+// without weight, and skin_modes' choice of rigid or smooth under each mode and override.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "framework/rig.h"
+#include "rigid_test_helpers.h"
+#include "skinning/pipeline.h"
+#include "skinning/smooth_weights.h"
+
+using namespace rigid_test;
+using autorig::ForcedTreatment;
+using autorig::Influence;
+using autorig::Quat;
+using autorig::RigidInput;
+using autorig::ShellAssignment;
+using autorig::SkinMode;
+using autorig::SmoothInfluences;
+using autorig::SmoothOptions;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// One ring of a tube: its vertices at centre + radius (cos a * u + sin a * v).
+struct Ring {
+  Vec3 centre, u, v;
+  double radius;
+};
+
+// A tube through `rings`, each of `segments` vertices joined to the next ring by quads. With
+// `seam`, each ring's first vertex is repeated at its end (a UV seam: two vertices at one place,
+// the quads on either side using one each). `poles`: a cap vertex before the first ring and after
+// the last (a closed surface), else the ends stay open. Returns each ring's vertices.
+std::vector<std::vector<std::uint32_t>> add_tube(Mesh& mesh, const std::vector<Ring>& rings,
+                                                 int segments, bool seam,
+                                                 const std::vector<Vec3>& poles = {}) {
+  std::vector<std::vector<std::uint32_t>> out;
+  for (const Ring& r : rings) {
+    std::vector<std::uint32_t> ring;
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2 * kPi * s / segments;
+      ring.push_back(
+          add_vertex(mesh, r.centre + r.radius * (std::cos(a) * r.u + std::sin(a) * r.v)));
+    }
+    if (seam) ring.push_back(add_vertex(mesh, Vec3(mesh.positions[ring[0]].cast<double>())));
+    out.push_back(ring);
+  }
+  const int width = seam ? segments + 1 : segments;
+  auto at = [&](std::size_t r, int s) { return out[r][seam ? s : s % segments]; };
+  for (std::size_t r = 0; r + 1 < out.size(); ++r)
+    for (int s = 0; s < (seam ? width - 1 : segments); ++s)
+      mesh.add_face({at(r, s), at(r, s + 1), at(r + 1, s + 1), at(r + 1, s)});
+  if (poles.size() == 2) {
+    const std::uint32_t first = add_vertex(mesh, poles[0]), last = add_vertex(mesh, poles[1]);
+    const std::size_t end = out.size() - 1;
+    for (int s = 0; s < (seam ? width - 1 : segments); ++s) {
+      mesh.add_face({first, at(0, s + 1), at(0, s)});
+      mesh.add_face({last, at(end, s), at(end, s + 1)});
+    }
+  }
+  return out;
+}
+
+// A straight capsule along +y from y0 to y1 (hemispherical ends of `radius`), split at a UV seam.
+std::vector<std::vector<std::uint32_t>> add_capsule(Mesh& mesh, double y0, double y1, double radius,
+                                                    double step = 0.1) {
+  std::vector<Ring> rings;
+  const Vec3 x(1, 0, 0), z(0, 0, 1);
+  const int cap_rings = 4;
+  for (int k = 1; k <= cap_rings; ++k) {  // the lower hemisphere, from the pole out
+    const double th = kPi / 2 * k / cap_rings;
+    rings.push_back({Vec3(0, y0 + radius - radius * std::cos(th), 0), x, z, radius * std::sin(th)});
+  }
+  for (double y = y0 + radius + step; y < y1 - radius - step / 2; y += step)
+    rings.push_back({Vec3(0, y, 0), x, z, radius});
+  for (int k = cap_rings; k >= 1; --k) {
+    const double th = kPi / 2 * k / cap_rings;
+    rings.push_back({Vec3(0, y1 - radius + radius * std::cos(th), 0), x, z, radius * std::sin(th)});
+  }
+  return add_tube(mesh, rings, 12, true, {Vec3(0, y0, 0), Vec3(0, y1, 0)});
+}
+
+// A tube of radius 0.2 up the y axis from the origin to y = 1.6, a quarter circle of radius 0.4
+// round the bend (which the knee at (0, 2, 0) lies inside), then along +x from x = 0.4 to 1.6:
+// rings 0.05 apart on the straight parts, 2.5 degrees apart on the bend (bone heat turns from one
+// bone to the other within a few of them on its outer side). Open ends, no seam.
+constexpr int kBendSteps = 36;
+constexpr int kBendRing = 32 + kBendSteps / 2;  // the ring half way round the bend
+std::vector<std::vector<std::uint32_t>> add_bent_tube(Mesh& mesh) {
+  std::vector<Ring> rings;
+  const Vec3 z(0, 0, 1);
+  for (int k = 0; k <= 32; ++k) rings.push_back({Vec3(0, 0.05 * k, 0), Vec3(1, 0, 0), z, 0.2});
+  for (int k = 1; k < kBendSteps; ++k) {
+    const double th = kPi - kPi / 2 * k / kBendSteps;
+    const Vec3 out(std::cos(th), std::sin(th), 0);
+    rings.push_back({Vec3(0.4, 1.6, 0) + 0.4 * out, -out, z, 0.2});
+  }
+  for (int k = 0; k <= 24; ++k)
+    rings.push_back({Vec3(0.4 + 0.05 * k, 2, 0), Vec3(0, -1, 0), z, 0.2});
+  return add_tube(mesh, rings, 12, false);
+}
+
+// The bent tube's chain: hip (origin) -> knee (the bend) -> foot (x = 2, past the tube's end),
+// each joint's local +y aimed down its bone as an imported rig's are.
+autorig::Skeleton bent_chain(double scale = 1) {
+  autorig::Skeleton sk = skeleton({{"hip", "", scale * Vec3(0, 0, 0)},
+                                   {"knee", "hip", scale * Vec3(0, 2, 0)},
+                                   {"foot", "knee", scale * Vec3(2, 2, 0)}});
+  const Quat to_x(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitZ()));  // local +y to world +x
+  sk[1].orientation = to_x;
+  sk[2].orientation = to_x;
+  return sk;
+}
+
+// A straight chain up +y: j0 at the origin, j1 at y = 1, j2 at y = 2 (so a capsule from 0 to 2
+// holds two bones; j2's own bone starts at its end).
+autorig::Skeleton straight_chain() {
+  return skeleton(
+      {{"j0", "", Vec3(0, 0, 0)}, {"j1", "j0", Vec3(0, 1, 0)}, {"j2", "j1", Vec3(0, 2, 0)}});
+}
+
+// A mesh, its shells and a skeleton kept together, so a RigidInput can point at them.
+struct Scene {
+  Mesh mesh;
+  autorig::Skeleton skeleton;
+  autorig::Shells shells;
+  autorig::ChainSet chains;
+  void finish() {
+    shells = autorig::find_shells(mesh);
+    chains = hierarchy_chains(skeleton);
+  }
+  RigidInput input() const { return {mesh, shells, skeleton, chains}; }
+  std::vector<std::uint32_t> all_shells() const {
+    std::vector<std::uint32_t> out(shells.count());
+    for (std::uint32_t s = 0; s < out.size(); ++s) out[s] = s;
+    return out;
+  }
+  std::vector<SmoothInfluences> weights(const SmoothOptions& options = {}) const {
+    return autorig::smooth_weights(input(), all_shells(), options);
+  }
+};
+
+Scene bent_tube_scene(double scale = 1) {
+  Scene s;
+  add_bent_tube(s.mesh);
+  for (auto& p : s.mesh.positions) p *= static_cast<float>(scale);
+  s.skeleton = bent_chain(scale);
+  s.finish();
+  return s;
+}
+
+double weight_on(const SmoothInfluences& w, int joint) {
+  for (const Influence& i : w)
+    if (i.joint == joint) return i.weight;
+  return 0;
+}
+
+std::size_t influence_count(const SmoothInfluences& w) {
+  return static_cast<std::size_t>(
+      std::count_if(w.begin(), w.end(), [](const Influence& i) { return i.joint >= 0; }));
+}
+
+// Every vertex of a shell has 1 .. max_influences distinct joints of the skeleton, strongest first,
+// finite weights in (0, 1] summing to 1, the unused entries at the end; a vertex in no shell has
+// none.
+void expect_valid(const Scene& s, const std::vector<SmoothInfluences>& w, std::size_t max = 4) {
+  ASSERT_EQ(w.size(), s.mesh.vertex_count());
+  for (std::size_t v = 0; v < w.size(); ++v) {
+    const std::size_t n = influence_count(w[v]);
+    if (s.shells.shell_of[v] < 0) {
+      EXPECT_EQ(n, 0u) << "vertex " << v << " is in no shell";
+      continue;
+    }
+    ASSERT_GE(n, 1u) << "vertex " << v;
+    EXPECT_LE(n, max) << "vertex " << v;
+    double sum = 0;
+    for (std::size_t k = 0; k < w[v].size(); ++k) {
+      const Influence& i = w[v][k];
+      if (k >= n) {
+        EXPECT_EQ(i.joint, -1) << "vertex " << v << ": a gap before entry " << k;
+        continue;
+      }
+      EXPECT_LT(i.joint, static_cast<int>(s.skeleton.size())) << "vertex " << v;
+      EXPECT_TRUE(std::isfinite(i.weight)) << "vertex " << v;
+      EXPECT_GT(i.weight, 0.0f) << "vertex " << v;
+      EXPECT_LE(i.weight, 1.0f) << "vertex " << v;
+      if (k > 0) {
+        EXPECT_GE(w[v][k - 1].weight, i.weight) << "vertex " << v << ": strongest first";
+      }
+      for (std::size_t q = 0; q < k; ++q) EXPECT_NE(w[v][q].joint, i.joint) << "vertex " << v;
+      sum += i.weight;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-5) << "vertex " << v;
+  }
+}
+
+// The largest difference in any joint's weight across an edge of the mesh's faces.
+double largest_step(const Mesh& mesh, const std::vector<SmoothInfluences>& w, int joints) {
+  double worst = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const std::uint32_t first = mesh.face_start[f], n = mesh.face_start[f + 1] - first;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint32_t a = mesh.face_vertices[first + k],
+                          b = mesh.face_vertices[first + (k + 1) % n];
+      for (int j = 0; j < joints; ++j)
+        worst = std::max(worst, std::abs(weight_on(w[a], j) - weight_on(w[b], j)));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+// ---- what every smooth shell's weights are
+// --------------------------------------------------------
+
+TEST(SmoothWeights, CoverEveryVertexOfACapsuleWithAtMostFourWeightsSummingToOne) {
+  Scene s;
+  add_capsule(s.mesh, -0.1, 2.1, 0.3);
+  s.skeleton = straight_chain();
+  s.finish();
+  ASSERT_EQ(s.shells.count(), 1u);
+  const auto w = s.weights();
+  expect_valid(s, w);
+  // Bone heat blends: the capsule holds two bones, so some vertices have several influences.
+  std::size_t blended = 0;
+  for (const auto& v : w) blended += influence_count(v) > 1;
+  EXPECT_GT(blended, 0u);
+}
+
+TEST(SmoothWeights, KeepTheInfluencesAskedForAndDropTheFaintOnes) {
+  // Eight short bones in one long tube: a vertex feels more than two of them.
+  Scene s;
+  add_capsule(s.mesh, -0.1, 4.1, 0.6);
+  s.skeleton = skeleton({{"b0", "", Vec3(0, 0, 0)},
+                         {"b1", "b0", Vec3(0, 0.5, 0)},
+                         {"b2", "b1", Vec3(0, 1.0, 0)},
+                         {"b3", "b2", Vec3(0, 1.5, 0)},
+                         {"b4", "b3", Vec3(0, 2.0, 0)},
+                         {"b5", "b4", Vec3(0, 2.5, 0)},
+                         {"b6", "b5", Vec3(0, 3.0, 0)},
+                         {"b7", "b6", Vec3(0, 3.5, 0)},
+                         {"b8", "b7", Vec3(0, 4.0, 0)}});
+  s.finish();
+  const auto four = s.weights();
+  expect_valid(s, four, 4);
+  std::size_t more_than_two = 0;
+  for (const auto& v : four) more_than_two += influence_count(v) > 2;
+  EXPECT_GT(more_than_two, 0u) << "the test needs vertices with more than two influences";
+  SmoothOptions two;
+  two.max_influences = 2;
+  expect_valid(s, s.weights(two), 2);
+  // Every influence after the strongest is at least min_weight (renormalising only raises it).
+  for (const auto& v : four)
+    for (std::size_t k = 1; k < influence_count(v); ++k) EXPECT_GE(v[k].weight, 0.01f - 1e-6f);
+}
+
+TEST(SmoothWeights, TheTwoSidesOfAUvSeamGetIdenticalWeights) {
+  Scene s;
+  const auto rings = add_capsule(s.mesh, -0.1, 2.1, 0.3);
+  s.skeleton = straight_chain();
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  std::size_t seams = 0;
+  for (const auto& ring : rings) {
+    const std::uint32_t a = ring.front(), b = ring.back();
+    ASSERT_NE(a, b);
+    ASSERT_EQ(s.mesh.positions[a], s.mesh.positions[b]) << "a seam is two vertices at one place";
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_EQ(w[a][k].joint, w[b][k].joint) << "ring vertex " << a;
+      EXPECT_EQ(w[a][k].weight, w[b][k].weight) << "ring vertex " << a;
+    }
+    ++seams;
+  }
+  EXPECT_GT(seams, 10u);
+}
+
+TEST(SmoothWeights, ABentTubeIsOnItsOwnBoneAtTheEndsAndBlendedAtTheBend) {
+  Scene s;
+  const auto rings = add_bent_tube(s.mesh);
+  s.skeleton = bent_chain();
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  const int hip = 0, knee = 1, foot = 2;
+  for (std::uint32_t v : rings.front()) EXPECT_GE(weight_on(w[v], hip), 0.95) << "vertex " << v;
+  for (std::uint32_t v : rings.back()) EXPECT_GE(weight_on(w[v], knee), 0.95) << "vertex " << v;
+  // The foot's bone starts past the tube's end: it takes little.
+  for (const auto& v : w) EXPECT_LT(weight_on(v, foot), 0.2);
+  // Half way round the bend, every vertex is a blend of the two bones meeting there.
+  for (std::uint32_t v : rings[kBendRing]) {
+    EXPECT_GE(weight_on(w[v], hip), 0.15) << "vertex " << v;
+    EXPECT_GE(weight_on(w[v], knee), 0.15) << "vertex " << v;
+  }
+  // The hip's share falls ring by ring along the tube (the mean of each ring), from all to none.
+  double previous = 1.0;
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    double mean = 0;
+    for (std::uint32_t v : rings[r])
+      mean += weight_on(w[v], hip) / static_cast<double>(rings[r].size());
+    EXPECT_LE(mean, previous + 1e-3) << "ring " << r;
+    previous = mean;
+  }
+  EXPECT_LT(previous, 0.05);
+  // No jump between neighbours: rigid weights jump by 1 at the bend; bone heat's steepest step is
+  // on its outer side, where the far side of the knee is shared by both bones (about 0.22).
+  EXPECT_LT(largest_step(s.mesh, w, 3), 0.3);
+}
+
+TEST(SmoothWeights, AreTheSameAtAnyScale) {
+  const Scene unit = bent_tube_scene(1);
+  const auto expected = unit.weights();
+  for (double scale : {1000.0, 0.001}) {
+    const Scene scaled = bent_tube_scene(scale);
+    const auto w = scaled.weights();
+    expect_valid(scaled, w);
+    ASSERT_EQ(w.size(), expected.size());
+    double worst = 0;
+    for (std::size_t v = 0; v < w.size(); ++v)
+      for (int j = 0; j < 3; ++j)
+        worst = std::max(worst, std::abs(weight_on(w[v], j) - weight_on(expected[v], j)));
+    EXPECT_LT(worst, 1e-4) << "scale " << scale;
+  }
+}
+
+// ---- broken meshes
+// ---------------------------------------------------------------------------------
+
+namespace {
+
+// The straight capsule and chain, then `damage` done to the mesh.
+template <class Damage>
+Scene damaged_capsule(Damage damage) {
+  Scene s;
+  const auto rings = add_capsule(s.mesh, -0.1, 2.1, 0.3);
+  damage(s.mesh, rings);
+  s.skeleton = straight_chain();
+  s.finish();
+  return s;
+}
+
+// Every vertex of the mesh skinned (through the pipeline, --mode smooth): one list summing to 1.
+void expect_every_vertex_weighted(const Scene& s) {
+  autorig::Rig rig;
+  rig.skeleton = s.skeleton;
+  rig.chains = s.chains;
+  autorig::RigidSkinOptions options;
+  options.mode = SkinMode::smooth;
+  autorig::RigidSkinResult result;
+  ASSERT_NO_THROW(result = autorig::rigid_skin(s.mesh, rig, options));
+  ASSERT_EQ(result.weights.vertex_count(), s.mesh.vertex_count());
+  for (std::size_t v = 0; v < s.mesh.vertex_count(); ++v) {
+    double sum = 0;
+    for (std::uint32_t k = result.weights.start[v]; k < result.weights.start[v + 1]; ++k) {
+      EXPECT_TRUE(std::isfinite(result.weights.influences[k].weight)) << "vertex " << v;
+      sum += result.weights.influences[k].weight;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-5) << "vertex " << v;
+  }
+}
+
+void expect_robust(const Scene& s) {
+  std::vector<SmoothInfluences> w;
+  ASSERT_NO_THROW(w = s.weights());
+  expect_valid(s, w);
+  expect_every_vertex_weighted(s);
+}
+
+using Rings = std::vector<std::vector<std::uint32_t>>;
+
+}  // namespace
+
+TEST(SmoothWeightsOnBrokenMeshes, AHole) {
+  const Scene s = damaged_capsule([](Mesh& mesh, const Rings&) {
+    // Three neighbouring quads of the middle removed.
+    Mesh holed = mesh;
+    holed.face_start = {0};
+    holed.face_vertices.clear();
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      if (f < 120 || f > 122)
+        holed.add_face(mesh.face_vertices.data() + mesh.face_start[f],
+                       mesh.face_start[f + 1] - mesh.face_start[f]);
+    mesh = holed;
+  });
+  ASSERT_EQ(s.shells.count(), 1u);
+  expect_robust(s);
+}
+
+TEST(SmoothWeightsOnBrokenMeshes, ANonManifoldEdge) {
+  const Scene s = damaged_capsule([](Mesh& mesh, const Rings& rings) {
+    // A fin on the edge between two ring vertices: three faces on that edge.
+    const std::uint32_t a = rings[8][3], b = rings[9][3];
+    const std::uint32_t tip = add_vertex(mesh, Vec3(1.0, 1.0, 0.5));
+    mesh.add_face({a, b, tip});
+  });
+  expect_robust(s);
+}
+
+TEST(SmoothWeightsOnBrokenMeshes, SeveralPieces) {
+  const Scene s = damaged_capsule([](Mesh& mesh, const Rings&) {
+    add_box(mesh, Vec3(0.5, 0.2, -0.1), Vec3(0.7, 0.4, 0.1));
+    add_sphere(mesh, Vec3(0, 1.5, 0.8), 0.1);
+    add_split_box(mesh, Vec3(-3, 5, -3), Vec3(-2.9, 5.1, -2.9));  // far from every bone
+  });
+  ASSERT_EQ(s.shells.count(), 4u);
+  expect_robust(s);
+}
+
+TEST(SmoothWeightsOnBrokenMeshes, DegenerateTrianglesAndAnUnusedVertex) {
+  const Scene s = damaged_capsule([](Mesh& mesh, const Rings& rings) {
+    const std::uint32_t a = rings[10][0], b = rings[10][6];
+    // Zero area: a vertex half way between two others, and a triangle with a corner twice.
+    const Vec3 middle = 0.5 * (mesh.positions[a] + mesh.positions[b]).cast<double>();
+    mesh.add_face({a, b, add_vertex(mesh, middle)});
+    mesh.add_face({a, a, b});
+    add_vertex(mesh, Vec3(0.1, 1.0, 0.1));  // used by no face
+  });
+  ASSERT_EQ(s.shells.shell_of.back(), -1);
+  expect_robust(s);
+}
+
+TEST(SmoothWeightsOnBrokenMeshes, AMeshOfDegenerateTrianglesOnly) {
+  Scene s;
+  for (int k = 0; k < 5; ++k) {
+    const std::uint32_t a = add_vertex(s.mesh, Vec3(0.1, 0.3 * k, 0));
+    const std::uint32_t b = add_vertex(s.mesh, Vec3(0.1, 0.3 * k + 0.2, 0));
+    const std::uint32_t c = add_vertex(s.mesh, Vec3(0.1, 0.3 * k + 0.1, 0));
+    s.mesh.add_face({a, b, c});
+  }
+  s.skeleton = straight_chain();
+  s.finish();
+  expect_robust(s);
+}
+
+// ---- which joints take weight
+// ----------------------------------------------------------------------
+
+TEST(SmoothWeights, AJointThatDoesNotDeformGetsNoWeight) {
+  Scene s;
+  add_capsule(s.mesh, -0.1, 2.1, 0.3);
+  s.skeleton = straight_chain();
+  s.skeleton[1].deform = false;
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  for (std::size_t v = 0; v < w.size(); ++v) EXPECT_EQ(weight_on(w[v], 1), 0.0) << "vertex " << v;
+  // And with no joint that deforms, nothing at all.
+  for (std::size_t j = 0; j < s.skeleton.size(); ++j) s.skeleton[j].deform = false;
+  for (const auto& v : s.weights()) EXPECT_EQ(influence_count(v), 0u);
+}
+
+// ---- skin_modes
+// ------------------------------------------------------------------------------------
+
+namespace {
+
+// The bent tube (shell 0) and a small plate just below the hip (shell 1): the plate holds the hip
+// joint, but every bit of it is nearest the hip's bone.
+Scene tube_and_plate() {
+  Scene s;
+  add_bent_tube(s.mesh);
+  add_box(s.mesh, Vec3(-0.3, -0.08, -0.3), Vec3(0.3, 0.02, 0.3));
+  s.skeleton = bent_chain();
+  s.finish();
+  return s;
+}
+
+// Assignments as a strategy that doubts every shell (probability `blended` that no one joint
+// moves it) would give them, each on the hip.
+std::vector<ShellAssignment> doubted(std::size_t shells, double blended) {
+  std::vector<ShellAssignment> out(shells);
+  for (ShellAssignment& a : out) {
+    a.joint = 0;
+    a.blended = blended;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(SkinModes, RigidModeMakesNothingSmooth) {
+  const Scene s = tube_and_plate();
+  ASSERT_EQ(s.shells.count(), 2u);
+  const auto modes = autorig::skin_modes(s.input(), doubted(2, 0.99), SkinMode::rigid);
+  ASSERT_EQ(modes.treatments.size(), 2u);
+  for (const auto& t : modes.treatments) {
+    EXPECT_FALSE(t.smooth) << t.reason;
+    EXPECT_EQ(t.reason, "rigid (--mode rigid)");
+  }
+  EXPECT_TRUE(modes.smooth.empty());
+}
+
+TEST(SkinModes, SmoothModeMakesEverythingSmooth) {
+  const Scene s = tube_and_plate();
+  const auto modes = autorig::skin_modes(s.input(), doubted(2, 0.0), SkinMode::smooth);
+  ASSERT_EQ(modes.treatments.size(), 2u);
+  for (const auto& t : modes.treatments) {
+    EXPECT_TRUE(t.smooth) << t.reason;
+    EXPECT_EQ(t.reason.rfind("smooth (--mode smooth)", 0), 0u) << t.reason;
+    EXPECT_GE(t.strongest, 0);
+  }
+  ASSERT_EQ(modes.smooth.size(), s.mesh.vertex_count());
+  for (std::size_t v = 0; v < s.mesh.vertex_count(); ++v)
+    EXPECT_GE(modes.smooth[v][0].joint, 0) << "vertex " << v;
+  EXPECT_EQ(modes.treatments[1].strongest, 0) << "the plate is the hip's";
+}
+
+TEST(SkinModes, ForcedTreatmentsWinOverTheMode) {
+  const Scene s = tube_and_plate();
+  const std::vector<ForcedTreatment> tube_rigid{ForcedTreatment::rigid, ForcedTreatment::none};
+  auto modes = autorig::skin_modes(s.input(), doubted(2, 0.99), SkinMode::smooth, tube_rigid);
+  EXPECT_FALSE(modes.treatments[0].smooth);
+  EXPECT_EQ(modes.treatments[0].reason, "rigid: an override says so");
+  EXPECT_TRUE(modes.treatments[1].smooth);
+  const std::vector<ForcedTreatment> plate_smooth{ForcedTreatment::none, ForcedTreatment::smooth};
+  modes = autorig::skin_modes(s.input(), doubted(2, 0.0), SkinMode::rigid, plate_smooth);
+  EXPECT_FALSE(modes.treatments[0].smooth);
+  EXPECT_TRUE(modes.treatments[1].smooth);
+  EXPECT_EQ(modes.treatments[1].reason.rfind("smooth: an override says so", 0), 0u)
+      << modes.treatments[1].reason;
+  ASSERT_EQ(modes.smooth.size(), s.mesh.vertex_count());
+  EXPECT_GE(modes.smooth[s.shells.members[s.shells.start[1]]][0].joint, 0);
+}
+
+TEST(SkinModes, AutomaticBlendsTheBendAndKeepsAPlateOnAJointRigid) {
+  const Scene s = tube_and_plate();
+  const auto modes = autorig::skin_modes(s.input(), doubted(2, 0.99), SkinMode::automatic);
+  ASSERT_EQ(modes.treatments.size(), 2u);
+  EXPECT_TRUE(modes.treatments[0].smooth) << modes.treatments[0].reason;
+  EXPECT_EQ(modes.treatments[0].reason.rfind("smooth: its skin bends at the", 0), 0u)
+      << modes.treatments[0].reason;
+  EXPECT_FALSE(modes.treatments[1].smooth) << modes.treatments[1].reason;
+  EXPECT_EQ(modes.treatments[1].reason.rfind("rigid: bone heat puts 100% on hip", 0), 0u)
+      << modes.treatments[1].reason;
+  // The same tube, when the strategy is sure one joint moves it, stays rigid too.
+  const auto sure = autorig::skin_modes(s.input(), doubted(2, 0.05), SkinMode::automatic);
+  EXPECT_FALSE(sure.treatments[0].smooth) << sure.treatments[0].reason;
+}
+
+TEST(SkinModes, AutomaticKeepsAPlateBesideABoneRigid) {
+  // A plate beside the hip's bone, holding no joint: nothing bends it, bone heat is not asked.
+  Scene s;
+  add_bent_tube(s.mesh);
+  add_box(s.mesh, Vec3(0.3, 0.8, -0.05), Vec3(0.5, 1.2, 0.05));
+  s.skeleton = bent_chain();
+  s.finish();
+  ASSERT_EQ(s.shells.count(), 2u);
+  const auto modes = autorig::skin_modes(s.input(), doubted(2, 0.99), SkinMode::automatic);
+  EXPECT_FALSE(modes.treatments[1].smooth);
+  EXPECT_EQ(modes.treatments[1].reason, "rigid: no joint lies inside it, so none bends it");
+  // Through the pipeline, with the default strategy: the plate is whole on the hip.
+  autorig::Rig rig;
+  rig.skeleton = s.skeleton;
+  rig.chains = s.chains;
+  const auto result = autorig::rigid_skin(s.mesh, rig, {});
+  ASSERT_EQ(result.treatments.size(), 2u);
+  EXPECT_FALSE(result.treatments[1].smooth);
+  for (std::uint32_t k = s.shells.start[1]; k < s.shells.start[2]; ++k) {
+    const std::uint32_t v = s.shells.members[k];
+    ASSERT_EQ(result.weights.start[v + 1] - result.weights.start[v], 1u) << "vertex " << v;
+    EXPECT_EQ(result.weights.influences[result.weights.start[v]].joint, 0) << "vertex " << v;
+  }
+}
