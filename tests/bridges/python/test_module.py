@@ -1,6 +1,7 @@
 """The Python module's own behaviour: rigs (template, skeleton file and dict, joints from Python),
 meshes from lists, n-gons and numpy buffers in the caller's vertex order, shells, every strategy,
-overrides (file and dict), and errors as autorig.Error with the CLI's text."""
+overrides (file and dict), the modes (rigid, smooth, auto: which shells are blended, with the CLI's
+weights and report), and errors as autorig.Error with the CLI's text."""
 
 import array
 import glob
@@ -407,6 +408,131 @@ class TestStrategiesAndOverrides(unittest.TestCase):
         with self.assertRaises(autorig.Error) as caught:
             autorig.rigid_skin(mesh, rig, overrides=[1, 2])
         self.assertIn("expected the path of an overrides file or a dict", str(caught.exception))
+
+
+def tube(radius=0.2, rings=20, segments=12, step=0.1):
+    """An open tube up the y axis from y = 0, `rings` rings of `segments` vertices, quads between
+    them: (positions, faces)."""
+    positions = [[radius * math.cos(2 * math.pi * s / segments), step * r,
+                  radius * math.sin(2 * math.pi * s / segments)]
+                 for r in range(rings) for s in range(segments)]
+    at = lambda r, s: r * segments + s % segments
+    faces = [[at(r, s), at(r, s + 1), at(r + 1, s + 1), at(r + 1, s)]
+             for r in range(rings - 1) for s in range(segments)]
+    return positions, faces
+
+
+def leg():
+    """An imported chain up the y axis: hip (origin), knee (y = 1), foot (y = 2)."""
+    return autorig.rig_from_joints(["hip", "knee", "foot"], [None, 0, 1], [[0, 0, 0], [0, 1, 0], [0, 2, 0]])
+
+
+class TestModes(unittest.TestCase):
+    """mode="auto"|"rigid"|"smooth": which shells are blended, and the weights that says."""
+
+    def setUp(self):
+        # The tube round the hip and knee bones (it bends at the knee), and a small plate beside
+        # the hip's bone that holds no joint.
+        positions, faces = tube()
+        plate, plate_faces = box((0.5, 0.5, 0), (0.1, 0.3, 0.3), len(positions))
+        self.positions, self.faces = positions + plate, faces + plate_faces
+        self.tube_vertices = len(positions)
+        self.rig = leg()
+
+    def skin(self, **options):
+        return autorig.rigid_skin(self.positions, self.faces, self.rig, **options)
+
+    def assert_weights_sum_to_one(self, result):
+        for v, influences in enumerate(result.vertex_weights()):
+            self.assertGreaterEqual(len(influences), 1, f"vertex {v}")
+            self.assertLessEqual(len(influences), 4, f"vertex {v}")
+            self.assertAlmostEqual(sum(w for _, w in influences), 1.0, places=5, msg=f"vertex {v}")
+            for joint, w in influences:
+                self.assertTrue(0 < w <= 1, f"vertex {v}: {w}")
+                self.assertIn(joint, range(len(self.rig)))
+
+    def test_smooth_blends_every_shell(self):
+        r = self.skin(mode="smooth")
+        self.assertEqual(r.smooth_shells, [0, 1])
+        report = r.report()
+        self.assertEqual([s["treatment"] for s in report["shells"]], ["smooth", "smooth"])
+        self.assertTrue(report["shells"][0]["treatment_reason"].startswith("smooth (--mode smooth)"),
+                        report["shells"][0]["treatment_reason"])
+        self.assertEqual(report["summary"]["smooth_shells"], 2)
+        self.assert_weights_sum_to_one(r)
+        weights = r.vertex_weights()
+        blended = [v for v in range(self.tube_vertices) if len(weights[v]) > 1]
+        self.assertGreater(len(blended), self.tube_vertices // 4)
+        # Both joints of the blend, and vertex_joints names the heavier.
+        hip, knee = self.rig.joint_index("hip"), self.rig.joint_index("knee")
+        for v in blended:
+            self.assertEqual({j for j, _ in weights[v]} & {hip, knee}, {hip, knee}, f"vertex {v}")
+            self.assertEqual(r.vertex_joints[v], max(weights[v], key=lambda x: x[1])[0])
+        self.assertIn("2 shells smooth (blended over the joints where their skin bends), 0 rigid\n",
+                      r.summary())
+
+    def test_rigid_puts_every_vertex_on_one_joint(self):
+        r = self.skin(mode="rigid")
+        self.assertEqual(r.smooth_shells, [])
+        self.assertEqual([s["treatment"] for s in r.report()["shells"]], ["rigid", "rigid"])
+        self.assertEqual(r.report()["summary"]["smooth_shells"], 0)
+        weights = r.vertex_weights()
+        self.assertEqual([len(w) for w in weights], [1] * len(self.positions))
+        self.assertEqual([w[0][1] for w in weights], [1.0] * len(self.positions))
+        self.assertNotIn("smooth (", r.summary())
+
+    def test_auto_blends_the_bend_and_keeps_the_plate_rigid(self):
+        r = self.skin()
+        self.assertEqual(r.weights(), self.skin(mode="auto").weights(), "auto is the default")
+        self.assertEqual(r.smooth_shells, [0])
+        shells = r.report()["shells"]
+        self.assertEqual(shells[0]["treatment"], "smooth")
+        self.assertEqual(shells[1]["treatment"], "rigid")
+        self.assertEqual(shells[1]["treatment_reason"], "rigid: no joint lies inside it, so none bends it")
+        self.assert_weights_sum_to_one(r)
+        weights = r.vertex_weights()
+        self.assertTrue(any(len(weights[v]) > 1 for v in range(self.tube_vertices)))
+        self.assertEqual({len(weights[v]) for v in range(self.tube_vertices, len(self.positions))}, {1})
+
+    def test_an_unknown_mode_is_an_error_naming_mode(self):
+        for bad in ("soft", "", "Smooth "):
+            with self.subTest(mode=bad):
+                with self.assertRaises(autorig.Error) as caught:
+                    self.skin(mode=bad)
+                self.assertEqual(caught.exception.pointer, "mode")
+                self.assertEqual(str(caught.exception),
+                                 '<options>: at mode: expected "auto", "rigid" or "smooth", not "%s"' % bad)
+
+    def test_the_same_weights_and_report_as_the_cli(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            obj, skeleton = os.path.join(tmp, "tube.obj"), os.path.join(tmp, "leg.json")
+            support.write_text(obj, "".join("v %r %r %r\n" % tuple(p) for p in self.positions) +
+                               "".join("f %s\n" % " ".join(str(i + 1) for i in f) for f in self.faces))
+            support.write_text(skeleton, self.rig.skeleton_text())
+            mesh, rig = autorig.read_mesh(obj), autorig.load_rig(skeleton)
+            for mode in ("auto", "rigid", "smooth"):
+                with self.subTest(mode=mode):
+                    w, r = os.path.join(tmp, "w.json"), os.path.join(tmp, "r.json")
+                    run = support.run_cli("skin", "--rig", skeleton, "--mesh", obj, "-o", w, "--report", r,
+                                          "--mode", mode)
+                    self.assertEqual(run.returncode, 0, run.stderr)
+                    result = autorig.rigid_skin(mesh, rig, mode=mode)
+                    self.assertEqual(result.weights(), support.load_json(w))
+                    self.assertEqual(result.report(), support.load_json(r))
+
+    def test_the_deer_is_smooth(self):
+        deer = os.path.join(support.SHARED_DIR, "models", "corpus", "organic", "q_deer.glb")
+        if not os.path.isfile(deer):
+            self.skipTest(deer + " is absent")
+        gltf = autorig.read_skinned_gltf(deer)
+        r = autorig.rigid_skin(gltf.mesh, gltf.rig)
+        self.assertEqual(r.smooth_shells, [0])
+        self.assertEqual(r.report()["shells"][0]["treatment"], "smooth")
+        counts = [len(w) for w in r.vertex_weights()]
+        self.assertGreater(sum(c > 1 for c in counts), len(counts) // 4)
+        self.assertLessEqual(max(counts), 4)
+        rigid = autorig.rigid_skin(gltf.mesh, gltf.rig, mode="rigid")
+        self.assertEqual({len(w) for w in rigid.vertex_weights()}, {1})
 
 
 class TestErrorsAsTheCli(unittest.TestCase):
