@@ -1,9 +1,11 @@
-"""autorig for Maya: rigid-skin the selected mesh to a rig template.
+"""autorig for Maya: skin the selected mesh to a rig template.
 
 In Maya's Script Editor (Python), with bridges/maya on the Python path (see install notes below)::
 
     import autorig_maya
     autorig_maya.rig_selected("configs/brachur.json", guides="configs/brachur.guides.json")
+    autorig_maya.rig_selected("configs/brachur.json", guides="configs/brachur.guides.json",
+                              mode="smooth")  # every shell blended; "rigid": each on one joint
 
 What it does, in order:
 
@@ -13,7 +15,8 @@ What it does, in order:
    Python can import it (``load_rig``, then ``rigid_skin`` on the points and faces, whose
    ``weights()``, ``skeleton()``, ``report()`` and ``summary()`` are the CLI's, and
    ``maya_node_names`` for the joints' names), otherwise through the ``autorig`` CLI (``autorig rig
-   TEMPLATE --mesh tmp.obj -o tmp.xml --skeleton tmp.skeleton.json --report tmp.report.json``),
+   TEMPLATE --mesh tmp.obj -o tmp.xml --skeleton tmp.skeleton.json --report tmp.report.json
+   --mode MODE``),
    reading the files it writes (the weights and the joints' Maya names from its deformerWeights
    XML) and the summary it prints. Either way the mesh keeps Maya's vertex order, so weight i is
    Maya's vertex i, and autorig's summary (with the shells flagged for review) is printed;
@@ -21,7 +24,11 @@ What it does, in order:
    jointOrient), one skinCluster over all of them, and sets every weight in one
    ``MFnSkinCluster.setWeights(dagPath, components, influenceIndices, weights, normalize)`` call
    (a dense array of vertex count x influence count values, in the skinCluster's influence
-   order), not vertex by vertex.
+   order), not vertex by vertex: a smooth shell's vertex has a weight on each of its joints.
+
+``mode`` is autorig's: "auto" (the default) blends each shell whose skin bends at a joint inside it
+over the joints near it and keeps the rest whole on one joint; "rigid" puts every shell whole on
+one joint; "smooth" blends every shell. The report's per-shell "treatment" says which and why.
 
 The functions before the "Maya" section import nothing from Maya and are tested without it
 (tests/bridges/maya). Joint names are the ones autorig's deformerWeights writer gives
@@ -121,7 +128,8 @@ def read_deformer_weights(path, skeleton_joints):
     for the skeleton it was written with (read_skeleton_json's joints): ``(weights, names)``, the
     weights as read_weights_json gives them (by joint ID, in the file's joint order) and each
     skeleton joint's Maya name (its ``<weights source>``; ``layer`` is its skeleton index). The
-    file holds a weight to 6 decimals, which for rigid weights (0 or 1) is exact."""
+    file holds a weight to 6 decimals, which for rigid weights (0 or 1) is exact and for a smooth
+    vertex's several weights within 5e-7 of each."""
     root = ElementTree.parse(path).getroot()
     shape = root.find("shape")
     if root.tag != "deformerWeight" or shape is None:
@@ -294,8 +302,9 @@ def find_autorig_cli(explicit=None):
 
 
 def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy=None,
-                  review_threshold=None, overrides=None, autorig_cli=None, work_dir=None):
-    """Runs ``autorig rig`` on the mesh; returns (weights, skeleton joints, joint names, summary
+                  review_threshold=None, overrides=None, autorig_cli=None, work_dir=None,
+                  mode="auto"):
+    """Runs ``autorig rig ... --mode MODE`` on the mesh; returns (weights, skeleton joints, joint names, summary
     text, report): the weights and names from the deformerWeights XML it writes
     (read_deformer_weights), the skeleton as read_skeleton_json gives it, what autorig printed, and
     the report file's content. Files go to a temporary folder (or `work_dir`, kept
@@ -313,7 +322,7 @@ def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy
         report_path = os.path.join(folder, "mesh.report.json")
         write_obj(mesh, points, face_counts, face_connects)
         args = [exe, "rig", rig, "--mesh", mesh, "-o", weights_path, "--skeleton", skeleton_path,
-                "--report", report_path]
+                "--report", report_path, "--mode", mode]
         if guides:
             args += ["--guides", guides]
         if strategy:
@@ -341,14 +350,15 @@ def skin_with_cli(points, face_counts, face_connects, rig, guides=None, strategy
 
 
 def skin_with_module(autorig_module, points, face_counts, face_connects, rig, guides=None,
-                     strategy=None, review_threshold=None, overrides=None, name=None):
+                     strategy=None, review_threshold=None, overrides=None, name=None, mode="auto"):
     """The same through the ``autorig`` Python module: ``load_rig(rig, guides)``, then
-    ``rigid_skin(points, face_connects, rig, face_sizes=face_counts, ...)`` in Maya's vertex order.
+    ``rigid_skin(points, face_connects, rig, face_sizes=face_counts, mode=mode, ...)`` in Maya's
+    vertex order.
     Returns (weights, skeleton joints, joint names, summary text, report): the result's weights(),
     skeleton() and report() are the CLI's JSON documents, the names the module's maya_node_names,
     and the summary the result's summary() with the CLI's warnings for overrides that matched no
     shell. ``name`` names the mesh in messages and the report."""
-    options = {"face_sizes": list(face_counts)}
+    options = {"face_sizes": list(face_counts), "mode": mode}
     if strategy:
         options["strategy"] = strategy
     if review_threshold is not None:
@@ -463,8 +473,10 @@ def set_weights_in_one_call(skin_cluster, shape_path, weights, node_to_id):
 
 
 def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrides=None,
-                 deformer="skinCluster1", autorig_cli=None, use_module=None, work_dir=None):
+                 deformer="skinCluster1", autorig_cli=None, use_module=None, work_dir=None,
+                 mode="auto"):
     """Skins the selected mesh to `rig` (a template, or a skeleton file from ``autorig build``).
+    mode: "auto", "rigid" or "smooth" (autorig's --mode, see above).
     use_module: True to require the Python module, False for the CLI, None for the module when it
     imports. Prints autorig's summary (counts, strategy, the shells flagged for review) and
     returns a dict with the skinCluster, the joints ({id: node}), that summary and the report
@@ -478,11 +490,11 @@ def rig_selected(rig, guides=None, strategy=None, review_threshold=None, overrid
     if module is not None:
         weights, skeleton, names, summary, report = skin_with_module(
             module, points, counts, connects, rig, guides, strategy, review_threshold, overrides,
-            name=shape.fullPathName())
+            name=shape.fullPathName(), mode=mode)
     else:
         weights, skeleton, names, summary, report = skin_with_cli(
             points, counts, connects, rig, guides, strategy, review_threshold, overrides, autorig_cli,
-            work_dir)
+            work_dir, mode=mode)
     plan = joint_plan(skeleton, names)
     # One undo step removes the joints and the skinCluster (and with it the weights set through
     # the API, which is not undoable by itself).

@@ -61,6 +61,25 @@ def boxes_mesh():
     return points, counts, connects
 
 
+def spine_tube_mesh():
+    """An open tube of radius 8 round Brachur's spine (its joints spine_C_1 .. spine_C_5 are at
+    y = 112 .. 160, z about -3.5), 13 rings of 8 vertices from y = 112 to 160 with quads between:
+    a shell whose skin bends at the spine's joints, so that smooth weights blend it. (points,
+    face_counts, face_connects) as MFnMesh gives them."""
+    import math
+    rings, segments = 13, 8
+    points = [(8.0 * math.cos(2 * math.pi * s / segments), 112.0 + 4.0 * r,
+               -3.5 + 8.0 * math.sin(2 * math.pi * s / segments))
+              for r in range(rings) for s in range(segments)]
+    counts, connects = [], []
+    for r in range(rings - 1):
+        for s in range(segments):
+            counts.append(4)
+            connects += [r * segments + s, r * segments + (s + 1) % segments,
+                         (r + 1) * segments + (s + 1) % segments, (r + 1) * segments + s]
+    return points, counts, connects
+
+
 def run_cli(args, cwd):
     run = subprocess.run([CLI] + list(args), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          universal_newlines=True)

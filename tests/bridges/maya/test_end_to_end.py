@@ -135,6 +135,80 @@ class CliPath(unittest.TestCase):
             self.assertAlmostEqual(sum(values[v * count:(v + 1) * count]), 1.0, places=12)
 
 
+class ModeThroughTheCli(unittest.TestCase):
+    """mode= on the CLI path, on a tube round Brachur's spine: smooth gives a vertex a weight on each
+    of its joints, and the one setWeights call holds them all (the CLI's own weights, to the
+    deformerWeights file's 6 decimals), not only each vertex's heaviest."""
+
+    @classmethod
+    def setUpClass(cls):
+        support.need_cli(cls)
+
+    def setUp(self):
+        self.dir = support.fresh_dir(self)
+        self.mesh = support.spine_tube_mesh()
+
+    def run_bridge(self, **options):
+        _scene.reset(*self.mesh, influence_order=reversed_order, index_of=sparse_index)
+        result = am.rig_selected(support.TEMPLATE, guides=support.GUIDES, use_module=False,
+                                 autorig_cli=support.CLI, work_dir=os.path.join(self.dir, "bridge"),
+                                 **options)
+        sets = [c for c in _scene.scene.calls if c[0] == "MFnSkinCluster.setWeights"]
+        self.assertEqual(len(sets), 1, "all weights in one call")
+        skin_node = _scene.scene.find(sets[0][1])
+        id_of = {path: joint_id for joint_id, path in result["joints"].items()}
+        ids = [id_of[node.path] for node in skin_node.data["influences"]]
+        values, count = sets[0][5], len(ids)
+        # Per vertex, {joint id: weight} of what was set.
+        rows = [{ids[k]: values[v * count + k] for k in range(count) if values[v * count + k] != 0.0}
+                for v in range(len(self.mesh[0]))]
+        return result, rows
+
+    def reference(self, mode):
+        """The CLI's own weights (its .json) for the same mesh: per vertex, {joint id: weight}."""
+        obj = os.path.join(self.dir, "reference.obj")
+        support.write_reference_obj(obj, *self.mesh)
+        out = os.path.join(self.dir, "reference.json")
+        support.run_cli(["skin", "--rig", support.TEMPLATE, "--guides", support.GUIDES, "--mesh", obj,
+                         "-o", out, "--mode", mode], self.dir)
+        with open(out) as f:
+            data = json.load(f)
+        rows = [{} for _ in range(data["vertex_count"])]
+        for entry in data["joints"]:
+            for v, w in zip(entry["vertices"], entry["weights"]):
+                rows[v][entry["joint"]] = w
+        return rows
+
+    def test_smooth_sets_every_influence_of_every_vertex(self):
+        result, rows = self.run_bridge(mode="smooth")
+        shells = result["report"]["shells"]
+        self.assertEqual([s["treatment"] for s in shells], ["smooth"])
+        self.assertTrue(shells[0]["treatment_reason"].startswith("smooth (--mode smooth)"))
+        self.assertIn("1 shell smooth", result["summary"])
+        reference = self.reference("smooth")
+        blended = sum(1 for row in reference if len(row) > 1)
+        self.assertGreater(blended, len(reference) // 2, "the test needs a blended tube")
+        for v, (row, want) in enumerate(zip(rows, reference)):
+            self.assertEqual(sorted(row), sorted(want), "vertex %d: the joints set" % v)
+            for joint_id, w in want.items():
+                self.assertAlmostEqual(row[joint_id], w, delta=1e-6, msg="vertex %d, %s" % (v, joint_id))
+            self.assertAlmostEqual(sum(row.values()), 1.0, delta=5e-6, msg="vertex %d" % v)
+
+    def test_rigid_sets_one_joint_per_vertex(self):
+        result, rows = self.run_bridge(mode="rigid")
+        self.assertEqual([s["treatment"] for s in result["report"]["shells"]], ["rigid"])
+        self.assertEqual([list(row.values()) for row in rows], [[1.0]] * len(rows))
+        self.assertEqual(rows, self.reference("rigid"))
+
+    def test_auto_is_the_default(self):
+        result, rows = self.run_bridge()
+        reason = result["report"]["shells"][0]["treatment_reason"]
+        self.assertNotIn("--mode", reason)
+        auto, auto_rows = self.run_bridge(mode="auto")
+        self.assertEqual(auto["report"], result["report"])
+        self.assertEqual(auto_rows, rows)
+
+
 class Selection(unittest.TestCase):
     def test_needs_exactly_one_mesh(self):
         points, counts, connects = support.boxes_mesh()

@@ -3,7 +3,8 @@ in AUTORIG_PYTHON_MODULE_DIR and runs this with the Python it is built for), aga
 `maya` package, each run next to the same run through the CLI on the same scene: the one
 setWeights call's vertex-count x influence-count array is the CLI path's, value for value; the
 summary printed and the report returned are the CLI's (the mesh named by its Maya shape instead of
-the temporary OBJ); a broken template raises AutorigError with the CLI's message and creates
+the temporary OBJ); mode= reaches the module, whose smooth weights (several per vertex) are set
+as the CLI path sets them; a broken template raises AutorigError with the CLI's message and creates
 nothing. Skipped when the module's folder is not given."""
 import contextlib
 import io
@@ -139,6 +140,34 @@ class ThroughTheModule(unittest.TestCase):
         self.assertIn("%d shells flagged for review:" % len(report["flagged"]), lines)
         self.assertEqual(len([l for l in lines if l.startswith("  shell ")]), len(report["flagged"]))
         self.assertEqual(len([l for l in lines if l.startswith("autorig: warning: ")]), 1)
+
+    def test_mode_reaches_the_module_and_every_influence_is_set(self):
+        # A tube round the spine: smooth blends it over the spine's joints; the module's one
+        # setWeights array is the CLI path's (to the deformerWeights file's 6 decimals).
+        mesh = support.spine_tube_mesh()
+        n = len(mesh[0])
+        for mode in ("smooth", "rigid"):
+            with self.subTest(mode=mode):
+                module, module_sets, _ = self.run_bridge(mesh, True, mode=mode)
+                cli, cli_sets, _ = self.run_bridge(mesh, False, mode=mode)
+                self.assertEqual([s["treatment"] for s in module["report"]["shells"]], [mode])
+                self.assertEqual([s["treatment"] for s in cli["report"]["shells"]], [mode])
+                self.assertEqual(module["summary"].count("1 shell smooth"), 1 if mode == "smooth" else 0)
+                values, cli_values = module_sets[0][5], cli_sets[0][5]
+                self.assertEqual(module_sets[0][4], cli_sets[0][4], "the same influences")
+                self.assertEqual(len(values), len(cli_values))
+                worst = max(abs(a - b) for a, b in zip(values, cli_values))
+                self.assertLess(worst, 1e-6)
+                count = len(values) // n
+                per_vertex = [sum(1 for w in values[v * count:(v + 1) * count] if w != 0.0)
+                              for v in range(n)]
+                if mode == "rigid":
+                    self.assertEqual(per_vertex, [1] * n)
+                else:
+                    self.assertGreater(sum(1 for c in per_vertex if c > 1), n // 2)
+                    self.assertLessEqual(max(per_vertex), 4)
+                for v in range(n):
+                    self.assertAlmostEqual(sum(values[v * count:(v + 1) * count]), 1.0, delta=1e-5)
 
     def test_a_broken_template_raises_the_clis_message(self):
         template = os.path.join(support.SOURCE_DIR, "tests", "data", "bad", "unknown_type.json")

@@ -1,6 +1,7 @@
 """The Maya bridge's parts that need no Maya: the OBJ in Maya's vertex order, reading the CLI's
 weights and skeleton files, the joint plan (parents first, with the names autorig gives),
-jointOrient from a quaternion, and the dense weight array in the skinCluster's influence order.
+jointOrient from a quaternion, the dense weight array in the skinCluster's influence order, and the
+mode handed to autorig on both paths (a fake module and a fake CLI that record what they get).
 The joint names and the summary are autorig's own (the module's maya_node_names and
 SkinResult.summary, tested in tests/bridges/python and tests/skinning)."""
 import json
@@ -193,6 +194,85 @@ class DenseWeights(unittest.TestCase):
         with self.assertRaises(am.AutorigError) as e:
             am.dense_weights(am.read_weights_json(data), ["root_C", "a", "b"])
         self.assertIn("first: 3", str(e.exception))
+
+
+class FakeAutorig(object):
+    """The part of the `autorig` module skin_with_module calls, recording rigid_skin's keywords and
+    returning one vertex blended over two joints (a smooth result)."""
+
+    class Error(Exception):
+        pass
+
+    def __init__(self):
+        self.calls = []
+
+    def load_rig(self, rig, guides):
+        return ("rig", rig, guides)
+
+    def rigid_skin(self, positions, faces, rig, **options):
+        self.calls.append(options)
+        weights = {"format": "autorig-weights", "version": 1, "vertex_count": 1, "joints": [
+            {"joint": "a", "index": 0, "vertices": [0], "weights": [0.75]},
+            {"joint": "b", "index": 1, "vertices": [0], "weights": [0.25]}]}
+        skeleton = {"format": "autorig-skeleton", "joints": [
+            {"id": "a", "parent": None, "position": [0, 0, 0]},
+            {"id": "b", "parent": "a", "position": [0, 1, 0]}]}
+
+        class Result(object):
+            unmatched_overrides = []
+
+            def weights(self):
+                return weights
+
+            def skeleton(self):
+                return skeleton
+
+            def report(self):
+                return {"shells": [{"treatment": "smooth"}]}
+
+            def summary(self):
+                return "skinned\n"
+
+        return Result()
+
+    def maya_node_names(self, ids):
+        return list(ids)
+
+
+class ModeReachesAutorig(unittest.TestCase):
+    MESH = ([(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)], [3], [0, 1, 2])
+
+    def test_the_module_gets_mode_auto_by_default(self):
+        fake = FakeAutorig()
+        am.skin_with_module(fake, *self.MESH, rig="r.json")
+        am.skin_with_module(fake, *self.MESH, rig="r.json", mode="smooth")
+        self.assertEqual([c["mode"] for c in fake.calls], ["auto", "smooth"])
+
+    def test_the_module_paths_weights_keep_every_influence(self):
+        weights, _, _, _, report = am.skin_with_module(FakeAutorig(), *self.MESH, rig="r.json",
+                                                       mode="smooth")
+        self.assertEqual(report["shells"][0]["treatment"], "smooth")
+        self.assertEqual(am.dense_weights(weights, ["b", "a"]), [0.25, 0.75])
+
+    def test_the_cli_gets_mode_auto_by_default(self):
+        folder = support.fresh_dir(self)
+        fake = os.path.join(folder, "autorig")
+        record = os.path.join(folder, "args.txt")
+        with open(fake, "w") as f:  # records its arguments, then fails as autorig does
+            f.write("#!/bin/sh\nprintf '%%s\\n' \"$@\" >> '%s'\necho 'autorig: error: fake' >&2\nexit 2\n"
+                    % record)
+        os.chmod(fake, 0o755)
+        for mode in (None, "rigid", "smooth"):
+            options = {} if mode is None else {"mode": mode}
+            with self.assertRaises(am.AutorigError) as caught:
+                am.skin_with_cli(*self.MESH, rig="r.json", autorig_cli=fake,
+                                 work_dir=os.path.join(folder, "work"), **options)
+            self.assertEqual(str(caught.exception), "fake")
+        with open(record) as f:
+            args = f.read().splitlines()
+        modes = [args[i + 1] for i, a in enumerate(args) if a == "--mode"]
+        self.assertEqual(modes, ["auto", "rigid", "smooth"])
+        self.assertEqual(args[0], "rig")
 
 
 if __name__ == "__main__":
