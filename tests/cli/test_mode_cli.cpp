@@ -276,7 +276,7 @@ TEST(ModeOnTheDeer, AutoMakesTheBodySmoothWithSeveralInfluencesPerVertex) {
     double sum = 0;
     for (std::uint32_t k = out.answer_key.start[v]; k < out.answer_key.start[v + 1]; ++k)
       sum += out.answer_key.influences[k].weight;
-    EXPECT_NEAR(sum, 1.0, 1e-3) << "vertex " << v;
+    EXPECT_NEAR(sum, 1.0, 1e-6) << "vertex " << v;
   }
 }
 
@@ -339,6 +339,24 @@ TEST(ModeOnTheDeer, ABadTreatmentOverrideNamesTheFileAndThePlaceAndWritesNothing
     EXPECT_FALSE(fs::exists(dir / "out.glb"));
     EXPECT_FALSE(fs::exists(dir / "report.json"));
   }
+}
+
+TEST(ModeOnTheDeer, EvalScoresWhatTheModeSkins) {
+  SKIP_WITHOUT_DEER();
+  const fs::path dir = fresh_test_dir();
+  std::map<std::string, json> scores;
+  for (const char* mode : {"auto", "rigid", "smooth"}) {
+    const CliRun run = run_cli({"eval", deer().string(), "--json", "--mode", mode}, dir / "run");
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    scores[mode] = json::parse(run.out);
+  }
+  // The deer is one body that bends at every joint: whole on one joint, its vertices go far from
+  // where the artist's weights put them; blended, they stay near.
+  const double smooth = scores["smooth"].at("vertex_error_mean").get<double>();
+  const double rigid = scores["rigid"].at("vertex_error_mean").get<double>();
+  EXPECT_LT(4 * smooth, rigid);
+  EXPECT_EQ(scores["auto"].at("vertex_error_mean"), scores["smooth"].at("vertex_error_mean"))
+      << "auto makes the body smooth";
 }
 
 TEST(ModeOnTheDeer, TheJsonAndMayaWeightsHoldSeveralWeightsPerVertex) {
