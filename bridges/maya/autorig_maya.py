@@ -281,6 +281,13 @@ def dense_weights(weights, influence_ids):
     missing = [v for v in range(n) if not covered[v]]
     if missing:
         raise AutorigError("%d vertices have no weight (first: %d)" % (len(missing), missing[0]))
+    # Each vertex's row sums to 1 exactly: deformerWeights XML keeps 6 decimals, so a blended
+    # vertex read from it is a few 1e-6 off, and setWeights does not normalise.
+    for v in range(n):
+        row = out[v * count:(v + 1) * count]
+        total = sum(row)
+        if total > 0 and total != 1.0:
+            out[v * count:(v + 1) * count] = [w / total for w in row]
     return out
 
 
