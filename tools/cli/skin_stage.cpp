@@ -87,14 +87,16 @@ void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
   sub->add_option("--ball-joints", args.ball_side,
                   "The rig's convention for a ball centred on a joint, which the joint and its "
                   "parent move the same: give it to the parent or the child")
-      ->transform(CLI::CheckedTransformer(sides, CLI::ignore_case))
+      ->transform(CLI::CheckedTransformer(sides, CLI::ignore_case).description(""))
+      ->type_name("{parent,child}")
       ->default_str("child");
   const std::map<std::string, SkinMode> modes{
       {"auto", SkinMode::automatic}, {"rigid", SkinMode::rigid}, {"smooth", SkinMode::smooth}};
   sub->add_option("--mode", args.mode,
                   "Per shell, whole to one joint (rigid) or blended over the joints where its "
                   "skin bends (smooth); auto decides shell by shell")
-      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
+      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case).description(""))
+      ->type_name("{auto,rigid,smooth}")
       ->default_str("auto");
   sub->add_option("--deform-joints", args.deform_joints,
                   "Only these joints take shells (names, comma-separated); the name and outside "
