@@ -82,10 +82,8 @@ enum class LeafRole { takes_shells, side, dropped };
 LeafRole leaf_role(const Skeleton& skeleton, const Neighbours& chain,
                    const std::vector<std::vector<int>>& reaches, double model_size, int j) {
   const std::size_t ju = j;
-  for (std::size_t k = 0; k < skeleton.size(); ++k)
-    if (k != ju && !chain.children(static_cast<int>(k)).empty() &&
-        (skeleton[k].position - skeleton[j].position).norm() <= kCoincident * model_size)
-      return LeafRole::dropped;  // another joint carries on from here: this leaf adds nothing
+  if (carried_on_elsewhere(skeleton, chain, j, model_size))
+    return LeafRole::dropped;  // another joint carries on from here: this leaf adds nothing
   if (skeleton[ju].chain_end_marker)
     return LeafRole::dropped;  // a template chain's end marker: its chain's last bone stops here
   const int parent = skeleton[j].parent;
@@ -149,6 +147,15 @@ void add_segments(const Skeleton& skeleton, const Neighbours& chain, double eps,
 }
 
 }  // namespace
+
+bool carried_on_elsewhere(const Skeleton& skeleton, const Neighbours& chain, int j,
+                          double model_size) {
+  for (std::size_t k = 0; k < skeleton.size(); ++k)
+    if (static_cast<int>(k) != j && !chain.children(static_cast<int>(k)).empty() &&
+        (skeleton[k].position - skeleton[j].position).norm() <= kCoincident * model_size)
+      return true;
+  return false;
+}
 
 Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim) {
   const Mat3 r = skeleton[joint].orientation.toRotationMatrix();

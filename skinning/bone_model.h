@@ -46,6 +46,11 @@ struct BoneModel {
 // world space: where its bone points when the rig's joints aim down that axis.
 Vec3 aim_direction(const Skeleton& skeleton, int joint, int aim);
 
+// Whether a joint with children, other than j, stands where j does (within 1e-6 of the model
+// size): a leaf there only marks where a bone ends.
+bool carried_on_elsewhere(const Skeleton& skeleton, const rigid_detail::Neighbours& chain, int j,
+                          double model_size);
+
 // The number of joints in each joint's subtree, itself included (parents come first).
 std::vector<int> subtree_sizes(const Skeleton& skeleton);
 

@@ -16,6 +16,7 @@
 
 #include "framework/error.h"
 #include "skinning/pose_random.h"
+#include "skinning/surface_samples.h"
 #include "skinning/triangle_distance.h"
 
 namespace autorig {
@@ -325,12 +326,8 @@ std::vector<double> vertex_deform_errors(const Mesh& mesh, const PoseRig& rig,
   const std::vector<std::vector<PoseMatrix>> poses = all_poses(rig, options);
   const std::vector<double> scale = stored_sums(&weights.truth_sums, n);
   const std::vector<double> fresh_scale = stored_sums(weights.fresh_sums, n);
-  Vec3 lo = mesh.positions[0].cast<double>(), hi = lo;
-  for (const Vec3f& p : mesh.positions) {
-    lo = lo.cwiseMin(p.cast<double>());
-    hi = hi.cwiseMax(p.cast<double>());
-  }
-  const double diagonal = (hi - lo).norm() == 0 ? 1.0 : (hi - lo).norm();
+  const double size = bone_fit::model_size(mesh);
+  const double diagonal = size == 0 ? 1.0 : size;
   for (std::uint32_t v = 0; v < n; ++v) {
     const Vec3 p = mesh.positions[v].cast<double>();
     double worst = 0;

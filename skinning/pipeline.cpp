@@ -50,7 +50,7 @@ DeformJoints deform_decision(const Mesh& mesh, const Skeleton& skeleton,
 }
 
 // Each vertex's list: its smooth influences where its shell is smooth, else its shell's joint.
-Weights combine(const std::vector<int>& rigid, const std::vector<SmoothInfluences>& smooth) {
+Weights combine(const std::vector<int>& rigid, const VertexInfluences& smooth) {
   Weights w;
   w.start.reserve(rigid.size() + 1);
   w.influences.reserve(rigid.size());

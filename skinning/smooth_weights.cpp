@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <memory>
@@ -46,16 +45,6 @@ constexpr double kNearest = 1e-6;
 // A child this close to the aim axis (cos) continues the joint's own bone.
 constexpr double kAlongAim = 0.9;
 
-// Whether another joint with children stands where leaf j does (within 1e-6 of the model size).
-bool carried_on(const Skeleton& sk, const rigid_detail::Neighbours& chain, int j,
-                double model_size) {
-  for (std::size_t k = 0; k < sk.size(); ++k)
-    if (static_cast<int>(k) != j && !chain.children(static_cast<int>(k)).empty() &&
-        (sk[k].position - sk[j].position).norm() <= 1e-6 * model_size)
-      return true;
-  return false;
-}
-
 // A leaf's bone runs down its axis as far as its parent's, but ends at another deforming joint
 // that lies ahead on that axis (within a narrow cone): a foot or IK root that the rig keeps apart
 // from the leg chain (Blender's quadrupeds, the Quaternius mechs) begins where the shin ends.
@@ -94,7 +83,8 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
     // Not a deforming joint, or a leaf that only marks where a bone ends: a template chain's end
     // marker, or a leaf at the place of a joint that carries on.
     if (!sk[j].deform || sk[j].chain_end_marker) continue;
-    if (chain.children(j).empty() && carried_on(sk, chain, j, model_size)) continue;
+    if (chain.children(j).empty() && bone_fit::carried_on_elsewhere(sk, chain, j, model_size))
+      continue;
     if (model.aim < 0) {
       for (std::size_t g : model.segments_of[j]) out.push_back(model.segments[g]);
       continue;
@@ -136,32 +126,34 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
 }
 
 // One shell's welded surface: its distinct welded vertices (input indices of the weld's
-// representatives) and its triangles over them (faces as fans from their first vertex).
+// representatives, ascending) and its triangles over them (faces as fans from their first vertex).
 struct Surface {
   std::vector<std::uint32_t> vertices;                  // input indices (welded representatives)
   std::vector<Vec3> positions;                          // per local vertex
   std::vector<std::array<std::uint32_t, 3>> triangles;  // local indices
+
+  // The local index of input vertex v of this shell.
+  std::uint32_t local(const Shells& shells, std::uint32_t v) const {
+    return static_cast<std::uint32_t>(
+        std::lower_bound(vertices.begin(), vertices.end(), shells.weld[v]) - vertices.begin());
+  }
 };
 
 Surface welded_surface(const Mesh& mesh, const Shells& shells, const bone_fit::ShellFaces& faces,
-                       std::size_t s, std::vector<std::int32_t>& local) {
+                       std::size_t s) {
   Surface out;
-  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k) {
-    const std::uint32_t rep = shells.weld[shells.members[k]];
-    if (local[rep] >= 0) continue;
-    local[rep] = static_cast<std::int32_t>(out.vertices.size());
-    out.vertices.push_back(rep);
-    out.positions.push_back(rigid_detail::position(mesh, rep));
-  }
+  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k)
+    out.vertices.push_back(shells.weld[shells.members[k]]);
+  std::sort(out.vertices.begin(), out.vertices.end());
+  out.vertices.erase(std::unique(out.vertices.begin(), out.vertices.end()), out.vertices.end());
+  for (std::uint32_t v : out.vertices) out.positions.push_back(rigid_detail::position(mesh, v));
   for (std::uint32_t k = faces.start[s]; k < faces.start[s + 1]; ++k) {
     const std::uint32_t f = faces.faces[k];
     const std::uint32_t* v = mesh.face_vertices.data() + mesh.face_start[f];
     const std::uint32_t n = mesh.face_start[f + 1] - mesh.face_start[f];
     for (std::uint32_t c = 1; c + 1 < n; ++c) {
-      const std::array<std::uint32_t, 3> t{
-          static_cast<std::uint32_t>(local[shells.weld[v[0]]]),
-          static_cast<std::uint32_t>(local[shells.weld[v[c]]]),
-          static_cast<std::uint32_t>(local[shells.weld[v[c + 1]]])};
+      const std::array<std::uint32_t, 3> t{out.local(shells, v[0]), out.local(shells, v[c]),
+                                           out.local(shells, v[c + 1])};
       if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.triangles.push_back(t);
     }
   }
@@ -405,12 +397,13 @@ std::vector<SmoothInfluences> solve_surface(const Surface& surface,
 // from vertex to vertex, and the factorisation's cost grows faster than the surface.
 constexpr std::size_t kFinestSolved = 200000;
 
-// Solves one shell and writes its vertices' influences (every member of a welded vertex the same).
-void solve_shell(const RigidInput& input, const bone_fit::ShellFaces& faces,
-                 const std::vector<Segment>& bones, double model_size, std::size_t s,
-                 std::vector<std::int32_t>& local, const SmoothOptions& options,
-                 std::vector<SmoothInfluences>& out) {
-  const Surface surface = welded_surface(input.mesh, input.shells, faces, s, local);
+// One shell's influences, one entry per member (Shells::members order; every member of a welded
+// vertex the same).
+std::vector<SmoothInfluences> solve_shell(const RigidInput& input,
+                                          const bone_fit::ShellFaces& faces,
+                                          const std::vector<Segment>& bones, double model_size,
+                                          std::size_t s, const SmoothOptions& options) {
+  const Surface surface = welded_surface(input.mesh, input.shells, faces, s);
   const std::size_t n = surface.positions.size();
   std::vector<SmoothInfluences> by_local;
   if (n > kFinestSolved) {
@@ -422,47 +415,63 @@ void solve_shell(const RigidInput& input, const bone_fit::ShellFaces& faces,
   } else {
     by_local = solve_surface(surface, bones, model_size, options);
   }
-  for (std::uint32_t k = input.shells.start[s]; k < input.shells.start[s + 1]; ++k) {
-    const std::uint32_t v = input.shells.members[k];
-    out[v] = by_local[static_cast<std::size_t>(local[input.shells.weld[v]])];
-  }
+  std::vector<SmoothInfluences> out;
+  out.reserve(input.shells.size(s));
+  for (std::uint32_t k = input.shells.start[s]; k < input.shells.start[s + 1]; ++k)
+    out.push_back(by_local[surface.local(input.shells, input.shells.members[k])]);
+  return out;
 }
 
-}  // namespace
-
-std::vector<SmoothInfluences> smooth_weights(const RigidInput& input,
-                                             const std::vector<std::uint32_t>& which,
-                                             const SmoothOptions& options) {
-  SmoothInfluences none;
-  none.fill({-1, 0.0f});
-  std::vector<SmoothInfluences> out(input.mesh.vertex_count(), none);
+// Per shell of `which`, its members' influences; all empty when no deforming joint has a bone.
+std::vector<std::vector<SmoothInfluences>> shell_weights(const RigidInput& input,
+                                                         const std::vector<std::uint32_t>& which,
+                                                         const SmoothOptions& options) {
+  std::vector<std::vector<SmoothInfluences>> out(which.size());
   if (which.empty()) return out;
   const double model_size = bone_fit::model_size(input.mesh);
   const std::vector<Segment> bones = weight_bones(input, model_size);
   if (bones.empty()) return out;
   const bone_fit::ShellFaces faces = bone_fit::group_faces(input.mesh, input.shells);
-  // Each welded vertex belongs to one shell, so one table of local indices serves every shell.
-  std::vector<std::int32_t> local(input.mesh.vertex_count(), -1);
   parallel_ranges(which.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k)
-      solve_shell(input, faces, bones, model_size, which[k], local, options, out);
+      out[k] = solve_shell(input, faces, bones, model_size, which[k], options);
   });
   return out;
 }
 
-}  // namespace autorig
+constexpr SmoothInfluences kNoInfluences{{{-1, 0.0f}, {-1, 0.0f}, {-1, 0.0f}, {-1, 0.0f}}};
 
-namespace autorig {
+}  // namespace
+
+const SmoothInfluences& VertexInfluences::operator[](std::size_t v) const {
+  return slot_[v] >= 0 ? pool_[static_cast<std::size_t>(slot_[v])] : kNoInfluences;
+}
+
+void VertexInfluences::set(std::size_t v, const SmoothInfluences& influences) {
+  slot_[v] = static_cast<std::int32_t>(pool_.size());
+  pool_.push_back(influences);
+}
+
+std::vector<SmoothInfluences> smooth_weights(const RigidInput& input,
+                                             const std::vector<std::uint32_t>& which,
+                                             const SmoothOptions& options) {
+  std::vector<SmoothInfluences> out(input.mesh.vertex_count(), kNoInfluences);
+  const std::vector<std::vector<SmoothInfluences>> by_shell = shell_weights(input, which, options);
+  for (std::size_t k = 0; k < which.size(); ++k)
+    for (std::size_t m = 0; m < by_shell[k].size(); ++m)
+      out[input.shells.members[input.shells.start[which[k]] + m]] = by_shell[k][m];
+  return out;
+}
 
 namespace {
 
-// The share of shell s's vertices' weight on its strongest joint (the referee's rigidity).
-double strongest_share(const Shells& shells, std::size_t s,
-                       const std::vector<SmoothInfluences>& smooth, int& joint) {
+// The share of a shell's weight (its members' influences) on its strongest joint, the referee's
+// rigidity; `joint` gets that joint, -1 when the shell has no influence.
+double strongest_share(const std::vector<SmoothInfluences>& members, int& joint) {
   std::vector<std::pair<int, double>> sums;
   double total = 0;
-  for (std::uint32_t k = shells.start[s]; k < shells.start[s + 1]; ++k)
-    for (const Influence& i : smooth[shells.members[k]]) {
+  for (const SmoothInfluences& influences : members)
+    for (const Influence& i : influences) {
       if (i.joint < 0) continue;
       auto it =
           std::find_if(sums.begin(), sums.end(), [&](const auto& x) { return x.first == i.joint; });
@@ -482,18 +491,17 @@ double strongest_share(const Shells& shells, std::size_t s,
   return total > 0 ? best / total : 1.0;
 }
 
-// Whether a shell that bone heat spreads (share under kRigidShare) is one whose skin bends: the
-// rigid strategy's own probability that no one joint moves it, where it gives one (bone_rank), is
-// at least kBlendedFrom; without it, bone heat puts under half of it on any one joint and two or
-// more joints lie inside it.
-// Before any solve: a shell the rigid strategy is sure one joint moves stays rigid.
+// Before any solve, under `automatic`: a shell the rigid strategy is sure one joint moves (its
+// probability that none does under kBlendedFrom) stays rigid.
 bool may_bend(const ShellAssignment& a) {
   return a.blended < 0 || a.blended >= kBlendedFrom;
 }
 
+// After the solve, for a shell may_bend let through: where the strategy gave its doubt, that
+// decided; where it gives none, bone heat puts under half of the shell on one joint, with two or
+// more joints inside.
 bool bends(const ShellAssignment& a, double share, std::size_t joints_inside) {
-  if (a.blended >= 0) return a.blended >= kBlendedFrom;
-  return share < 0.5 && joints_inside >= 2;
+  return a.blended >= 0 || (share < 0.5 && joints_inside >= 2);
 }
 
 // The deforming joints inside each shell's box.
@@ -536,12 +544,12 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
     else
       out.treatments[s] = {false, "rigid: the rigid strategy is sure one joint moves it"};
   }
-  if (tried.empty()) return out;
-  out.smooth = smooth_weights(input, tried, options);
-  bool any = false;
-  for (std::uint32_t s : tried) {
+  const std::vector<std::vector<SmoothInfluences>> by_shell = shell_weights(input, tried, options);
+  std::vector<std::size_t> smooth;  // indices into tried
+  for (std::size_t k = 0; k < tried.size(); ++k) {
+    const std::uint32_t s = tried[k];
     int joint = -1;
-    const double share = strongest_share(input.shells, s, out.smooth, joint);
+    const double share = strongest_share(by_shell[k], joint);
     const std::string on = fmt::format("{:.0f}% on {}", 100 * share,
                                        joint >= 0 ? input.skeleton[joint].id : "no joint");
     ShellTreatment& t = out.treatments[s];
@@ -557,13 +565,15 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
                        inside[s].size(), inside[s].size() == 1 ? "" : "s", on)};
     else
       t = {false, "rigid: bone heat puts " + on};
-    if (t.smooth) t.strongest = joint;
-    any = any || t.smooth;
-    if (!t.smooth)  // tried and found rigid: its vertices take the rigid joint
-      for (std::uint32_t k = input.shells.start[s]; k < input.shells.start[s + 1]; ++k)
-        out.smooth[input.shells.members[k]][0].joint = -1;
+    if (!t.smooth) continue;
+    t.strongest = joint;
+    smooth.push_back(k);
   }
-  if (!any) out.smooth.clear();
+  if (smooth.empty()) return out;
+  out.smooth = VertexInfluences(input.mesh.vertex_count());
+  for (std::size_t k : smooth)
+    for (std::size_t m = 0; m < by_shell[k].size(); ++m)
+      out.smooth.set(input.shells.members[input.shells.start[tried[k]] + m], by_shell[k][m]);
   return out;
 }
 

@@ -61,12 +61,30 @@ std::vector<SmoothInfluences> smooth_weights(const RigidInput& input,
                                              const std::vector<std::uint32_t>& which,
                                              const SmoothOptions& options = {});
 
+// The smooth influences of the vertices of some shells, looked up by input vertex: a table of one
+// index a vertex into the influences of those vertices alone, so that a mesh of 10^6 vertices with
+// a few smooth shells carries a few of them, not 10^6.
+class VertexInfluences {
+ public:
+  VertexInfluences() = default;
+  explicit VertexInfluences(std::size_t vertices) : slot_(vertices, -1) {}
+  std::size_t size() const { return slot_.size(); }  // the mesh's vertex count, or 0
+  bool empty() const { return slot_.empty(); }
+  // Vertex v's influences; every joint -1 where it has none.
+  const SmoothInfluences& operator[](std::size_t v) const;
+  void set(std::size_t v, const SmoothInfluences& influences);
+
+ private:
+  std::vector<std::int32_t> slot_;  // per input vertex: its entry in pool_, or -1
+  std::vector<SmoothInfluences> pool_;
+};
+
 // The modes of every shell and the smooth weights of those that are smooth.
 struct SkinModes {
   std::vector<ShellTreatment> treatments;  // one per shell
   // Per input vertex: its influences where its shell is smooth, joint -1 elsewhere; empty when no
   // shell is smooth.
-  std::vector<SmoothInfluences> smooth;
+  VertexInfluences smooth;
 };
 
 // Per shell, rigid or smooth under `mode`, and why. `automatic`: a shell is smooth when its skin

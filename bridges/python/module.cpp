@@ -296,6 +296,15 @@ PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig,
   return PySkin{std::move(mesh), std::move(rig), std::move(result)};
 }
 
+// The indices of the items `keep` accepts (shells flagged, shells smooth ...).
+template <class T, class Keep>
+std::vector<std::size_t> indices_where(const std::vector<T>& items, Keep keep) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < items.size(); ++k)
+    if (keep(items[k])) out.push_back(k);
+  return out;
+}
+
 // ---- errors
 
 PyObject* error_type = nullptr;
@@ -661,19 +670,15 @@ chains come from the hierarchy, as for an imported glTF.)");
       .def_property_readonly(
           "smooth_shells",
           [](const PySkin& s) {
-            std::vector<std::size_t> out;
-            for (std::size_t k = 0; k < s.result->treatments.size(); ++k)
-              if (s.result->treatments[k].smooth) out.push_back(k);
-            return out;
+            return indices_where(s.result->treatments,
+                                 [](const ShellTreatment& t) { return t.smooth; });
           },
           "the shells that got smooth weights (the report's \"treatment\" says why)")
       .def_property_readonly(
           "flagged",
           [](const PySkin& s) {
-            std::vector<std::size_t> out;
-            for (std::size_t k = 0; k < s.result->assignments.size(); ++k)
-              if (s.result->assignments[k].flagged) out.push_back(k);
-            return out;
+            return indices_where(s.result->assignments,
+                                 [](const ShellAssignment& a) { return a.flagged; });
           },
           "the shells flagged for review")
       .def_property_readonly(
