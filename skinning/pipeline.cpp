@@ -95,9 +95,19 @@ RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOpti
   // A smooth shell's label is where most of its weight went, as a skinned file's reader sees it.
   // It keeps the rigid stage's flag: no one joint was sure to move it, and its blend is a guess a
   // rigger should look at too.
-  for (std::size_t s = 0; s < result.treatments.size(); ++s)
-    if (result.treatments[s].smooth && result.treatments[s].strongest >= 0)
-      result.assignments[s].joint = result.treatments[s].strongest;
+  for (std::size_t s = 0; s < result.treatments.size(); ++s) {
+    const ShellTreatment& t = result.treatments[s];
+    ShellAssignment& a = result.assignments[s];
+    if (t.strongest < 0) continue;
+    // A rigid piece seated in smooth skin, moved off the rigid strategy's joint: that strategy
+    // gave its own joint `confidence`, so it leaves at most the rest to any other.
+    if (!t.smooth && a.joint != t.strongest) {
+      a.confidence = std::min(1.0 - a.confidence, t.share);
+      a.flagged = a.confidence < options.review_threshold;
+      a.reason = t.reason;
+    }
+    a.joint = t.strongest;
+  }
   result.weights = combine(joints_per_vertex(input, result.assignments), modes.smooth);
   return result;
 }

@@ -516,6 +516,58 @@ std::vector<std::vector<int>> joints_inside(const RigidInput& input) {
   return out;
 }
 
+// The rigid shells of `treatments` (not forced rigid by an override) seated in smooth skin: the
+// centre of the shell's box inside a smooth shell's box whose diagonal is at least kSeatedRatio
+// times the shell's.
+std::vector<std::uint32_t> seated_pieces(const RigidInput& input,
+                                         const std::vector<ShellTreatment>& treatments,
+                                         const std::vector<ForcedTreatment>& forced) {
+  std::vector<Box> boxes(input.shells.count());
+  std::vector<double> diagonal(boxes.size());
+  std::vector<std::size_t> skin;
+  for (std::size_t s = 0; s < boxes.size(); ++s) {
+    boxes[s] = bone_fit::shell_box(input.mesh, input.shells, s);
+    diagonal[s] = (boxes[s].hi - boxes[s].lo).norm();
+    if (treatments[s].smooth) skin.push_back(s);
+  }
+  std::vector<std::uint32_t> out;
+  if (skin.empty()) return out;
+  for (std::size_t s = 0; s < boxes.size(); ++s) {
+    if (treatments[s].smooth || (s < forced.size() && forced[s] == ForcedTreatment::rigid))
+      continue;
+    const Vec3 centre = 0.5 * (boxes[s].lo + boxes[s].hi);
+    for (std::size_t h : skin)
+      if (diagonal[h] >= kSeatedRatio * diagonal[s] && contains(boxes[h], centre)) {
+        out.push_back(static_cast<std::uint32_t>(s));
+        break;
+      }
+  }
+  return out;
+}
+
+// Each seated piece (seated_pieces) goes whole to the joint its own bone heat puts most on.
+void seat_pieces(const RigidInput& input, const std::vector<ShellAssignment>& assignments,
+                 const std::vector<ForcedTreatment>& forced, const SmoothOptions& options,
+                 std::vector<ShellTreatment>& treatments) {
+  const std::vector<std::uint32_t> pieces = seated_pieces(input, treatments, forced);
+  const std::vector<std::vector<SmoothInfluences>> by_piece = shell_weights(input, pieces, options);
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const std::uint32_t s = pieces[k];
+    if (assignments[s].overridden) continue;  // an override named its joint
+    int joint = -1;
+    const double share = strongest_share(by_piece[k], joint);
+    const int before = assignments[s].joint;
+    if (joint < 0 || joint == before) continue;  // where the two agree, nothing changes
+    treatments[s] = {
+        false,
+        fmt::format("rigid: a piece seated in smooth skin, whole on the joint bone heat gives it "
+                    "as it does the skin around it ({:.0f}% on {}; the rigid strategy chose {})",
+                    100 * share, input.skeleton[joint].id,
+                    before >= 0 ? input.skeleton[before].id : "no joint"),
+        joint, share};
+  }
+}
+
 }  // namespace
 
 SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>& assignments,
@@ -567,9 +619,11 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
       t = {false, "rigid: bone heat puts " + on};
     if (!t.smooth) continue;
     t.strongest = joint;
+    t.share = share;
     smooth.push_back(k);
   }
   if (smooth.empty()) return out;
+  seat_pieces(input, assignments, forced, options, out.treatments);
   out.smooth = VertexInfluences(input.mesh.vertex_count());
   for (std::size_t k : smooth)
     for (std::size_t m = 0; m < by_shell[k].size(); ++m)

@@ -46,8 +46,10 @@ struct ShellTreatment {
   bool smooth = false;
   std::string reason;
   // For a shell that got smooth weights: the joint with the largest share of them (the shell's
-  // label, as the referee reads a skinned file's shells).
+  // label, as the referee reads a skinned file's shells). For a rigid piece seated in smooth skin
+  // (see skin_modes): the joint bone heat gives it, which it goes to whole. -1 elsewhere.
   int strongest = -1;
+  double share = 0;  // the share of bone heat's weight on `strongest`, where that is set
 };
 
 // One vertex's smooth influences, strongest first; unused entries have joint -1.
@@ -95,8 +97,14 @@ struct SkinModes {
 // two or more joints inside). Else it moves as one, on the rigid strategy's joint. kBlendedFrom is
 // the lowest of 0.3, 0.5, 0.7, 0.9 at which no rigid shell of the rigid corpus stops moving right
 // (docs/smooth-skinning.md).
+//
+// A rigid piece seated in smooth skin (an eye, a tooth, a button: the centre of its box inside the
+// box of a smooth shell whose diagonal is kSeatedRatio times its own or more) goes whole to the
+// joint bone heat gives it, not the rigid strategy's: it then follows the same bones as the skin
+// around it, where the rigid strategy was fitted on characters made of rigid parts alone.
 constexpr double kRigidShare = 0.95;
 constexpr double kBlendedFrom = 0.7;
+constexpr double kSeatedRatio = 5;
 // `forced` (empty, or one per shell: overrides.h) wins over `mode` shell by shell.
 SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>& assignments,
                      SkinMode mode, const std::vector<ForcedTreatment>& forced = {},

@@ -572,3 +572,62 @@ TEST(SkinModes, AutomaticKeepsAPlateBesideABoneRigid) {
     EXPECT_EQ(result.weights.influences[result.weights.start[v]].joint, 0) << "vertex " << v;
   }
 }
+
+namespace {
+
+// The bent tube (shell 0), which its strategy doubts, and a small box inside it around the knee's
+// bone (shell 1, an eye in its socket), which the strategy is sure of, on the hip.
+struct SeatedScene {
+  Scene scene;
+  std::vector<ShellAssignment> assignments;
+};
+
+SeatedScene tube_and_seated_box() {
+  SeatedScene out;
+  Scene& s = out.scene;
+  add_bent_tube(s.mesh);
+  add_box(s.mesh, Vec3(1.1, 1.85, -0.05), Vec3(1.3, 1.95, 0.05));
+  s.skeleton = bent_chain();
+  s.finish();
+  out.assignments = doubted(2, 0.99);
+  out.assignments[1].blended = 0.05;
+  out.assignments[1].confidence = 0.8;
+  return out;
+}
+
+}  // namespace
+
+TEST(SkinModes, APieceSeatedInSmoothSkinTakesTheJointBoneHeatGivesIt) {
+  SeatedScene seated = tube_and_seated_box();
+  const Scene& s = seated.scene;
+  ASSERT_EQ(s.shells.count(), 2u);
+  auto modes = autorig::skin_modes(s.input(), seated.assignments, SkinMode::automatic);
+  ASSERT_TRUE(modes.treatments[0].smooth) << modes.treatments[0].reason;
+  const autorig::ShellTreatment& piece = modes.treatments[1];
+  EXPECT_FALSE(piece.smooth) << "it still moves as one";
+  EXPECT_EQ(piece.strongest, 1) << piece.reason;
+  EXPECT_GT(piece.share, 0.95);
+  EXPECT_EQ(piece.reason.rfind("rigid: a piece seated in smooth skin", 0), 0u) << piece.reason;
+  EXPECT_NE(piece.reason.find("the rigid strategy chose hip"), std::string::npos) << piece.reason;
+  // Where the strategy already chose that joint, the piece keeps its treatment and reason.
+  seated.assignments[1].joint = 1;
+  modes = autorig::skin_modes(s.input(), seated.assignments, SkinMode::automatic);
+  EXPECT_EQ(modes.treatments[1].strongest, -1);
+  EXPECT_EQ(modes.treatments[1].reason, "rigid: no joint lies inside it, so none bends it");
+}
+
+TEST(SkinModes, OverridesKeepASeatedPieceWhereTheyPutIt) {
+  SeatedScene seated = tube_and_seated_box();
+  const Scene& s = seated.scene;
+  const std::vector<ForcedTreatment> piece_rigid{ForcedTreatment::none, ForcedTreatment::rigid};
+  auto modes = autorig::skin_modes(s.input(), seated.assignments, SkinMode::automatic, piece_rigid);
+  EXPECT_EQ(modes.treatments[1].strongest, -1);
+  EXPECT_EQ(modes.treatments[1].reason, "rigid: an override says so");
+  seated.assignments[1].overridden = true;  // an override named the hip
+  modes = autorig::skin_modes(s.input(), seated.assignments, SkinMode::automatic);
+  EXPECT_EQ(modes.treatments[1].strongest, -1) << modes.treatments[1].reason;
+  // Under --mode rigid nothing is smooth, so nothing is seated.
+  seated.assignments[1].overridden = false;
+  modes = autorig::skin_modes(s.input(), seated.assignments, SkinMode::rigid);
+  EXPECT_EQ(modes.treatments[1].strongest, -1);
+}
