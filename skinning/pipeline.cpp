@@ -100,9 +100,10 @@ RigidSkinResult rigid_skin(const Mesh& mesh, const Rig& rig, const RigidSkinOpti
     ShellAssignment& a = result.assignments[s];
     if (t.strongest < 0) continue;
     // A rigid piece seated in smooth skin, moved off the rigid strategy's joint: that strategy
-    // gave its own joint `confidence`, so it leaves at most the rest to any other.
+    // gave its own joint `confidence`, so it leaves at most the rest to any other, and where the
+    // two disagree neither is sure (at most an even chance): the piece is one to review.
     if (!t.smooth && a.joint != t.strongest) {
-      a.confidence = std::min(1.0 - a.confidence, t.share);
+      a.confidence = std::min({a.confidence, 1.0 - a.confidence, t.share});
       a.flagged = a.confidence < options.review_threshold;
       a.reason = t.reason;
     }
