@@ -15,6 +15,7 @@
 
 #include "skinning/bone_model.h"
 #include "skinning/parallel.h"
+#include "skinning/spatial_grid.h"
 #include "skinning/surface_samples.h"
 
 namespace autorig {
@@ -532,12 +533,15 @@ std::vector<std::uint32_t> seated_pieces(const RigidInput& input,
   }
   std::vector<std::uint32_t> out;
   if (skin.empty()) return out;
+  std::vector<Box> skin_boxes;
+  for (std::size_t h : skin) skin_boxes.push_back(boxes[h]);
+  const BoxGrid grid(std::move(skin_boxes), 0.0);  // a mesh may have many smooth shells
   for (std::size_t s = 0; s < boxes.size(); ++s) {
     if (treatments[s].smooth || (s < forced.size() && forced[s] == ForcedTreatment::rigid))
       continue;
     const Vec3 centre = 0.5 * (boxes[s].lo + boxes[s].hi);
-    for (std::size_t h : skin)
-      if (diagonal[h] >= kSeatedRatio * diagonal[s] && contains(boxes[h], centre)) {
+    for (std::size_t k : grid.meeting(Box{centre, centre}))
+      if (diagonal[skin[k]] >= kSeatedRatio * diagonal[s]) {
         out.push_back(static_cast<std::uint32_t>(s));
         break;
       }
