@@ -15,6 +15,7 @@
 
 #include "skinning/bone_model.h"
 #include "skinning/parallel.h"
+#include "skinning/segment_blocker.h"
 #include "skinning/spatial_grid.h"
 #include "skinning/surface_samples.h"
 
@@ -200,28 +201,58 @@ struct Heat {
   std::vector<std::vector<int>> nearest;  // per vertex: owners of the nearest bones
 };
 
+// The point of `bone` nearest p.
+Vec3 nearest_on(const Segment& bone, const Vec3& p) {
+  const double t = bone.l2 > 0 ? std::clamp((p - bone.a).dot(bone.ab) / bone.l2, 0.0, 1.0) : 0.0;
+  return bone.a + t * bone.ab;
+}
+
+// A vertex's own triangles meet the segment from it at parameter 0; a crossing this close to the
+// vertex (a share of the segment) is one of them, not a wall between it and the bone.
+constexpr double kOwnTriangles = 1e-3;
+
+// A vertex takes heat from a bone it sees only when that bone is no more than this many times as
+// far as its nearest: a bone much farther off that shows through a gap or a mouth is not the
+// skin's own. Chosen from 1.5, 2, 3 and no limit by leave-one-model-out over the 33 shared files
+// (docs/smooth-skinning.md): 32 of 33 folds pick 3.
+constexpr double kVisibleWithin = 3;
+
 Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, double model_size) {
   Heat out;
   const std::size_t n = surface.positions.size();
   out.h.resize(n);
   out.nearest.resize(n);
-  std::vector<double> d(bones.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& p = surface.positions[i];
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t b = 0; b < bones.size(); ++b) {
-      d[b] = bone_fit::segment_distance(p, bones[b]);
-      best = std::min(best, d[b]);
+  const SegmentBlocker walls(surface.positions, surface.triangles);
+  parallel_ranges(n, [&](std::size_t begin, std::size_t end) {
+    std::vector<std::pair<double, std::size_t>> by_distance(bones.size());  // distance, bone
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3& p = surface.positions[i];
+      for (std::size_t b = 0; b < bones.size(); ++b)
+        by_distance[b] = {bone_fit::segment_distance(p, bones[b]), b};
+      std::sort(by_distance.begin(), by_distance.end());
+      // The nearest bone the vertex sees (Baran and Popovic's visibility: the segment to it
+      // crosses no surface) among those within kVisibleWithin of the nearest; where it sees
+      // none of them, the nearest.
+      std::size_t pick = 0;
+      for (std::size_t k = 0;
+           k < by_distance.size() && by_distance[k].first <= kVisibleWithin * by_distance[0].first;
+           ++k)
+        if (!walls.blocked(p, nearest_on(bones[by_distance[k].second], p), kOwnTriangles)) {
+          pick = k;
+          break;
+        }
+      const double best = std::max(by_distance[pick].first, kNearest * model_size);
+      out.h[i] = heat_scale() / (best * best);
+      for (std::size_t k = pick; k < by_distance.size(); ++k) {
+        if (by_distance[k].first > best * (1 + kTie)) break;
+        const Segment& bone = bones[by_distance[k].second];
+        if (k > pick && walls.blocked(p, nearest_on(bone, p), kOwnTriangles)) continue;
+        if (std::find(out.nearest[i].begin(), out.nearest[i].end(), bone.owner) ==
+            out.nearest[i].end())
+          out.nearest[i].push_back(bone.owner);
+      }
     }
-    best = std::max(best, kNearest * model_size);
-    out.h[i] = heat_scale() / (best * best);
-    for (std::size_t b = 0; b < bones.size(); ++b) {
-      if (d[b] > best * (1 + kTie)) continue;
-      const int j = bones[b].owner;
-      if (std::find(out.nearest[i].begin(), out.nearest[i].end(), j) == out.nearest[i].end())
-        out.nearest[i].push_back(j);
-    }
-  }
+  });
   return out;
 }
 

@@ -631,3 +631,44 @@ TEST(SkinModes, OverridesKeepASeatedPieceWhereTheyPutIt) {
   modes = autorig::skin_modes(s.input(), seated.assignments, SkinMode::rigid);
   EXPECT_EQ(modes.treatments[1].strongest, -1);
 }
+
+// ---- visibility
+// ------------------------------------------------------------------------------------
+
+TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
+  // A flat closed tube (x in [-0.5, 0.5], y in [0, 0.2], z in [-1, 1]) around joint a's bone,
+  // which runs inside it at x = 0.3; joint c's bone lies just above its top, across the middle. The
+  // middle of the bottom face is nearer c's bone (0.25) than a's (0.32), but a wall of skin stands
+  // between: the bottom is a's.
+  Scene s;
+  std::vector<Ring> rings;
+  for (int k = 0; k <= 20; ++k)
+    rings.push_back({Vec3(0, 0.1, -1 + 0.1 * k), Vec3(0.5, 0, 0), Vec3(0, 0.1, 0), 1.0});
+  // An odd ring and c's bone off the rings, so that no segment tested passes exactly through an
+  // edge or a vertex.
+  add_tube(s.mesh, rings, 15, false, {Vec3(0, 0.1, -1.05), Vec3(0, 0.1, 1.05)});
+  s.skeleton = skeleton({{"a", "", Vec3(0.3, 0.1, -0.9)},
+                         {"b", "a", Vec3(0.3, 0.1, 0.9)},
+                         {"c", "", Vec3(-0.4, 0.25, 0.03)},
+                         {"d", "c", Vec3(0.4, 0.25, 0.03)}});
+  // Each joint's local +y down its bone, as an imported rig's are.
+  const Quat to_z = Quat::FromTwoVectors(Vec3::UnitY(), Vec3::UnitZ());
+  const Quat to_x = Quat::FromTwoVectors(Vec3::UnitY(), Vec3::UnitX());
+  for (int j : {0, 1}) s.skeleton[j].orientation = to_z;
+  for (int j : {2, 3}) s.skeleton[j].orientation = to_x;
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  auto nearest_vertex = [&](const Vec3& q) {
+    std::size_t best = 0;
+    for (std::size_t v = 1; v < s.mesh.vertex_count(); ++v)
+      if ((s.mesh.positions[v].cast<double>() - q).norm() <
+          (s.mesh.positions[best].cast<double>() - q).norm())
+        best = v;
+    return best;
+  };
+  const std::size_t bottom = nearest_vertex(Vec3(0, 0, 0)), top = nearest_vertex(Vec3(0, 0.2, 0));
+  ASSERT_NE(bottom, top);
+  EXPECT_GT(weight_on(w[bottom], 0), 0.5) << "the bottom's middle sees only a's bone";
+  EXPECT_GT(weight_on(w[top], 2), 0.5) << "the top's middle sees c's bone, just above it";
+}
