@@ -82,28 +82,30 @@ std::uint32_t SegmentBlocker::build(std::uint32_t first, std::uint32_t count, in
   return index;
 }
 
-bool SegmentBlocker::hits(const Vec3& from, const Vec3& dir, std::uint32_t triangle,
-                          double skip) const {
+double SegmentBlocker::crossing(const Vec3& from, const Vec3& dir, std::uint32_t triangle,
+                                double skip) const {
   const auto& t = triangles_[triangle];
   const Vec3& a = positions_[t[0]];
   const Vec3 e1 = positions_[t[1]] - a, e2 = positions_[t[2]] - a;
   const Vec3 h = dir.cross(e2);
   const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;  // parallel, or a degenerate triangle
+  if (std::abs(det) < 1e-300) return 2;  // parallel, or a degenerate triangle
   const double inv = 1 / det;
   const Vec3 s = from - a;
   const double u = inv * s.dot(h);
-  if (u < 0 || u > 1) return false;
+  if (u < 0 || u > 1) return 2;
   const Vec3 q = s.cross(e1);
   const double v = inv * dir.dot(q);
-  if (v < 0 || u + v > 1) return false;
+  if (v < 0 || u + v > 1) return 2;
   const double along = inv * e2.dot(q);
-  return along > skip && along < 1 - 1e-6;
+  return along > skip && along < 1 - 1e-6 ? along : 2;
 }
 
-bool SegmentBlocker::blocked(const Vec3& from, const Vec3& to, double skip) const {
-  if (nodes_.empty()) return false;
-  const Vec3 dir = to - from;
+// Calls visit(triangle) for each triangle in a leaf whose box the segment meets, until visit
+// returns true.
+template <class Visit>
+void SegmentBlocker::walk(const Vec3& from, const Vec3& dir, Visit&& visit) const {
+  if (nodes_.empty()) return;
   // Each step takes one node off and puts at most two on, down at most kMaxDepth levels.
   std::array<std::uint32_t, 2 * kMaxDepth + 2> stack;
   std::size_t size = 0;
@@ -113,13 +115,39 @@ bool SegmentBlocker::blocked(const Vec3& from, const Vec3& to, double skip) cons
     if (!meets(node.lo, node.hi, from, dir)) continue;
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
-        if (hits(from, dir, order_[k], skip)) return true;
+        if (visit(order_[k])) return;
       continue;
     }
     stack[size++] = node.left;
     stack[size++] = node.right;
   }
-  return false;
+}
+
+bool SegmentBlocker::blocked(const Vec3& from, const Vec3& to, double skip) const {
+  const Vec3 dir = to - from;
+  bool found = false;
+  walk(from, dir, [&](std::uint32_t t) { return found = crossing(from, dir, t, skip) <= 1; });
+  return found;
+}
+
+double SegmentBlocker::first_crossing(const Vec3& from, const Vec3& to, double skip,
+                                      std::size_t* count) const {
+  const Vec3 dir = to - from;
+  std::vector<double> at;
+  walk(from, dir, [&](std::uint32_t t) {
+    const double c = crossing(from, dir, t, skip);
+    if (c <= 1) at.push_back(c);
+    return false;
+  });
+  std::sort(at.begin(), at.end());
+  if (count) {
+    // A segment through an edge or a vertex meets each triangle there at the same place: one
+    // crossing of the surface.
+    *count = 0;
+    for (std::size_t k = 0; k < at.size(); ++k)
+      if (k == 0 || at[k] - at[k - 1] > 1e-9) ++*count;
+  }
+  return at.empty() ? 1.0 : at.front();
 }
 
 }  // namespace autorig

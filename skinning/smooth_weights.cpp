@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -64,17 +65,52 @@ double leaf_length(const Skeleton& sk, int j, const Vec3& aim, double length) {
   return length;
 }
 
+// Where an axis from a point leaves the skin around it: the mesh's triangles (faces as fans) in a
+// SegmentBlocker, built when a leaf first asks.
+class SkinExits {
+ public:
+  SkinExits(const Mesh& mesh, double model_size) : reach_(2 * model_size) {
+    positions_.reserve(mesh.vertex_count());
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v)
+      positions_.push_back(rigid_detail::position(mesh, v));
+    for (std::size_t f = 0; f + 1 < mesh.face_start.size(); ++f) {
+      const std::uint32_t* fv = mesh.face_vertices.data() + mesh.face_start[f];
+      const std::uint32_t n = mesh.face_start[f + 1] - mesh.face_start[f];
+      for (std::uint32_t c = 1; c + 1 < n; ++c) triangles_.push_back({fv[0], fv[c], fv[c + 1]});
+    }
+    walls_ = std::make_unique<SegmentBlocker>(positions_, triangles_);
+  }
+
+  // The distance from `from` along the unit `aim` to the first surface, where `from` is inside
+  // (an odd number of crossings ahead of it: a closed skin around it); 0 where it is not.
+  double along(const Vec3& from, const Vec3& aim) const {
+    std::size_t crossings = 0;
+    const double t = walls_->first_crossing(from, from + reach_ * aim, 0.0, &crossings);
+    return crossings % 2 == 1 ? t * reach_ : 0.0;
+  }
+
+ private:
+  double reach_;  // past the far side of the model from anywhere in it
+  std::vector<Vec3> positions_;
+  std::vector<std::array<std::uint32_t, 3>> triangles_;
+  std::unique_ptr<SegmentBlocker> walls_;
+};
+
 // The bones that take weight, one or more segments per deforming joint. Where the rig's joints aim
 // down a local axis (bone_fit's aim axis: Blender's bones point down +Y), a joint's bone is that
 // axis: to each child along it, or where none lies along it (a hub whose children all branch off,
-// a leaf) a segment down the axis as long as its mean child (a leaf: as long as its parent's
-// bone). That is the bone the artist drew, and where the authoring tool's own bone heat would put
-// its weight: a frog's body hub that points up out of the body gets none of the belly. Without an
-// aim axis: bone_fit's segments. Where no joint has a bone, each deforming joint is a point.
+// a leaf) a segment down the axis as long as its mean child. A leaf's runs as far as its parent's
+// bone, or to where its axis leaves the skin around it where that is farther (a head to the top of
+// the skull, a jaw to the chin, a shin to the hoof: the distance back to the parent says little of
+// them), cut at a deforming joint ahead (leaf_length). That is the bone the artist drew, and where
+// the authoring tool's own bone heat would put its weight: a frog's body hub that points up out of
+// the body gets none of the belly. Without an aim axis: bone_fit's segments. Where no joint has a
+// bone, each deforming joint is a point.
 std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
   const Skeleton& sk = input.skeleton;
   const rigid_detail::Neighbours chain(sk, input.chains);
   const bone_fit::BoneModel model = bone_fit::build_bone_model(sk, chain, model_size);
+  std::optional<SkinExits> exits;
   std::vector<Segment> out;
   auto add = [&](int j, const Vec3& b) {
     const Vec3 a = sk[j].position;
@@ -114,7 +150,9 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
     if (counted > 0) {
       length /= counted;
     } else if (sk[j].parent >= 0) {
-      length = leaf_length(sk, j, aim, (sk[j].position - sk[sk[j].parent].position).norm());
+      if (!exits) exits.emplace(input.mesh, model_size);
+      const double to_parent = (sk[j].position - sk[sk[j].parent].position).norm();
+      length = leaf_length(sk, j, aim, std::max(to_parent, exits->along(sk[j].position, aim)));
     }
     // A joint with no length to go by (a root on its own: the detached feet of the Quaternius
     // mechs) is a point.
@@ -454,22 +492,38 @@ std::vector<SmoothInfluences> solve_shell(const RigidInput& input,
   return out;
 }
 
-// Per shell of `which`, its members' influences; all empty when no deforming joint has a bone.
-std::vector<std::vector<SmoothInfluences>> shell_weights(const RigidInput& input,
-                                                         const std::vector<std::uint32_t>& which,
-                                                         const SmoothOptions& options) {
-  std::vector<std::vector<SmoothInfluences>> out(which.size());
-  if (which.empty()) return out;
-  const double model_size = bone_fit::model_size(input.mesh);
-  const std::vector<Segment> bones = weight_bones(input, model_size);
-  if (bones.empty()) return out;
-  const bone_fit::ShellFaces faces = bone_fit::group_faces(input.mesh, input.shells);
-  parallel_ranges(which.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k)
-      out[k] = solve_shell(input, faces, bones, model_size, which[k], options);
-  });
-  return out;
-}
+// What every shell's solve shares: the bones and the shells' faces, made once a run (when a first
+// shell is solved), so that every shell blends over the same bones.
+class HeatSetup {
+ public:
+  explicit HeatSetup(const RigidInput& input) : input_(input) {}
+
+  // Per shell of `which`, its members' influences; all empty when no deforming joint has a bone.
+  std::vector<std::vector<SmoothInfluences>> solve(const std::vector<std::uint32_t>& which,
+                                                   const SmoothOptions& options) {
+    std::vector<std::vector<SmoothInfluences>> out(which.size());
+    if (which.empty()) return out;
+    if (!made_) {
+      model_size_ = bone_fit::model_size(input_.mesh);
+      bones_ = weight_bones(input_, model_size_);
+      faces_ = bone_fit::group_faces(input_.mesh, input_.shells);
+      made_ = true;
+    }
+    if (bones_.empty()) return out;
+    parallel_ranges(which.size(), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k)
+        out[k] = solve_shell(input_, faces_, bones_, model_size_, which[k], options);
+    });
+    return out;
+  }
+
+ private:
+  const RigidInput& input_;
+  bool made_ = false;
+  double model_size_ = 0;
+  std::vector<Segment> bones_;
+  bone_fit::ShellFaces faces_;
+};
 
 constexpr SmoothInfluences kNoInfluences{{{-1, 0.0f}, {-1, 0.0f}, {-1, 0.0f}, {-1, 0.0f}}};
 
@@ -488,7 +542,8 @@ std::vector<SmoothInfluences> smooth_weights(const RigidInput& input,
                                              const std::vector<std::uint32_t>& which,
                                              const SmoothOptions& options) {
   std::vector<SmoothInfluences> out(input.mesh.vertex_count(), kNoInfluences);
-  const std::vector<std::vector<SmoothInfluences>> by_shell = shell_weights(input, which, options);
+  const std::vector<std::vector<SmoothInfluences>> by_shell =
+      HeatSetup(input).solve(which, options);
   for (std::size_t k = 0; k < which.size(); ++k)
     for (std::size_t m = 0; m < by_shell[k].size(); ++m)
       out[input.shells.members[input.shells.start[which[k]] + m]] = by_shell[k][m];
@@ -581,11 +636,12 @@ std::vector<std::uint32_t> seated_pieces(const RigidInput& input,
 }
 
 // Each seated piece (seated_pieces) goes whole to the joint its own bone heat puts most on.
-void seat_pieces(const RigidInput& input, const std::vector<ShellAssignment>& assignments,
+void seat_pieces(const RigidInput& input, HeatSetup& heat,
+                 const std::vector<ShellAssignment>& assignments,
                  const std::vector<ForcedTreatment>& forced, const SmoothOptions& options,
                  std::vector<ShellTreatment>& treatments) {
   const std::vector<std::uint32_t> pieces = seated_pieces(input, treatments, forced);
-  const std::vector<std::vector<SmoothInfluences>> by_piece = shell_weights(input, pieces, options);
+  const std::vector<std::vector<SmoothInfluences>> by_piece = heat.solve(pieces, options);
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const std::uint32_t s = pieces[k];
     if (assignments[s].overridden) continue;  // an override named its joint
@@ -631,7 +687,8 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
     else
       out.treatments[s] = {false, "rigid: the rigid strategy is sure one joint moves it"};
   }
-  const std::vector<std::vector<SmoothInfluences>> by_shell = shell_weights(input, tried, options);
+  HeatSetup heat(input);
+  const std::vector<std::vector<SmoothInfluences>> by_shell = heat.solve(tried, options);
   std::vector<std::size_t> smooth;  // indices into tried
   for (std::size_t k = 0; k < tried.size(); ++k) {
     const std::uint32_t s = tried[k];
@@ -658,7 +715,7 @@ SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>
     smooth.push_back(k);
   }
   if (smooth.empty()) return out;
-  seat_pieces(input, assignments, forced, options, out.treatments);
+  seat_pieces(input, heat, assignments, forced, options, out.treatments);
   out.smooth = VertexInfluences(input.mesh.vertex_count());
   for (std::size_t k : smooth)
     for (std::size_t m = 0; m < by_shell[k].size(); ++m)

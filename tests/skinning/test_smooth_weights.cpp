@@ -672,3 +672,26 @@ TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
   EXPECT_GT(weight_on(w[bottom], 0), 0.5) << "the bottom's middle sees only a's bone";
   EXPECT_GT(weight_on(w[top], 2), 0.5) << "the top's middle sees c's bone, just above it";
 }
+
+TEST(SmoothWeights, ALeafsBoneRunsToWhereItsSkinEnds) {
+  // A capsule from y = 0 to 3 around a short chain: j0 at the bottom, the leaf j1 at y = 0.2 (a
+  // jaw, a head: its parent says its bone is 0.2 long, its skin says 3). Beside the capsule's top,
+  // outside it, runs the bone of another joint, q. The top's skin is j1's: its bone runs up the
+  // capsule to the skin's end, not 0.2 past the joint.
+  Scene s;
+  add_capsule(s.mesh, 0, 3, 0.3);
+  s.skeleton = skeleton({{"j0", "", Vec3(0, 0, 0)},
+                         {"j1", "j0", Vec3(0, 0.2, 0)},
+                         {"q", "", Vec3(0.8, 2.0, 0)},
+                         {"q_end", "q", Vec3(0.8, 3.0, 0)}});
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  std::size_t top_side = 0;
+  for (std::size_t v = 1; v < s.mesh.vertex_count(); ++v)
+    if ((s.mesh.positions[v].cast<double>() - Vec3(0.3, 2.8, 0)).norm() <
+        (s.mesh.positions[top_side].cast<double>() - Vec3(0.3, 2.8, 0)).norm())
+      top_side = v;
+  EXPECT_GT(weight_on(w[top_side], 1), 0.5) << "the top of j1's skin";
+  EXPECT_LT(weight_on(w[top_side], 2), 0.5);
+}
