@@ -81,12 +81,31 @@ class SkinExits {
     walls_ = std::make_unique<SegmentBlocker>(positions_, triangles_);
   }
 
-  // The distance from `from` along the unit `aim` to the first surface, where `from` is inside
-  // (an odd number of crossings ahead of it: a closed skin around it); 0 where it is not.
+  // Whether `p` is inside the skin: of seven rays from it, at least four cross the mesh an odd
+  // number of times (a ray may leave through a hole). The rays point in directions of no symmetry
+  // (a golden-angle spiral), so that a joint on a model's plane of symmetry, where the mesh has a
+  // line of edges, does not send them along it.
+  bool inside(const Vec3& p) const {
+    constexpr int kRays = 7;
+    int odd = 0;
+    for (int k = 0; k < kRays; ++k) {
+      const double z = 1 - (2 * k + 1) / static_cast<double>(kRays);
+      const double angle = 2.399963229728653 * (k + 0.5);  // the golden angle, radians
+      const double r = std::sqrt(1 - z * z);
+      const Vec3 dir(r * std::cos(angle), r * std::sin(angle), z);
+      std::size_t crossings = 0;
+      walls_->first_crossing(p, p + reach_ * dir, 0.0, &crossings);
+      odd += static_cast<int>(crossings % 2);
+    }
+    return 2 * odd > kRays;
+  }
+
+  // The distance from `from` along the unit `aim` to the first surface, where `from` is inside;
+  // 0 where it is not.
   double along(const Vec3& from, const Vec3& aim) const {
     std::size_t crossings = 0;
     const double t = walls_->first_crossing(from, from + reach_ * aim, 0.0, &crossings);
-    return crossings % 2 == 1 ? t * reach_ : 0.0;
+    return t < 1 && inside(from) ? t * reach_ : 0.0;
   }
 
  private:
@@ -99,7 +118,8 @@ class SkinExits {
 // The bones that take weight, one or more segments per deforming joint. Where the rig's joints aim
 // down a local axis (bone_fit's aim axis: Blender's bones point down +Y), a joint's bone is that
 // axis: to each child along it, or where none lies along it (a hub whose children all branch off,
-// a leaf) a segment down the axis as long as its mean child. A leaf's runs as far as its parent's
+// a leaf) a segment down the axis as long as its mean child; such a hub outside the skin gets no
+// bone. A leaf's runs as far as its parent's
 // bone, or to where its axis leaves the skin around it where that is farther (a head to the top of
 // the skull, a jaw to the chin, a shin to the hoof: the distance back to the parent says little of
 // them), cut at a deforming joint ahead (leaf_length). That is the bone the artist drew, and where
@@ -149,6 +169,10 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
     if (along) continue;
     if (counted > 0) {
       length /= counted;
+      // A hub outside the skin is a handle (the `Body` control above a Quaternius animal): its
+      // bone would lie in the air over the skin, and the artists leave it without weight.
+      if (!exits) exits.emplace(input.mesh, model_size);
+      if (!exits->inside(sk[j].position)) continue;
     } else if (sk[j].parent >= 0) {
       if (!exits) exits.emplace(input.mesh, model_size);
       const double to_parent = (sk[j].position - sk[sk[j].parent].position).norm();

@@ -695,3 +695,25 @@ TEST(SmoothWeights, ALeafsBoneRunsToWhereItsSkinEnds) {
   EXPECT_GT(weight_on(w[top_side], 1), 0.5) << "the top of j1's skin";
   EXPECT_LT(weight_on(w[top_side], 2), 0.5);
 }
+
+TEST(SmoothWeights, AHubOutsideTheSkinGetsNoBone) {
+  // A capsule from y = 0 to 2 around two chains up +y (a, a2, a3 at y = 0.2, 0.8, 1.4; b, b2 at
+  // 1.8, 2.1), a and b children of a handle just above the capsule's top (z = 0.5; the top is at
+  // z = 0.3). Every joint's local +y is world +y (the chain's aim axis), so the handle's children
+  // are both off its axis. (The handle sits under a root, which places the rig.)
+  // A bone for the handle would run in the air just over the top, nearer the top's skin than the
+  // bones inside: the handle gets none.
+  Scene s;
+  add_capsule(s.mesh, 0, 2, 0.3);
+  s.skeleton = skeleton({{"root", "", Vec3(0, 0, 0)},
+                         {"handle", "root", Vec3(0, 1, 0.5)},
+                         {"a", "handle", Vec3(0, 0.2, 0)},
+                         {"a2", "a", Vec3(0, 0.8, 0)},
+                         {"a3", "a2", Vec3(0, 1.4, 0)},
+                         {"b", "handle", Vec3(0, 1.8, 0)},
+                         {"b2", "b", Vec3(0, 2.1, 0)}});
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  for (std::size_t v = 0; v < w.size(); ++v) EXPECT_EQ(weight_on(w[v], 1), 0.0) << "vertex " << v;
+}
