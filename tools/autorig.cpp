@@ -1,11 +1,14 @@
 // autorig: build rigs from JSON templates and rigid-skin meshes to them on the command line. main
 // only wires the subcommands (each in tools/cli/) and turns failures into the documented exit codes
 // and one-line errors.
+#include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
+#include <sys/mman.h>
 #endif
 
 #include <CLI/CLI.hpp>
@@ -49,12 +52,31 @@ int run(const Action& action) {
 // and returns it to the system when it is freed, so each stage pays again for the kernel to hand
 // over and zero its pages (a fifth of `skin`'s time at 10^6 vertices, bench_skin). Keeping freed
 // memory in the process for reuse costs nothing in peak memory, since the stages do not overlap.
+//
+// The heap is also put on transparent huge pages where the system allows them on request
+// (/sys/kernel/mm/transparent_hugepage/enabled: madvise, Debian's default): each first touch of a
+// page is a fault into the kernel, dear on a virtual machine, and a 2 MiB page takes one fault
+// where 4 KiB pages take 512. glibc advises its heap itself only when told so before the program
+// starts (GLIBC_TUNABLES=glibc.malloc.hugetlb=1), so the heap is grown here by one block of
+// address space, advised, and the block freed: later allocations are carved from it, and the trim
+// threshold keeps it. Nothing of it is touched until used, so it costs no memory. At 10^6
+// vertices this takes `skin` from 0.43 s to 0.30 s, best of 10 (docs/rigid-skinning.md, "Speed:
+// the heap on huge pages").
 void keep_freed_memory() {
 #if defined(__GLIBC__)
   constexpr int big = 1 << 30;
   mallopt(M_MMAP_THRESHOLD, big);  // large blocks from the heap, not from fresh mappings
   mallopt(M_TRIM_THRESHOLD, big);  // and not given back to the system when freed
   mallopt(M_TOP_PAD, 64 << 20);    // the heap grows in steps of 64 MiB, not page by page
+  constexpr std::size_t advised = std::size_t{512} << 20;
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  if (void* block = std::malloc(advised)) {
+    const auto at = reinterpret_cast<std::uintptr_t>(block);
+    const std::uintptr_t first = (at + huge - 1) & ~(huge - 1), last = (at + advised) & ~(huge - 1);
+    if (last > first)
+      madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // a hint: may fail
+    std::free(block);
+  }
 #endif
 }
 
