@@ -16,9 +16,9 @@
 
 #include "skinning/bone_model.h"
 #include "skinning/parallel.h"
-#include "skinning/segment_blocker.h"
 #include "skinning/spatial_grid.h"
 #include "skinning/surface_samples.h"
+#include "skinning/triangle_distance.h"
 
 namespace autorig {
 namespace {
@@ -66,7 +66,7 @@ double leaf_length(const Skeleton& sk, int j, const Vec3& aim, double length) {
 }
 
 // Where an axis from a point leaves the skin around it: the mesh's triangles (faces as fans) in a
-// SegmentBlocker, built when a leaf first asks.
+// TriangleTree, built when a hub or leaf first asks.
 class SkinExits {
  public:
   SkinExits(const Mesh& mesh, double model_size) : reach_(2 * model_size) {
@@ -78,7 +78,7 @@ class SkinExits {
       const std::uint32_t n = mesh.face_start[f + 1] - mesh.face_start[f];
       for (std::uint32_t c = 1; c + 1 < n; ++c) triangles_.push_back({fv[0], fv[c], fv[c + 1]});
     }
-    walls_ = std::make_unique<SegmentBlocker>(positions_, triangles_);
+    walls_ = std::make_unique<TriangleTree>(positions_, triangles_);
   }
 
   // Whether `p` is inside the skin: of seven rays from it, at least four cross the mesh an odd
@@ -103,16 +103,16 @@ class SkinExits {
   // The distance from `from` along the unit `aim` to the first surface, where `from` is inside;
   // 0 where it is not.
   double along(const Vec3& from, const Vec3& aim) const {
-    std::size_t crossings = 0;
-    const double t = walls_->first_crossing(from, from + reach_ * aim, 0.0, &crossings);
-    return t < 1 && inside(from) ? t * reach_ : 0.0;
+    if (!inside(from)) return 0.0;
+    const double t = walls_->first_crossing(from, from + reach_ * aim, 0.0);
+    return t < 1 ? t * reach_ : 0.0;
   }
 
  private:
   double reach_;  // past the far side of the model from anywhere in it
   std::vector<Vec3> positions_;
   std::vector<std::array<std::uint32_t, 3>> triangles_;
-  std::unique_ptr<SegmentBlocker> walls_;
+  std::unique_ptr<TriangleTree> walls_;
 };
 
 // The bones that take weight, one or more segments per deforming joint. Where the rig's joints aim
@@ -284,13 +284,22 @@ Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, do
   const std::size_t n = surface.positions.size();
   out.h.resize(n);
   out.nearest.resize(n);
-  const SegmentBlocker walls(surface.positions, surface.triangles);
+  const TriangleTree walls(surface.positions, surface.triangles);
   parallel_ranges(n, [&](std::size_t begin, std::size_t end) {
-    std::vector<std::pair<double, std::size_t>> by_distance(bones.size());  // distance, bone
+    std::vector<double> d(bones.size());
+    std::vector<std::pair<double, std::size_t>> by_distance;  // distance, bone
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3& p = surface.positions[i];
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t b = 0; b < bones.size(); ++b) {
+        d[b] = bone_fit::segment_distance(p, bones[b]);
+        nearest = std::min(nearest, d[b]);
+      }
+      // Only the bones that the two loops below may reach, nearest first.
+      const double reach = std::max(kVisibleWithin * nearest, kNearest * model_size) * (1 + kTie);
+      by_distance.clear();
       for (std::size_t b = 0; b < bones.size(); ++b)
-        by_distance[b] = {bone_fit::segment_distance(p, bones[b]), b};
+        if (d[b] <= reach) by_distance.push_back({d[b], b});
       std::sort(by_distance.begin(), by_distance.end());
       // The nearest bone the vertex sees (Baran and Popovic's visibility: the segment to it
       // crosses no surface) among those within kVisibleWithin of the nearest; where it sees

@@ -1,5 +1,5 @@
 // The referee's point-to-triangle distance and a bounding-volume hierarchy to find the nearest
-// triangle (see triangle_distance.h).
+// triangle and the triangles a segment crosses (see triangle_distance.h).
 #include "skinning/triangle_distance.h"
 
 #include <algorithm>
@@ -31,6 +31,23 @@ double box_distance_squared(const Vec3& p, const Vec3& lo, const Vec3& hi) {
     d += e * e;
   }
   return d;
+}
+
+// Whether the segment from + t * dir, t in [0, 1], meets the box.
+bool meets(const Vec3& lo, const Vec3& hi, const Vec3& from, const Vec3& dir) {
+  double t0 = 0, t1 = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(dir[a]) < 1e-300) {
+      if (from[a] < lo[a] || from[a] > hi[a]) return false;
+      continue;
+    }
+    double near = (lo[a] - from[a]) / dir[a], far = (hi[a] - from[a]) / dir[a];
+    if (near > far) std::swap(near, far);
+    t0 = std::max(t0, near);
+    t1 = std::min(t1, far);
+    if (t0 > t1) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -145,6 +162,73 @@ double TriangleTree::nearest(const Vec3& p, double enough) const {
     }
   }
   return best;
+}
+
+double TriangleTree::crossing(const Vec3& from, const Vec3& dir, std::uint32_t triangle,
+                              double skip) const {
+  const auto& t = triangles_[triangle];
+  const Vec3& a = positions_[t[0]];
+  const Vec3 e1 = positions_[t[1]] - a, e2 = positions_[t[2]] - a;
+  const Vec3 h = dir.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-300) return 2;  // parallel, or a degenerate triangle
+  const double inv = 1 / det;
+  const Vec3 s = from - a;
+  const double u = inv * s.dot(h);
+  if (u < 0 || u > 1) return 2;
+  const Vec3 q = s.cross(e1);
+  const double v = inv * dir.dot(q);
+  if (v < 0 || u + v > 1) return 2;
+  const double along = inv * e2.dot(q);
+  return along > skip && along < 1 - 1e-6 ? along : 2;
+}
+
+template <class Visit>
+void TriangleTree::walk(const Vec3& from, const Vec3& dir, Visit&& visit) const {
+  if (nodes_.empty()) return;
+  // The median split halves a node's triangles, so the tree is at most 33 levels deep for 2^32
+  // of them; each step takes one node off and puts at most two on.
+  std::array<std::uint32_t, 64> stack;
+  std::size_t size = 0;
+  stack[size++] = 0;
+  while (size > 0) {
+    const Node& node = nodes_[stack[--size]];
+    if (!meets(node.lo, node.hi, from, dir)) continue;
+    if (node.count > 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
+        if (visit(order_[k])) return;
+      continue;
+    }
+    stack[size++] = node.left;
+    stack[size++] = node.right;
+  }
+}
+
+bool TriangleTree::blocked(const Vec3& from, const Vec3& to, double skip) const {
+  const Vec3 dir = to - from;
+  bool found = false;
+  walk(from, dir, [&](std::uint32_t t) { return found = crossing(from, dir, t, skip) <= 1; });
+  return found;
+}
+
+double TriangleTree::first_crossing(const Vec3& from, const Vec3& to, double skip,
+                                    std::size_t* count) const {
+  const Vec3 dir = to - from;
+  std::vector<double> at;
+  walk(from, dir, [&](std::uint32_t t) {
+    const double c = crossing(from, dir, t, skip);
+    if (c <= 1) at.push_back(c);
+    return false;
+  });
+  std::sort(at.begin(), at.end());
+  if (count) {
+    // A segment through an edge or a vertex meets each triangle there at the same place: one
+    // crossing of the surface.
+    *count = 0;
+    for (std::size_t k = 0; k < at.size(); ++k)
+      if (k == 0 || at[k] - at[k - 1] > 1e-9) ++*count;
+  }
+  return at.empty() ? 1.0 : at.front();
 }
 
 }  // namespace autorig

@@ -165,6 +165,16 @@ double weight_on(const SmoothInfluences& w, int joint) {
   return 0;
 }
 
+// The mesh's vertex nearest q (the first of equally near ones).
+std::size_t nearest_vertex(const Mesh& mesh, const Vec3& q) {
+  std::size_t best = 0;
+  for (std::size_t v = 1; v < mesh.vertex_count(); ++v)
+    if ((mesh.positions[v].cast<double>() - q).norm() <
+        (mesh.positions[best].cast<double>() - q).norm())
+      best = v;
+  return best;
+}
+
 std::size_t influence_count(const SmoothInfluences& w) {
   return static_cast<std::size_t>(
       std::count_if(w.begin(), w.end(), [](const Influence& i) { return i.joint >= 0; }));
@@ -659,15 +669,8 @@ TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
   s.finish();
   const auto w = s.weights();
   expect_valid(s, w);
-  auto nearest_vertex = [&](const Vec3& q) {
-    std::size_t best = 0;
-    for (std::size_t v = 1; v < s.mesh.vertex_count(); ++v)
-      if ((s.mesh.positions[v].cast<double>() - q).norm() <
-          (s.mesh.positions[best].cast<double>() - q).norm())
-        best = v;
-    return best;
-  };
-  const std::size_t bottom = nearest_vertex(Vec3(0, 0, 0)), top = nearest_vertex(Vec3(0, 0.2, 0));
+  const std::size_t bottom = nearest_vertex(s.mesh, Vec3(0, 0, 0)),
+                    top = nearest_vertex(s.mesh, Vec3(0, 0.2, 0));
   ASSERT_NE(bottom, top);
   EXPECT_GT(weight_on(w[bottom], 0), 0.5) << "the bottom's middle sees only a's bone";
   EXPECT_GT(weight_on(w[top], 2), 0.5) << "the top's middle sees c's bone, just above it";
@@ -687,11 +690,7 @@ TEST(SmoothWeights, ALeafsBoneRunsToWhereItsSkinEnds) {
   s.finish();
   const auto w = s.weights();
   expect_valid(s, w);
-  std::size_t top_side = 0;
-  for (std::size_t v = 1; v < s.mesh.vertex_count(); ++v)
-    if ((s.mesh.positions[v].cast<double>() - Vec3(0.3, 2.8, 0)).norm() <
-        (s.mesh.positions[top_side].cast<double>() - Vec3(0.3, 2.8, 0)).norm())
-      top_side = v;
+  const std::size_t top_side = nearest_vertex(s.mesh, Vec3(0.3, 2.8, 0));
   EXPECT_GT(weight_on(w[top_side], 1), 0.5) << "the top of j1's skin";
   EXPECT_LT(weight_on(w[top_side], 2), 0.5);
 }

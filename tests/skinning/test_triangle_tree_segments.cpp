@@ -1,7 +1,8 @@
-// SegmentBlocker (skinning/segment_blocker.h): segments through a closed box's faces are blocked,
-// segments that stop short of a face, run beside the box or stay inside it are not; a segment from
-// a vertex of the surface is not blocked by the triangles that vertex lies on; and a surface of
-// many triangles (the hierarchy's inner nodes) answers as testing every triangle would.
+// TriangleTree's segment queries (skinning/triangle_distance.h): segments through a closed box's
+// faces are blocked, segments that stop short of a face, run beside the box or stay inside it are
+// not; a segment from a vertex of the surface is not blocked by the triangles that vertex lies on;
+// and a surface of many triangles (the hierarchy's inner nodes) answers as testing every triangle
+// would.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "skinning/segment_blocker.h"
+#include "skinning/triangle_distance.h"
 
-using autorig::SegmentBlocker;
+using autorig::TriangleTree;
 using autorig::Vec3;
 using Triangles = std::vector<std::array<std::uint32_t, 3>>;
 
@@ -33,11 +34,11 @@ void unit_cube(std::vector<Vec3>& positions, Triangles& triangles) {
 
 }  // namespace
 
-TEST(SegmentBlocker, AFaceBetweenTheEndsBlocks) {
+TEST(TriangleTreeSegments, AFaceBetweenTheEndsBlocks) {
   std::vector<Vec3> positions;
   Triangles triangles;
   unit_cube(positions, triangles);
-  const SegmentBlocker walls(positions, triangles);
+  const TriangleTree walls(positions, triangles);
   EXPECT_TRUE(walls.blocked(Vec3(0.3, 0.4, 0.5), Vec3(0.3, 0.4, 1.5), 0));   // out through the top
   EXPECT_TRUE(walls.blocked(Vec3(-1, 0.3, 0.6), Vec3(2, 0.3, 0.6), 0));      // right through
   EXPECT_FALSE(walls.blocked(Vec3(0.3, 0.4, 0.2), Vec3(0.6, 0.7, 0.8), 0));  // inside
@@ -46,19 +47,19 @@ TEST(SegmentBlocker, AFaceBetweenTheEndsBlocks) {
   EXPECT_FALSE(walls.blocked(Vec3(-1, 2, 0.5), Vec3(2, 2, 0.5), 0));         // beside it
 }
 
-TEST(SegmentBlocker, AVertexsOwnTrianglesDoNotBlockIt) {
+TEST(TriangleTreeSegments, AVertexsOwnTrianglesDoNotBlockIt) {
   std::vector<Vec3> positions;
   Triangles triangles;
   unit_cube(positions, triangles);
-  const SegmentBlocker walls(positions, triangles);
+  const TriangleTree walls(positions, triangles);
   // From the corner (1, 1, 1) into the cube and out of the far corner's faces.
   EXPECT_FALSE(walls.blocked(Vec3(1, 1, 1), Vec3(0.5, 0.5, 0.5), 1e-3));
   EXPECT_TRUE(walls.blocked(Vec3(1, 1, 1), Vec3(-0.5, 0.3, 0.2), 1e-3));
 }
 
-TEST(SegmentBlocker, ManyTrianglesAnswerAsTestingEveryOne) {
+TEST(TriangleTreeSegments, ManyTrianglesAnswerAsTestingEveryOne) {
   // Random small triangles in a box; the hierarchy's answer for random segments against one
-  // SegmentBlocker per triangle (a leaf each, so no hierarchy).
+  // TriangleTree per triangle (a leaf each, so no hierarchy).
   std::mt19937 random(7);
   std::uniform_real_distribution<double> in(0, 10), offset(-0.5, 0.5);
   std::vector<Vec3> positions;
@@ -69,8 +70,8 @@ TEST(SegmentBlocker, ManyTrianglesAnswerAsTestingEveryOne) {
       positions.push_back(c + Vec3(offset(random), offset(random), offset(random)));
     triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
   }
-  const SegmentBlocker all(positions, triangles);
-  std::vector<SegmentBlocker> each;
+  const TriangleTree all(positions, triangles);
+  std::vector<TriangleTree> each;
   std::vector<Triangles> one(triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) one[t] = {triangles[t]};
   for (std::size_t t = 0; t < triangles.size(); ++t) each.emplace_back(positions, one[t]);
@@ -78,7 +79,7 @@ TEST(SegmentBlocker, ManyTrianglesAnswerAsTestingEveryOne) {
   for (int k = 0; k < 300; ++k) {
     const Vec3 a(in(random), in(random), in(random)), b(in(random), in(random), in(random));
     bool any = false;
-    for (const SegmentBlocker& e : each) any = any || e.blocked(a, b, 0);
+    for (const TriangleTree& e : each) any = any || e.blocked(a, b, 0);
     EXPECT_EQ(all.blocked(a, b, 0), any) << "segment " << k;
     blocked += any;
   }
