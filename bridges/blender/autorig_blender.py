@@ -11,7 +11,8 @@ PYTHONPATH unless started with --python-use-system-env.
 The mesh goes over in Blender's own vertex order (mesh.vertices, polygons as n-gons), so vertex i's
 groups are autorig's weights for vertex i. Templates are Y-up (as glTF and OBJ files): with "Template
 up axis" Y (the default) the mesh is handed to autorig in Y-up and the bones are made in Blender's Z-up,
-as Blender's OBJ and glTF importers convert. Scripts can call skin_mesh_object() directly.
+as Blender's OBJ and glTF importers convert. Scripts can call skin_mesh_object() and import_gltf()
+(Blender's glTF importer with the numpy.bool patch Debian's numpy needs) directly.
 """
 
 bl_info = {
@@ -261,6 +262,26 @@ def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None
     return armature_object, result
 
 
+# ---- glTF: Debian's Blender 3.4 importer and Debian's numpy
+
+def patch_numpy_for_gltf():
+    """Blender 3.4's glTF importer uses numpy.bool, an alias numpy 1.24 (Debian's) removed: give it
+    back as the builtin bool it was, only where numpy lacks it. Returns True when it patched."""
+    if "bool" in numpy.__dict__:
+        return False
+    numpy.bool = bool
+    return True
+
+
+def import_gltf(filepath, **options):
+    """Blender's glTF importer (bpy.ops.import_scene.gltf) with the numpy patch applied first.
+    Returns the objects it made."""
+    patch_numpy_for_gltf()
+    before = set(bpy.data.objects)
+    bpy.ops.import_scene.gltf(filepath=filepath, **options)
+    return [o for o in bpy.data.objects if o not in before]
+
+
 # ---- user interface
 
 def strategy_items(self, context):
@@ -364,6 +385,7 @@ classes = (AutorigSettings, OBJECT_OT_autorig_skin, VIEW3D_PT_autorig, AutorigPr
 
 
 def register():
+    patch_numpy_for_gltf()  # so that File > Import > glTF 2.0 works too while the add-on is enabled
     for c in classes:
         bpy.utils.register_class(c)
     bpy.types.Scene.autorig = PointerProperty(type=AutorigSettings)

@@ -3,7 +3,7 @@
 # The script exits 1 when a check fails. Where blender is not installed each test only says so and
 # counts as skipped. The tests share the example creature with the Python tests (make_example).
 find_program(AUTORIG_BLENDER blender)
-foreach(case template armature smooth gltf)
+foreach(case template armature smooth gltf gltf_numpy)
   if(AUTORIG_BLENDER)
     add_test(NAME blender.${case}
       COMMAND ${AUTORIG_BLENDER} -b --factory-startup --python-exit-code 1
@@ -13,6 +13,7 @@ foreach(case template armature smooth gltf)
               --source-dir ${PROJECT_SOURCE_DIR}
               --example-dir ${AUTORIG_BRIDGES_EXAMPLE_DIR}
               --shared-dir ${AUTORIG_SHARED_DIR}
+              --out-dir ${CMAKE_CURRENT_BINARY_DIR}/${case}
               --case ${case})
     set_tests_properties(blender.${case} PROPERTIES
       FIXTURES_REQUIRED autorig_example_creature

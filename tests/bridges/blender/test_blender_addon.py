@@ -34,9 +34,13 @@ parser.add_argument("--module-dir", required=True)
 parser.add_argument("--source-dir", required=True)
 parser.add_argument("--example-dir", default="")
 parser.add_argument("--shared-dir", default="")
-parser.add_argument("--case", required=True, choices=["template", "armature", "smooth", "gltf"])
+parser.add_argument("--out-dir", default="")
+CASES = ["template", "armature", "smooth", "gltf", "gltf_numpy"]
+parser.add_argument("--case", required=True, choices=CASES)
 ARGS = parser.parse_args(argv)
 sys.dont_write_bytecode = True  # no __pycache__ beside the add-on in the source tree
+# Whether numpy has numpy.bool of its own (Debian's 1.24 has not), before the add-on may patch it.
+NUMPY_HAS_BOOL = "bool" in numpy.__dict__
 
 # The add-on as a user installs it: enabled through addon_utils, the module found through its preference.
 sys.path.insert(0, ARGS.addon_dir)
@@ -291,10 +295,7 @@ def case_template():
 
 
 def import_gltf(path):
-    numpy.bool = bool  # Blender 3.4's importer uses the alias numpy 1.24 removed; only in this test
-    before = set(bpy.data.objects)
-    bpy.ops.import_scene.gltf(filepath=path)
-    return [o for o in bpy.data.objects if o not in before]
+    return autorig_blender.import_gltf(path)  # with the numpy patch Debian's Blender 3.4 needs
 
 
 def y_up_to_z_up(points):
@@ -511,16 +512,54 @@ def case_gltf():
            f"({len(positions)} in autorig's file); by position against autorig's weights: {totals}")
 
 
+def out_dir():
+    folder = ARGS.out_dir or tempfile.mkdtemp(prefix="autorig_blender_")
+    os.makedirs(folder, exist_ok=True)
+    return folder
+
+
+def case_gltf_numpy():
+    """Debian's Blender 3.4 glTF importer with Debian's numpy: without numpy.bool it fails; the add-on's
+    import_gltf (and Blender's own operator, once the add-on is enabled) imports an autorig .glb."""
+    path, positions, faces = example_mesh()
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    glb = os.path.join(out_dir(), "creature_numpy.glb")
+    autorig.rigid_skin(autorig.read_mesh(path), rig).write_glb(glb)
+    if NUMPY_HAS_BOOL:
+        report(f"numpy {numpy.__version__} has numpy.bool: the patch is not needed here; importing anyway")
+    else:
+        check("bool" in numpy.__dict__, "enabling the add-on did not give numpy its bool")
+        del numpy.bool  # as a fresh Blender has it: the importer fails
+        try:
+            bpy.ops.import_scene.gltf(filepath=glb)
+            failed = None
+        except Exception as e:
+            failed = str(e)
+        check(failed is not None and "bool" in failed, f"without numpy.bool the importer gave {failed!r}")
+        report(f"numpy {numpy.__version__} without numpy.bool: Blender's glTF importer fails: "
+               f"{(failed or '').strip().splitlines()[-1:]}")
+        reset_scene()
+    objects = autorig_blender.import_gltf(glb)
+    arms = [o for o in objects if o.type == 'ARMATURE']
+    meshes = [o for o in objects if o.type == 'MESH']
+    check(len(arms) == 1 and len(meshes) == 1 and len(arms[0].data.bones) == len(rig),
+          f"import_gltf: {len(arms)} armatures, {len(meshes)} meshes")
+    report(f"glTF import through the add-on: {len(arms[0].data.bones) if arms else 0} bones, "
+           f"{len(meshes[0].data.vertices) if meshes else 0} vertices")
+    # Enabling the add-on (as at start-up) patches numpy for File > Import too.
+    if not NUMPY_HAS_BOOL:
+        del numpy.bool
+        reset_scene()
+        bpy.ops.import_scene.gltf(filepath=glb)
+        check(len([o for o in bpy.data.objects if o.type == 'ARMATURE']) == 1,
+              "Blender's own glTF operator after enabling the add-on")
+        report("Blender's own glTF operator imports it once the add-on is enabled")
+
+
 def main():
     try:
-        if ARGS.case == "template":
-            case_template()
-        elif ARGS.case == "armature":
-            case_armature_models()
-        elif ARGS.case == "smooth":
-            case_smooth()
-        else:
-            case_gltf()
+        {"template": case_template, "armature": case_armature_models, "smooth": case_smooth, "gltf": case_gltf,
+         "gltf_numpy": case_gltf_numpy}[ARGS.case]()
     except SystemExit:
         raise
     except Exception:
