@@ -3,7 +3,7 @@
 # The script exits 1 when a check fails. Where blender is not installed each test only says so and
 # counts as skipped. The tests share the example creature with the Python tests (make_example).
 find_program(AUTORIG_BLENDER blender)
-foreach(case template armature smooth gltf gltf_numpy)
+foreach(case template armature smooth gltf obj_import rerun overrides mirror gltf_numpy)
   if(AUTORIG_BLENDER)
     add_test(NAME blender.${case}
       COMMAND ${AUTORIG_BLENDER} -b --factory-startup --python-exit-code 1

@@ -2,7 +2,7 @@
 
     blender -b --factory-startup --python-exit-code 1 --python test_blender_addon.py -- \
         --addon-dir bridges/blender --module-dir build/bridges/python --source-dir . \
-        --example-dir build/tests/bridges/example --shared-dir ../shared --case template|armature|gltf
+        --example-dir build/tests/bridges/example --shared-dir ../shared --out-dir DIR --case CASE
 
 Cases:
   template  the example creature (or a mesh the test makes) with configs/brachur.json: the add-on
@@ -13,10 +13,18 @@ Cases:
             the file, vertices matched by position, where Blender's rest pose is the file's bind pose
             and the mesh is one of the file's skinned meshes);
   gltf      a .glb written by autorig, imported with Blender's own glTF importer: joints and weights
-            arrive intact (vertices matched by position, since the importer may split or merge).
+            arrive intact (vertices matched by position, since the importer may split or merge);
+  obj_import  a Y-up OBJ of separate boxes through Blender's OBJ importers (which turn the object, not
+            its vertices): the armature sits on the mesh, every box on autorig's bone for it;
+  rerun     the operator run again replaces its armature, modifier and vertex groups;
+  overrides an override that matches no shell is an operator warning and in the result;
+  mirror    .L/.R bone names: left bones flip to mirrored right twins, Paste Flipped mirrors a pose,
+            end markers are their parents' tails;
+  gltf_numpy  a .glb imported through the add-on with Debian's numpy (which lacks numpy.bool).
 Exits 0 when every check holds, 1 otherwise (sys.exit, and --python-exit-code for an uncaught error)."""
 
 import argparse
+import json
 import math
 import os
 import sys
@@ -35,7 +43,7 @@ parser.add_argument("--source-dir", required=True)
 parser.add_argument("--example-dir", default="")
 parser.add_argument("--shared-dir", default="")
 parser.add_argument("--out-dir", default="")
-CASES = ["template", "armature", "smooth", "gltf", "gltf_numpy"]
+CASES = ["template", "armature", "smooth", "gltf", "obj_import", "rerun", "overrides", "mirror", "gltf_numpy"]
 parser.add_argument("--case", required=True, choices=CASES)
 ARGS = parser.parse_args(argv)
 sys.dont_write_bytecode = True  # no __pycache__ beside the add-on in the source tree
@@ -212,14 +220,72 @@ def joints_with_shells(result, joint_names, count):
     return [joint_names[j] for j in used[::step]][:count]
 
 
+def end_markers(skeleton):
+    """A template chain's end markers (finger_L_end, a leg's toe), by autorig's rule: a module's joint
+    that nothing hangs from and that follows its chain's previous joint."""
+    by_id = {j["id"]: j for j in skeleton["joints"]}
+    parents = {j["parent"] for j in skeleton["joints"]}
+    return {j["id"] for j in skeleton["joints"] if j["module"] and j["id"] not in parents and
+            j["previous"] != j["id"] and by_id[j["previous"]]["next"] == j["id"]}
+
+
+def expected_blender_names(skeleton):
+    """The Blender names of the default naming's ids ({name}_{side}_{index}, sides L/R/C): the side
+    label of a left or right joint becomes a .L/.R suffix, centre joints keep their ids."""
+    out = {}
+    for j in skeleton["joints"]:
+        label = {"left": "L", "right": "R"}.get(j["side"])
+        if label is None:
+            out[j["id"]] = j["id"]
+            continue
+        parts = j["id"].split("_")
+        parts.remove(label)
+        out[j["id"]] = "_".join(parts) + "." + label
+    return out
+
+
+def check_bones_equal_skeleton(arm, skeleton, names, label, weighted=()):
+    """The armature's bones are the skeleton's joints (by their Blender names) less the chain end
+    markers that carry no weight (not in `weighted`), with the same parents and deform flags, heads (world space) at the joints turned to
+    Z-up; each end marker is its parent's tail."""
+    bones = arm.data.bones
+    markers = end_markers(skeleton) - set(weighted)
+    wanted = sorted(names[j["id"]] for j in skeleton["joints"] if j["id"] not in markers)
+    check(sorted(b.name for b in bones) == wanted,
+          f"{label}: bones {sorted(b.name for b in bones)[:8]}... differ from the joints {wanted[:8]}...")
+    worst = 0.0
+    by_id = {j["id"]: j for j in skeleton["joints"]}
+    for j in skeleton["joints"]:
+        x, y, z = j["position"]
+        where = Vector((x, -z, y))
+        if j["id"] in markers:
+            parent = bones.get(names[j["parent"]])
+            if check(parent is not None, f"{label}: no bone for {j['parent']}, the parent of {j['id']}"):
+                worst = max(worst, (arm.matrix_world @ parent.tail_local - where).length)
+            continue
+        bone = bones.get(names[j["id"]])
+        if not check(bone is not None, f"{label}: no bone {names[j['id']]} for {j['id']}"):
+            continue
+        parent = names[j["parent"]] if j["parent"] is not None else None
+        check((bone.parent.name if bone.parent else None) == parent, f"{label}: bone {bone.name}: parent differs")
+        worst = max(worst, (arm.matrix_world @ bone.head_local - where).length)
+        check(bone.use_deform == j["deform"], f"{label}: bone {bone.name}: deform differs")
+    check(worst < 1e-4, f"{label}: bone heads (or end tails) differ from the joint positions by up to {worst}")
+    report(f"{label}: {len(bones)} bones for {len(by_id)} joints ({len(markers)} end markers as tails); names, "
+           f"parents and heads equal the skeleton's (largest difference {worst:.2g})")
+
+
 # ---- cases
 
 def case_template():
     path, positions, faces = example_mesh()
-    # Blender is Z-up: the Y-up creature as Blender's OBJ importer would bring it in.
+    # Blender is Z-up: the Y-up creature turned to Z-up in world space, its vertices stored in an object
+    # that is moved and turned (the add-on must read them through the object's world matrix).
     z_up = [[x, -z, y] for x, y, z in positions]
-    obj = make_mesh_object("creature", z_up, faces)
-    obj.matrix_world = Matrix.Translation((0.5, -2.0, 1.0)) @ Matrix.Rotation(math.radians(30), 4, 'Z')
+    placement = Matrix.Translation((0.5, -2.0, 1.0)) @ Matrix.Rotation(math.radians(30), 4, 'Z')
+    local = autorig_blender.transform_points(placement.inverted(), numpy.array(z_up)).tolist()
+    obj = make_mesh_object("creature", local, faces)
+    obj.matrix_world = placement
     select_only(obj)
     bpy.context.scene.autorig.source = 'TEMPLATE'
     # A broken template: the operator refuses with autorig's message and changes nothing.
@@ -244,35 +310,25 @@ def case_template():
     arm = obj.parent
     if not check(arm is not None and arm.type == 'ARMATURE', "the mesh is not parented to a new armature"):
         return
-    check(numpy.allclose(numpy.array(arm.matrix_world), numpy.array(obj.matrix_world), atol=1e-6),
-          "the armature is not in the mesh's space")
+    check(numpy.allclose(numpy.array(arm.matrix_world), numpy.eye(4), atol=1e-6),
+          "the armature is not at the origin of world space")
+    check(numpy.allclose(numpy.array(obj.matrix_world), numpy.array(placement), atol=1e-5),
+          "the mesh moved when it was parented to the armature")
 
     rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
     result = autorig.rigid_skin(positions, faces, rig)  # the Y-up file as the CLI reads it
     skeleton = result.skeleton()
-    # Bones = the skeleton: names, parents, heads.
-    bones = arm.data.bones
-    check([b.name for b in bones] == rig.joint_names or sorted(b.name for b in bones) == sorted(rig.joint_names),
-          "bone names differ from the skeleton's joints")
-    worst = 0.0
-    for j in skeleton["joints"]:
-        bone = bones.get(j["id"])
-        if not check(bone is not None, f"no bone {j['id']}"):
-            continue
-        check((bone.parent.name if bone.parent else None) == j["parent"], f"bone {j['id']}: parent differs")
-        x, y, z = j["position"]
-        worst = max(worst, (bone.head_local - Vector((x, -z, y))).length)
-        check(bone.use_deform == j["deform"], f"bone {j['id']}: deform differs")
-    check(worst < 1e-4, f"bone heads differ from the joint positions by up to {worst}")
-    report(f"template: {len(bones)} bones, names, parents and heads equal the skeleton's (largest head difference {worst:.2g})")
+    names = expected_blender_names(skeleton)
+    bone_names = [names[n] for n in rig.joint_names]
+    check_bones_equal_skeleton(arm, skeleton, names, "template")
     mods = [m for m in obj.modifiers if m.type == 'ARMATURE']
     check(len(mods) == 1 and mods[0].object == arm, "no Armature modifier on the new armature")
-    compare_groups(obj, result, rig.joint_names, "template")
-    check_rigid_under_pose(obj, arm, result, rig.joint_names, "template",
-                           joints_with_shells(result, rig.joint_names, 12))
+    compare_groups(obj, result, bone_names, "template")
+    check_rigid_under_pose(obj, arm, result, bone_names, "template",
+                           joints_with_shells(result, bone_names, 12))
 
     # The same armature as an existing one: a fresh copy of the mesh parented to it, skinned from its bones.
-    copy = make_mesh_object("creature_copy", z_up, faces)
+    copy = make_mesh_object("creature_copy", local, faces)
     copy.matrix_world = obj.matrix_world.copy()
     copy.parent = arm
     copy.matrix_parent_inverse = arm.matrix_world.inverted()
@@ -518,6 +574,276 @@ def out_dir():
     return folder
 
 
+def write_pieces_obj(path, rig):
+    """A robot of separate boxes, Y-up as OBJ files are: one box along each bone of `rig` (from a
+    deforming joint to the next joint of its chain). Returns the joint each box was made for."""
+    skeleton = rig.skeleton()
+    by_id = {j["id"]: j for j in skeleton["joints"]}
+    lines, owners, count = ["# autorig Blender test: one box per bone, Y-up", "o robot"], [], 0
+    for j in skeleton["joints"]:
+        a = numpy.array(j["position"], dtype=numpy.float64)
+        b = numpy.array(by_id[j["next"]]["position"], dtype=numpy.float64)
+        length = float(numpy.linalg.norm(b - a))
+        if not j["deform"] or j["next"] == j["id"] or length < 1e-3:
+            continue
+        d = (b - a) / length
+        side = numpy.cross(d, [0.0, 0.0, 1.0] if abs(d[2]) < 0.9 else [1.0, 0.0, 0.0])
+        side /= numpy.linalg.norm(side)
+        third = numpy.cross(d, side)
+        half = 0.12 * length
+        for t in (0.25, 0.75):
+            for u in (-half, half):
+                for w in (-half, half):
+                    p = a + t * (b - a) + u * side + w * third
+                    lines.append("v {:.6f} {:.6f} {:.6f}".format(*p))
+        base = 8 * count + 1
+        for quad in ((0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)):
+            lines.append("f " + " ".join(str(base + k) for k in quad))
+        owners.append(j["id"])
+        count += 1
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return owners
+
+
+def obj_importers():
+    """Blender's own OBJ importers in this version: (label, function(path))."""
+    out = []
+    if hasattr(bpy.ops.wm, "obj_import"):
+        out.append(("wm.obj_import", lambda path: bpy.ops.wm.obj_import(filepath=path)))
+    if hasattr(bpy.ops.import_scene, "obj"):
+        out.append(("import_scene.obj", lambda path: bpy.ops.import_scene.obj(filepath=path)))
+    return out
+
+
+def import_one_mesh(importer, path):
+    before = set(bpy.data.objects)
+    importer(path)
+    made = [o for o in bpy.data.objects if o not in before and o.type == 'MESH']
+    if len(made) != 1:
+        raise RuntimeError(f"the importer made {len(made)} meshes from {path}")
+    return made[0]
+
+
+def run_operator(**settings):
+    s = bpy.context.scene.autorig
+    s.source = 'TEMPLATE'
+    s.template, s.guides = BRACHUR, BRACHUR_GUIDES
+    for key, value in settings.items():
+        if check(hasattr(s, key), f"the add-on has no setting '{key}'"):
+            setattr(s, key, value)
+    return bpy.ops.object.autorig_skin()
+
+
+def case_obj_import():
+    """A Y-up multi-piece OBJ through Blender's own importers (which turn the object, not its
+    vertices): the armature sits on the mesh and every piece is on the bone autorig gives it when it
+    reads the file itself."""
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    path = os.path.join(out_dir(), "robot_pieces.obj")
+    owners = write_pieces_obj(path, rig)
+    direct = autorig.rigid_skin(autorig.read_mesh(path), rig)  # as `autorig skin robot_pieces.obj` does
+    skeleton = direct.skeleton()
+    names = {n: n for n in rig.joint_names}  # bone names 'autorig': this case is about places
+    file_points = y_up_to_z_up(direct.mesh.positions)
+    size = float(numpy.linalg.norm(file_points.max(axis=0) - file_points.min(axis=0)))
+    own_joint = sum(rig.joint_names[int(j)] == o for j, o in zip(direct.shell_joints, owners))
+    report(f"{path}: {len(owners)} boxes; autorig on the file: {len(direct.shells)} shells, {own_joint} on the "
+           f"joint they were made for, {len(direct.flagged)} flagged")
+    check(len(direct.shells) == len(owners), f"autorig found {len(direct.shells)} shells in {len(owners)} boxes")
+    importers = obj_importers()
+    check(importers, "this Blender has no OBJ importer")
+    for label, importer in importers:
+        reset_scene()
+        obj = import_one_mesh(importer, path)
+        turned = not numpy.allclose(numpy.array(obj.matrix_world), numpy.eye(4), atol=1e-6)
+        report(f"{label}: object matrix {'turned' if turned else 'identity'}: "
+               f"{[[round(x, 3) for x in row] for row in obj.matrix_world]}")
+        select_only(obj)
+        if not check(run_operator(bone_names='AUTORIG') == {'FINISHED'}, f"{label}: the operator did not finish"):
+            continue
+        arm = obj.parent
+        if not check(arm is not None and arm.type == 'ARMATURE', f"{label}: the mesh is not parented to an armature"):
+            continue
+        check_bones_equal_skeleton(arm, skeleton, names, f"OBJ via {label}")
+        # The armature sits on the mesh: its bone heads' box against the mesh's box, in world space.
+        mesh_world = rest_world_positions(obj)
+        heads = numpy.array([tuple(arm.matrix_world @ b.head_local) for b in arm.data.bones])
+        gap = float(numpy.linalg.norm((heads.min(axis=0) + heads.max(axis=0)) / 2 -
+                                      (mesh_world.min(axis=0) + mesh_world.max(axis=0)) / 2))
+        check(gap < 0.05 * size, f"{label}: the armature's centre is {gap:.3g} from the mesh's (size {size:.3g})")
+        # Every piece on autorig's bone for it, by position (the importer keeps each box's corners).
+        by_position = ByPosition(file_points, [names[rig.joint_names[j]] for j in direct.vertex_joints],
+                                 1e-5 * size)
+        groups = groups_per_vertex(obj, set(names.values()))
+        counts = match_by_position(by_position, mesh_world, groups)
+        check(counts["agree"] == len(groups) and len(groups) == len(file_points),
+              f"{label}: by position against autorig on the file: {counts} of {len(groups)} vertices")
+        result_text = bpy.data.texts["autorig_report.json"].as_string()
+        flagged = result_text.count('"flagged": true')
+        check(flagged == len(direct.flagged), f"{label}: {flagged} shells flagged, autorig on the file flags "
+                                              f"{len(direct.flagged)}")
+        used = {g.name for g in obj.vertex_groups}
+        report(f"OBJ via {label}: armature centre {gap:.2g} from the mesh's (size {size:.3g}); {len(used)} vertex "
+               f"groups; by position: {counts}; {flagged} flagged")
+
+
+def case_rerun():
+    """Running the add-on again on the same mesh replaces what it made: one armature (the same
+    object, rebuilt), one Armature modifier, and only the last run's vertex groups; after the user
+    deletes the armature, a rerun makes a new one and still one modifier."""
+    path, positions, faces = example_mesh()
+    obj = make_mesh_object("creature", [[x, -z, y] for x, y, z in positions], faces)
+    keep = obj.vertex_groups.new(name="user_group")  # the user's own group survives every run
+    select_only(obj)
+    check(run_operator(bone_names='BLENDER') == {'FINISHED'}, "first run did not finish")
+    first = obj.parent
+    check(run_operator(bone_names='AUTORIG', strategy='u_direction') == {'FINISHED'}, "second run did not finish")
+    armatures = [o for o in bpy.data.objects if o.type == 'ARMATURE']
+    mods = [m for m in obj.modifiers if m.type == 'ARMATURE']
+    check(len(armatures) == 1 and armatures[0] == first == obj.parent,
+          f"after two runs: {len(armatures)} armatures ({[a.name for a in armatures]})")
+    check(len(mods) == 1 and mods[0].object == first, f"after two runs: {len(mods)} Armature modifiers")
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    result = autorig.rigid_skin(positions, faces, rig, strategy="u_direction")
+    skeleton = result.skeleton()
+    ids = {j["id"]: j["id"] for j in skeleton["joints"]}
+    expected = {rig.joint_names[j] for j in set(int(j) for j in result.vertex_joints)}
+    # u_direction puts some shells on end markers (a tail's end): those keep a bone.
+    check_bones_equal_skeleton(first, skeleton, ids, "second run (autorig names)", weighted=expected)
+    groups = {g.name for g in obj.vertex_groups}
+    check(groups == expected | {"user_group"}, f"after two runs: groups left from the first run: "
+                                               f"{sorted(groups - expected - {'user_group'})[:6]}")
+    compare_groups(obj, result, rig.joint_names, "second run")
+    report(f"two runs: {len(armatures)} armature, {len(mods)} modifier, {len(groups)} vertex groups (the user's kept)")
+    # The user deletes the armature: a rerun makes a new one, and the dangling modifier is reused.
+    bpy.data.objects.remove(first)
+    check(run_operator(bone_names='BLENDER') == {'FINISHED'}, "third run did not finish")
+    armatures = [o for o in bpy.data.objects if o.type == 'ARMATURE']
+    mods = [m for m in obj.modifiers if m.type == 'ARMATURE']
+    check(len(armatures) == 1 and obj.parent == armatures[0], f"after deleting it: {len(armatures)} armatures")
+    check(len(mods) == 1 and mods[0].object == obj.parent, f"after deleting it: {len(mods)} Armature modifiers")
+    check(obj.vertex_groups.get("user_group") == keep, "the user's own vertex group is gone")
+    report(f"after the armature was deleted: {len(armatures)} armature, {len(mods)} modifier")
+
+
+def case_overrides():
+    """An override that matches no shell is shown: a WARNING from the operator naming it, the list in
+    the result (unmatched_overrides) and in the report text; one that matches is applied."""
+    path, positions, faces = example_mesh()
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    plain = autorig.rigid_skin(positions, faces, rig)
+    shell = plain.report()["shells"][0]
+    target = "tail_C_end"  # an end marker: no bone of its own unless, as here, a shell is put on it
+    overrides = os.path.join(out_dir(), "overrides_one_unmatched.json")
+    with open(overrides, "w") as f:
+        key = {"center": shell["center"], "vertices": shell["welded_vertices"]}
+        json.dump({"overrides": [{"shell": key, "joint": target},
+                                 {"shell": {"center": [1000.0, 1000.0, 1000.0], "vertices": 8},
+                                  "joint": "spine_C_1", "note": "a piece deleted since"}]}, f)
+    obj = make_mesh_object("creature", [[x, -z, y] for x, y, z in positions], faces)
+    select_only(obj)
+    # In background mode Blender prints an operator's reports on stdout ("Warning: ..."): catch them there.
+    printed = os.path.join(out_dir(), "operator_reports.txt")
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(printed, "w") as sink:
+        os.dup2(sink.fileno(), 1)
+        try:
+            finished = run_operator(overrides=overrides, bone_names='AUTORIG')
+        finally:
+            sys.stdout.flush()
+            os.dup2(saved, 1)
+            os.close(saved)
+    lines = open(printed).read().splitlines()
+    print("\n".join(lines))
+    check(finished == {'FINISHED'}, "the operator did not finish")
+    warnings = [line for line in lines if line.startswith("Warning:")]
+    check(len(warnings) == 1 and "/overrides/1" in warnings[0] and "matches no shell" in warnings[0],
+          f"the operator's warnings: {warnings} (all it printed: {lines})")
+    text = json.loads(bpy.data.texts["autorig_report.json"].as_string())
+    check(len(text.get("unmatched_overrides", [])) == 1, f"the report text's unmatched_overrides: "
+                                                          f"{text.get('unmatched_overrides')}")
+    groups = groups_per_vertex(obj, {target})
+    members = plain.shells.members(0)
+    check(all(groups[v] and groups[v][0][0] == target for v in members), "the matching override was not applied")
+    check(target in obj.parent.data.bones, f"no bone for {target}, which an override gave a shell")
+    arm, result = autorig_blender.skin_mesh_object(obj, template=BRACHUR, guides=BRACHUR_GUIDES, overrides=overrides)
+    check(len(result.unmatched_overrides) == 1, f"skin_mesh_object's result: {result.unmatched_overrides}")
+    report(f"overrides: the operator warned {warnings}")
+
+
+def case_mirror():
+    """Blender names (the default): every left bone's flipped name is a right bone at the mirrored
+    place, Paste Flipped poses the mirror bone as a mirror; no bone is made for a chain's end marker
+    (its parent's tail is there)."""
+    path, positions, faces = example_mesh()
+    obj = make_mesh_object("creature", [[x, -z, y] for x, y, z in positions], faces)
+    select_only(obj)
+    check(run_operator() == {'FINISHED'}, "the operator did not finish")
+    arm = obj.parent
+    bones = arm.data.bones
+    rig = autorig.load_rig(BRACHUR, BRACHUR_GUIDES)
+    skeleton = rig.skeleton()
+    names = expected_blender_names(skeleton)
+    check_bones_equal_skeleton(arm, skeleton, names, "mirror")
+    sides = {names[j["id"]]: j["side"] for j in skeleton["joints"]}
+    pairs, worst, worst_frame = 0, 0.0, 0.0
+    flip = Matrix.Scale(-1, 4, Vector((1, 0, 0)))
+    for b in bones:
+        flipped = bpy.utils.flip_name(b.name)
+        if sides[b.name] == "center":
+            check(flipped == b.name, f"centre bone {b.name} flips to {flipped}")
+            continue
+        mirror = bones.get(flipped)
+        if not check(mirror is not None and sides[mirror.name] != sides[b.name],
+                     f"{b.name} ({sides[b.name]}) flips to {flipped}, which is no bone of the other side"):
+            continue
+        pairs += 1
+        for mine, theirs in ((b.head_local, mirror.head_local), (b.tail_local, mirror.tail_local)):
+            worst = max(worst, (Vector((-mine.x, mine.y, mine.z)) - theirs).length)
+        # The rest frames mirror as Blender mirrors them (X-mirror editing keeps roll = -roll).
+        mirrored = flip @ b.matrix_local @ flip
+        worst_frame = max(worst_frame, max(abs(x - y) for ra, rb in zip(mirrored, mirror.matrix_local)
+                                           for x, y in zip(ra, rb)))
+    check(pairs > 0 and worst < 1e-4, f"{pairs} mirrored bones, mirror positions off by up to {worst}")
+    check(worst_frame < 1e-4, f"mirrored bones' rest frames are off Blender's mirror by up to {worst_frame}")
+    left = [b.name for b in bones if sides[b.name] == "left"]
+    report(f"mirror: {pairs} bones flip to their mirror bone (e.g. {left[:4]}), positions within {worst:.2g}, "
+           f"rest frames within {worst_frame:.2g}")
+    # Other naming patterns: the side labels are found from the left/right ids themselves.
+    for joints, wanted in (
+            ([("c_spine_1_jnt", "center"), ("l_arm_1_jnt", "left"), ("r_arm_1_jnt", "right"),
+              ("l_arm_end_jnt", "left"), ("r_arm_end_jnt", "right"), ("l_eye_jnt", "left")],
+             ["c_spine_1_jnt", "arm_1_jnt.L", "arm_1_jnt.R", "arm_end_jnt.L", "arm_end_jnt.R", "eye_jnt.L"]),
+            ([("Lid_L_1", "left"), ("Lid_R_1", "right"), ("leg_left_01", "left"), ("leg_right_01", "right")],
+             ["Lid_1.L", "Lid_1.R", "leg_left_01.L", "leg_right_01.R"]),
+            ([("leg_left_01", "left"), ("leg_right_01", "right"), ("arm_left_01", "left"),
+              ("arm_right_01", "right"), ("spine_01", "center")],
+             ["leg_01.L", "leg_01.R", "arm_01.L", "arm_01.R", "spine_01"])):
+        got = autorig_blender.blender_bone_names({"joints": [{"id": i, "side": side} for i, side in joints]})
+        check([got[i] for i, _ in joints] == wanted, f"Blender names of {[i for i, _ in joints]}: "
+                                                     f"{[got[i] for i, _ in joints]}, expected {wanted}")
+    # Paste Flipped: pose a left bone, copy, paste flipped onto the right.
+    name = names["arm_L_elbow"]
+    bpy.context.view_layer.objects.active = arm
+    bpy.ops.object.mode_set(mode='POSE')
+    for b in bones:
+        b.select = b.name == name
+    pose = arm.pose.bones[name]
+    pose.rotation_mode = 'QUATERNION'
+    pose.rotation_quaternion = Quaternion(Vector((0.3, 1.0, 0.2)).normalized(), math.radians(35))
+    bpy.ops.pose.copy()
+    bpy.ops.pose.paste(flipped=True)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    bpy.context.view_layer.update()
+    mine = arm.pose.bones[name].matrix
+    theirs = arm.pose.bones[bpy.utils.flip_name(name)].matrix
+    off = max(abs(a - b) for ra, rb in zip(flip @ mine @ flip, theirs) for a, b in zip(ra, rb))
+    check(off < 1e-4, f"Paste Flipped: {bpy.utils.flip_name(name)} is {off} off the mirror of {name}")
+    report(f"Paste Flipped from {name}: the mirror bone's pose matrix is the mirror (within {off:.2g})")
+
+
 def case_gltf_numpy():
     """Debian's Blender 3.4 glTF importer with Debian's numpy: without numpy.bool it fails; the add-on's
     import_gltf (and Blender's own operator, once the add-on is enabled) imports an autorig .glb."""
@@ -559,6 +885,7 @@ def case_gltf_numpy():
 def main():
     try:
         {"template": case_template, "armature": case_armature_models, "smooth": case_smooth, "gltf": case_gltf,
+         "obj_import": case_obj_import, "rerun": case_rerun, "overrides": case_overrides, "mirror": case_mirror,
          "gltf_numpy": case_gltf_numpy}[ARGS.case]()
     except SystemExit:
         raise
