@@ -14,4 +14,7 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 target_include_directories(autorig_skinning SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(autorig_skinning PUBLIC autorig_framework Threads::Threads PRIVATE autorig_warnings assimp::assimp ${CHOLMOD_LIBRARY})
+# Draco-compressed glTF input (KHR_draco_mesh_compression, gltf_draco.cpp): Debian libdraco-dev.
+find_package(draco REQUIRED)
+target_link_libraries(autorig_skinning PRIVATE draco::draco)
 set_target_properties(autorig_skinning PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -256,18 +256,24 @@ struct ViewFate {
   std::vector<bool> removed, scrubbed;
 };
 
+// The views the reader unhooked (decoded Draco streams, gltf_draco.h) are removed likewise when
+// nothing references them.
 template <class ForEach>
-ViewFate view_fate(json& out, std::size_t input_views, const ViewUse& use,
+ViewFate view_fate(const Document& doc, json& out, const ViewUse& use,
                    ForEach each_view_reference) {
+  const std::size_t input_views = doc.buffer_views.size();
   std::vector<std::size_t> view_refs =
       reference_counts(out, out["bufferViews"].size(), each_view_reference);
   ViewFate fate{std::vector<bool>(out["bufferViews"].size(), false),
                 std::vector<bool>(input_views, false)};
+  std::vector<bool> unhooked(input_views, false);
+  for (std::size_t v : doc.unhooked_views)
+    if (v < input_views) unhooked[v] = true;
   for (std::size_t v = 0; v < input_views; ++v) {
-    if (!use.used_by_removed[v]) continue;
+    if (!use.used_by_removed[v] && !unhooked[v]) continue;
     if (view_refs[v] == 0)
       fate.removed[v] = true;
-    else if (view_refs[v] == use.kept_accessor_refs[v])
+    else if (use.used_by_removed[v] && view_refs[v] == use.kept_accessor_refs[v])
       fate.scrubbed[v] = true;
   }
   return fate;
@@ -309,7 +315,7 @@ void remove_replaced_and_lay_out(const Document& doc, json& out,
   remove_and_renumber(out, "accessors", removed_accessor,
                       [](json& d, auto&& visit) { for_each_accessor_reference(d, visit); });
   auto each_view_reference = [](json& d, auto&& visit) { for_each_view_reference(d, visit); };
-  const ViewFate fate = view_fate(out, input_views, use, each_view_reference);
+  const ViewFate fate = view_fate(doc, out, use, each_view_reference);
 
   // The kept input views, in order.
   json& views = out["bufferViews"];

@@ -9,8 +9,10 @@
 // KHR_draco_mesh_compression's). The kept input views are laid out in the binary chunk in order;
 // bytes that no kept view covers are dropped. Kept views are borrowed from the input, not copied,
 // except one that also held a removed accessor (interleaved attributes): it is copied with that
-// accessor's elements zeroed. Everything else stays as it was, including accessors and views the
-// input itself left unused (they may belong to an extension we do not know). Accessor indices
+// accessor's elements zeroed. The views the reader unhooked when it decoded Draco streams
+// (Document::unhooked_views, gltf_draco.h) are removed too when nothing references them. Everything
+// else stays as it was, including accessors and views the input itself left unused (they may
+// belong to an extension we do not know). Accessor indices
 // inside extensions other than EXT_mesh_gpu_instancing cannot be known, so they are not
 // renumbered. A bufferView whose bytes an extension keeps elsewhere (EXT_meshopt_compression) is
 // refused.

@@ -105,6 +105,9 @@ struct Document {
   std::vector<BufferView> buffer_views;
   std::vector<Bytes> buffers;        // each buffer's bytes (byteLength of them)
   std::vector<bool> buffer_has_uri;  // a .bin file or data URI, not the GLB's own chunk
+  // bufferViews that decoding compressed geometry stopped using (gltf_draco.h): the writer drops
+  // the ones nothing else uses.
+  std::vector<std::size_t> unhooked_views;
 
   std::unique_ptr<FileBytes> file;
   std::vector<std::vector<unsigned char>> loaded;  // decoded data URIs and external buffers

@@ -46,6 +46,7 @@
 #include "skinning/answer_key.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
+#include "skinning/gltf_draco.h"
 #include "skinning/gltf_io.h"
 #include "skinning/gltf_source.h"
 #include "skinning/skinned_read_detail.h"
@@ -134,8 +135,7 @@ std::string skin_label(const gltf_detail::Skin& skin, std::size_t s) {
 void refuse_compressed_geometry(const Document& doc, const std::string& path) {
   if (doc.doc.contains("extensionsRequired") && doc.doc["extensionsRequired"].is_array())
     for (const auto& ext : doc.doc["extensionsRequired"])
-      if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression" ||
-          ext == "KHR_meshopt_compression")
+      if (ext == "EXT_meshopt_compression" || ext == "KHR_meshopt_compression")
         throw Error(path, "/extensionsRequired",
                     "compressed geometry (" + ext.get<std::string>() +
                         ") is not supported; export without it");
@@ -322,9 +322,6 @@ TrianglePrimitive triangle_primitive(const Document& doc, std::size_t n, std::si
   const gltf_detail::Node& node = doc.nodes[n];
   const gltf_detail::Primitive& prim = doc.meshes[node.mesh][p];
   const std::string where = primitive_place(node.mesh, static_cast<int>(p));
-  if (prim.compressed)
-    throw Error(path, where,
-                "Draco-compressed geometry is not supported; export without compression");
   int position = prim.attribute("POSITION");
   if (position < 0) throw Error(path, where, "a triangle primitive without POSITION");
   TrianglePrimitive part{static_cast<int>(n),
@@ -616,6 +613,7 @@ void read_primitives(const Document& doc, const ReskinState& state, SkinnedFile&
 SkinnedFile read_skinned_gltf(const std::string& path) {
   auto source = std::make_shared<GltfSource>();
   source->document = gltf_detail::load_document(path);
+  gltf_detail::decode_draco_primitives(*source->document);  // KHR_draco_mesh_compression
   const Document& doc = *source->document;
   ReskinState& state = source->state;
   SkinnedFile out;

@@ -31,11 +31,13 @@ autorig_test_suite(framework autorig_framework autorig::modules)
 autorig_test_suite(modules autorig_framework autorig::modules)
 autorig_test_suite(skinning autorig_skinning autorig_framework autorig::modules)
 autorig_test_suite(cli autorig_skinning autorig_framework autorig::modules)
-# The tests of the Maya deformerWeights writer read its XML with expat (libexpat1-dev).
+# The tests of the Maya deformerWeights writer read its XML with expat (libexpat1-dev); the Draco
+# tests encode their fixtures with the Draco library (libdraco-dev; draco_test_files.h).
 find_package(EXPAT REQUIRED)
+find_package(draco REQUIRED)
 foreach(suite test_skinning test_cli)
   if(TARGET ${suite})
-    target_link_libraries(${suite} PRIVATE EXPAT::EXPAT)
+    target_link_libraries(${suite} PRIVATE EXPAT::EXPAT draco::draco)
   endif()
 endforeach()
 # The Khronos glTF Validator, for the tests that check what autorig writes: Node.js (not found:

@@ -25,6 +25,8 @@ PACKAGES=(
   # The tests: Maya's deformerWeights XML read with expat; configs/ checked against the JSON Schema;
   # the house check of the formatting (tools/check_format.sh), which this exact version formats.
   libexpat1-dev python3-jsonschema clang-format-14
+  # Draco-compressed glTF input (KHR_draco_mesh_compression; skinning/gltf_draco.cpp).
+  libdraco-dev
 )
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

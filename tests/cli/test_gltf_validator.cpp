@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../skinning/draco_test_files.h"
 #include "cli_runner.h"
 
 namespace autorig::testing {
@@ -309,6 +310,40 @@ TEST(GltfValidatorRepairs, SkeletonGlbsWeightErrorsAreOneWarningAndGoneFromTheOu
   EXPECT_EQ(non_normalized, 44u);
   EXPECT_EQ(after.errors, 0) << after.details;
   std::cout << before.line << "\n" << after.line << "\n";
+}
+
+// A Draco-compressed file (KHR_draco_mesh_compression; tests/skinning/draco_test_files.h makes
+// it with the Draco encoder), re-skinned under every strategy: each output has no error.
+TEST(GltfValidatorDraco, EveryStrategysReskinOfADracoFileHasNoErrors) {
+  const std::string node = AUTORIG_NODE;
+  if (node.empty() || node.find("NOTFOUND") != std::string::npos ||
+      !fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator"))
+    GTEST_SKIP() << "node or the glTF validator is absent (tools/setup.sh installs it)";
+  const fs::path dir = fresh_test_dir(), in = dir / "grid_draco.glb";
+  gltf_test::DracoOptions options;
+  options.edgebreaker = true;
+  options.position_bits = 11;
+  std::ofstream(in, std::ios::binary)
+      << gltf_test::grid_glb(gltf_test::grid_mesh(), true, options).glb();
+  std::string command = quote(node) + " " + quote(AUTORIG_VALIDATOR);
+  std::vector<fs::path> outputs;
+  for (const std::string& s : strategies(dir)) {
+    outputs.push_back(dir / ("grid_draco." + s + ".glb"));
+    CliRun run =
+        run_cli({"skin", in.string(), "--strategy", s, "-o", outputs.back().string()}, dir);
+    ASSERT_EQ(run.exit_code, 0) << s << ": " << run.err;
+    command += " " + quote(outputs.back().string());
+  }
+  ASSERT_FALSE(outputs.empty()) << "no strategy found in `autorig skin --help`";
+  const fs::path log = dir / "validator.out";
+  run_logged(command, log);
+  const std::string report = read_file(log);
+  for (const fs::path& out : outputs) {
+    const Counts c = counts_for(report, out.string());
+    ASSERT_TRUE(c.found) << report;
+    EXPECT_EQ(c.errors, 0) << c.line << "\n" << c.details;
+    std::cout << c.line << "\n";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Inputs, GltfValidator, ::testing::ValuesIn(validator_inputs()),

@@ -170,13 +170,18 @@ inline json glb_json(const std::string& path) {
 
 // A skinned two-bone strip: joints "root" (at the origin) and "tip" (at y = 1), four vertices
 // (0,0,0) (1,0,0) (0,1,0) (1,1,0) as two triangles, the lower two on root and the upper two on tip.
-inline Builder two_bones() {
-  Builder b;
+// The two joints of two_bones(), as nodes 0 and 1, and their skin (skin 0).
+inline void add_two_bone_skin(Builder& b) {
   int root = b.node({{"name", "root"}, {"children", {1}}}, true);
   b.node({{"name", "tip"}, {"translation", {0, 1, 0}}});
   std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,
                             1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1};
   b.add("skins", {{"joints", {root, 1}}, {"inverseBindMatrices", b.accessor(ibm, kFloat, "MAT4")}});
+}
+
+inline Builder two_bones() {
+  Builder b;
+  add_two_bone_skin(b);
   std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
   std::vector<std::uint16_t> indices = {0, 1, 2, 2, 1, 3};
   std::vector<std::uint8_t> joints = {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
