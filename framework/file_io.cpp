@@ -5,11 +5,13 @@
 #include <filesystem>
 
 #include "framework/error.h"
+#include "framework/input_limits.h"
 
 namespace autorig {
 namespace fs = std::filesystem;
 
 void require_regular_file(const std::string& path) {
+  check_path_length(path);
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw Error(path, "", "cannot open the file: it does not exist");

@@ -10,6 +10,7 @@ namespace autorig {
 using nlohmann::json;
 
 json parse_json_text(const std::string& text, const std::string& file) {
+  check_json_depth(text, file);
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
@@ -43,18 +44,49 @@ json parse_json_text(const std::string& text, const std::string& file) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) detail = "the file is empty";
     throw Error(file, "", "invalid JSON: " + detail, line, column);
   } catch (const json::out_of_range& e) {
-    // A number too large for a double (1e999): nlohmann gives no position, so find the literal.
-    std::string what = e.what();
-    std::size_t q1 = what.find('\''), q2 = what.rfind('\'');
-    std::string literal =
-        q1 != std::string::npos && q2 > q1 ? what.substr(q1 + 1, q2 - q1 - 1) : "";
-    int line = 0, column = 0;
-    std::size_t at = literal.empty() ? std::string::npos : text.find(literal);
-    if (at != std::string::npos) line_column(text, at, line, column);
-    throw Error(file, "",
-                "invalid JSON: the number " + literal + " is too large to be a position or option",
-                line, column);
+    throw number_too_large(e, text, file, "invalid JSON");
   }
+}
+
+void check_json_depth(std::string_view text, const std::string& file) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;  // the escaped character, a quote or not, is part of the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth <= max_json_depth) continue;
+      int line = 0, column = 0;
+      line_column(std::string(text), i, line, column);
+      throw Error(file, "",
+                  "invalid JSON: arrays and objects nest deeper than " +
+                      std::to_string(max_json_depth) + " levels here, the most autorig reads",
+                  line, column);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+Error number_too_large(const json::out_of_range& e, std::string_view text, const std::string& file,
+                       const std::string& what) {
+  // nlohmann gives no position ("number overflow parsing '1e999'"), so find the literal.
+  std::string message = e.what();
+  std::size_t q1 = message.find('\''), q2 = message.rfind('\'');
+  std::string literal =
+      q1 != std::string::npos && q2 > q1 ? message.substr(q1 + 1, q2 - q1 - 1) : "";
+  int line = 0, column = 0;
+  std::size_t at = literal.empty() ? std::string::npos : text.find(literal);
+  if (at != std::string::npos) line_column(std::string(text), at, line, column);
+  return Error(file, "",
+               what + ": the number " + literal + " is too large (beyond a double's range)", line,
+               column);
 }
 
 json read_json_file(const std::string& path) {

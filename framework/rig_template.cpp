@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <regex>
 
 #include <fmt/format.h>
 
@@ -47,10 +46,17 @@ void parse_naming(const json& v, const std::string& file, Naming& naming) {
   reject_unknown_keys(v, {"pattern", "sides", "end", "padding"}, file, at, "naming");
   if (v.contains("pattern")) {
     std::string pattern = expect_string(v["pattern"], file, at + "/pattern", "a naming pattern");
-    std::regex field("\\{([^}]*)\\}");
-    for (auto it = std::sregex_iterator(pattern.begin(), pattern.end(), field);
-         it != std::sregex_iterator(); ++it) {
-      std::string name = (*it)[1];
+    if (pattern.size() > max_name_bytes)
+      throw Error(file, at + "/pattern",
+                  fmt::format("the naming pattern is {} bytes long; a pattern is at most {}",
+                              pattern.size(), max_name_bytes));
+    // Each '{' with a '}' after it opens a field that runs to that '}' (a plain scan, linear in
+    // the pattern's length: std::regex recursed once a character and overflowed on long ones).
+    for (std::size_t open = pattern.find('{'); open != std::string::npos;) {
+      const std::size_t close = pattern.find('}', open + 1);
+      if (close == std::string::npos) break;
+      std::string name = pattern.substr(open + 1, close - open - 1);
+      open = pattern.find('{', close + 1);
       if (name != "name" && name != "side" && name != "index")
         throw Error(file, at + "/pattern",
                     fmt::format("unknown field '{{{}}}' in the naming pattern; the fields are "
@@ -125,7 +131,15 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
   const ModuleType& type = ModuleRegistry::instance().get(spec.type, file, at + "/type");
   if (!m.contains("name")) throw Error(file, at, "a module needs a \"name\"");
   spec.name = expect_string(m["name"], file, at + "/name", "a module name");
-  if (!std::regex_match(spec.name, std::regex("[A-Za-z][A-Za-z0-9_]*")))
+  if (spec.name.size() > max_name_bytes)
+    throw Error(file, at + "/name",
+                fmt::format("the module name is {} bytes long; a name is at most {}",
+                            spec.name.size(), max_name_bytes));
+  // [A-Za-z][A-Za-z0-9_]*, ASCII only, scanned by hand (std::regex recursed once a character).
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); };
+  auto name_character = [&](char c) { return letter(c) || (c >= '0' && c <= '9') || c == '_'; };
+  if (spec.name.empty() || !letter(spec.name[0]) ||
+      !std::all_of(spec.name.begin(), spec.name.end(), name_character))
     throw Error(
         file, at + "/name",
         "expected a name of letters, digits and underscores starting with a letter, got \"" +
@@ -210,7 +224,7 @@ RigTemplate load_template_impl(const json& j, const std::string& file,
       names.push_back(fs::path(canonical).filename().string());
       throw Error(file, "/extends", fmt::format("extends cycle: {}", fmt::join(names, " -> ")));
     }
-    if (!fs::is_regular_file(path))
+    if (!fs::is_regular_file(path, ec))
       throw Error(
           file, "/extends",
           fmt::format("cannot read the extended template '{}' (looked for {})", base, resolved));

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #if defined(__GLIBC__)
@@ -15,6 +16,7 @@
 
 #include "cli/command.h"
 #include "framework/error.h"
+#include "framework/input_limits.h"
 
 namespace {
 
@@ -31,6 +33,14 @@ int fail(const std::string& message, int code) {
   return code;
 }
 
+// "PATH: cannot use the path: File name too long", the path shortened past the system's limit.
+std::string path_problem(const std::filesystem::filesystem_error& e) {
+  std::string path = e.path1().string();
+  if (path.size() > autorig::max_path_bytes) path = autorig::valid_utf8(path.substr(0, 60)) + "...";
+  if (path.empty()) return e.what();
+  return path + ": cannot use the path: " + e.code().message();
+}
+
 int run(const Action& action) {
   try {
     return action();
@@ -40,6 +50,10 @@ int run(const Action& action) {
     return fail(e.what(), exit_cannot_write);
   } catch (const autorig::Error& e) {
     return fail(e.what(), exit_invalid_input);
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system refuses (too long, a loop of links, a file where a folder should be),
+    // met by a library call that throws: the paths a run looks at come from its inputs.
+    return fail(path_problem(e), exit_invalid_input);
   } catch (const std::exception& e) {
     return fail(std::string("internal error: ") + e.what(), exit_internal);
   } catch (...) {
