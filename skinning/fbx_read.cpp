@@ -18,6 +18,7 @@
 // every attribute gives back the file's vertices split at seams, as a glTF exporter writes them.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -37,6 +38,7 @@
 
 #include "framework/error.h"
 #include "framework/file_io.h"
+#include "framework/input_limits.h"
 #include "skinning/answer_key.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_io.h"
@@ -92,6 +94,109 @@ bool looks_like_fbx(std::string_view bytes) {
   return head.find("FBXHeaderExtension") != std::string_view::npos || head.rfind("; FBX", 0) == 0;
 }
 
+// A binary FBX's array properties (fdlib) declare their element count before their data, and
+// Assimp allocates that many before it inflates or checks them: a 200 KB file declaring 2^32
+// doubles took 4 GB. The records are walked here first (the layout Blender and Assimp document:
+// each node's end offset, property count and length, name, properties, then its children ended
+// by a null record) and an array whose count its bytes cannot hold is refused: stored, count *
+// size must not pass their length; deflated, 1032 times it (zlib's greatest ratio). A file
+// whose records do not parse is left to Assimp, which says why.
+class BinaryFbxArrays {
+ public:
+  BinaryFbxArrays(std::string_view bytes, const std::string& path) : b_(bytes), path_(path) {}
+
+  void check() const {
+    const bool wide = u32(23) >= 7500;  // FBX 7.5 has 64-bit record headers
+    const std::size_t header = wide ? 25 : 13;
+    std::vector<std::uint64_t> open_ends;
+    for (std::size_t at = 27; at + header <= b_.size();) {
+      const std::uint64_t end = wide ? u64(at) : u32(at);
+      const std::uint64_t list = wide ? u64(at + 16) : u32(at + 8);
+      if (end == 0) {  // a null record closes the innermost node's children, or the file
+        if (open_ends.empty()) return;
+        open_ends.pop_back();
+        at += header;
+        continue;
+      }
+      const std::size_t name = static_cast<unsigned char>(b_[at + header - 1]);
+      const std::size_t first = at + header + name;
+      if (end > b_.size() || end <= at || first > end || list > end - first) return;
+      if (!properties(first, first + list, b_.substr(at + header, name))) return;
+      if (end > first + list) open_ends.push_back(end);
+      at = first + list;
+    }
+  }
+
+ private:
+  std::uint32_t u32(std::size_t at) const {
+    std::uint32_t v = 0;
+    if (at + 4 <= b_.size()) std::memcpy(&v, b_.data() + at, 4);
+    return v;
+  }
+  std::uint64_t u64(std::size_t at) const {
+    std::uint64_t v = 0;
+    if (at + 8 <= b_.size()) std::memcpy(&v, b_.data() + at, 8);
+    return v;
+  }
+
+  // Walks the properties in [at, end); false where they do not parse.
+  bool properties(std::size_t at, std::size_t end, std::string_view node) const {
+    while (at < end) {
+      const char type = b_[at++];
+      std::size_t size = 0;
+      switch (type) {
+        case 'C':
+          size = 1;
+          break;
+        case 'Y':
+          size = 2;
+          break;
+        case 'I':
+        case 'F':
+          size = 4;
+          break;
+        case 'D':
+        case 'L':
+          size = 8;
+          break;
+        case 'S':
+        case 'R':
+          size = 4 + std::size_t{u32(at)};
+          break;
+        case 'b':
+        case 'f':
+        case 'i':
+        case 'd':
+        case 'l':
+          size = 12 + std::size_t{u32(at + 8)};
+          if (at + size <= end) check_array(type, at, node);
+          break;
+        default:
+          return false;
+      }
+      if (size > end - at) return false;
+      at += size;
+    }
+    return true;
+  }
+
+  void check_array(char type, std::size_t at, std::string_view node) const {
+    const std::uint64_t count = u32(at), encoding = u32(at + 4), stored = u32(at + 8);
+    const std::uint64_t element = type == 'b' ? 1 : type == 'f' || type == 'i' ? 4 : 8;
+    const std::uint64_t bytes = count * element;
+    const bool fits = encoding == 0 ? bytes <= stored : bytes <= 1032 * stored + 64;
+    if (!fits)
+      throw Error(path_, "byte " + std::to_string(at - 1),
+                  "the FBX cannot be read: its array '" + valid_utf8(node) + "' declares " +
+                      std::to_string(count) + " elements (" + std::to_string(bytes) +
+                      " bytes) in " + std::to_string(stored) + (encoding == 0 ? "" : " deflated") +
+                      " bytes, which cannot hold them");
+  }
+
+  std::string_view b_;
+  const std::string& path_;
+};
+
 // Refuses what is no FBX, and a binary FBX cut short.
 void check_fbx_bytes(const std::string& bytes, const std::string& path) {
   if (!looks_like_fbx(bytes))
@@ -105,6 +210,7 @@ void check_fbx_bytes(const std::string& bytes, const std::string& path) {
                 "the FBX cannot be read: it is truncated (a binary FBX ends with its footer, and "
                 "these " +
                     std::to_string(bytes.size()) + " bytes do not)");
+  if (bytes.substr(0, binary_magic.size()) == binary_magic) BinaryFbxArrays(bytes, path).check();
 }
 
 // The scene as Assimp reads it (owned by `importer`), or an Error saying why not.
@@ -145,8 +251,16 @@ Mat4 to_eigen(const aiMatrix4x4& m) {
   return out;
 }
 
-std::string name_of(const aiString& s) {
+// A name as the file spells it: the key that ties a bone to its node.
+std::string raw_name(const aiString& s) {
   return std::string(s.data, s.length);
+}
+
+// A name as autorig shows and writes it: FBX strings are bytes, and one that is not UTF-8 would
+// break every JSON and glTF output, so each byte that is no part of a UTF-8 sequence becomes
+// U+FFFD (docs/architecture.md, "Input limits").
+std::string name_of(const aiString& s) {
+  return valid_utf8(raw_name(s));
 }
 
 // The hierarchy flattened depth first, parents before children.
@@ -154,7 +268,7 @@ struct NodeTable {
   std::vector<const aiNode*> node;
   std::vector<int> parent;
   std::vector<Mat4> global;                      // the node's transform to the scene root
-  std::unordered_map<std::string, int> by_name;  // the first node of each name
+  std::unordered_map<std::string, int> by_name;  // the first node of each raw name
   std::unordered_map<const aiNode*, int> index;
 };
 
@@ -171,7 +285,7 @@ NodeTable flatten(const aiNode* root, const std::string& path) {
     t.parent.push_back(parent);
     Mat4 local = to_eigen(n->mTransformation);
     t.global.push_back(parent >= 0 ? Mat4(t.global[parent] * local) : local);
-    t.by_name.emplace(name_of(n->mName), i);
+    t.by_name.emplace(raw_name(n->mName), i);
     t.index.emplace(n, i);
     for (unsigned c = n->mNumChildren; c-- > 0;) stack.emplace_back(n->mChildren[c], i);
   }
@@ -232,7 +346,7 @@ std::vector<SkinBinds> read_bone_binds(const FbxScene& fbx, const std::vector<Pa
     binds.where = fbx.mesh_where(part.mesh);
     for (unsigned b = 0; b < m.mNumBones; ++b) {
       const std::string bone = name_of(m.mBones[b]->mName);
-      auto found = fbx.nodes.by_name.find(bone);
+      auto found = fbx.nodes.by_name.find(raw_name(m.mBones[b]->mName));
       if (found == fbx.nodes.by_name.end())
         throw Error(fbx.path, binds.where, "bone '" + bone + "' has no node in the hierarchy");
       binds.joint_nodes.push_back(found->second);
@@ -273,6 +387,12 @@ std::vector<Mat4> align_meshes(const FbxScene& fbx, const std::vector<SkinBinds>
 JointsAsRig read_skeleton(const FbxScene& fbx, const UnitedJoints& joints, SkinnedFile& out) {
   std::vector<std::string> node_names;
   for (const aiNode* node : fbx.nodes.node) node_names.push_back(name_of(node->mName));
+  for (const int node : joints.nodes)
+    if (node_names[node].size() > max_name_bytes)
+      throw Error(fbx.path, "",
+                  "bone '" + valid_utf8(node_names[node].substr(0, 40)) + "...' has a name of " +
+                      std::to_string(node_names[node].size()) + " bytes; a name is at most " +
+                      std::to_string(max_name_bytes));
   JointsAsRig built = skinned_read_detail::rig_of_joints(
       joints, node_names, std::filesystem::path(fbx.path).stem().string(), fbx.path);
   out.rig = built.rig;
@@ -326,8 +446,12 @@ void allocate(const FbxScene& fbx, const std::vector<Part>& kept, SkinnedFile& o
     total_triangles += triangles;
     other_faces += m.mNumFaces - triangles;
   }
-  if (total_vertices >= 0xFFFFFFFFull || 3 * total_triangles >= 0xFFFFFFFFull)
-    throw Error(fbx.path, "", "the meshes have more than 4 billion vertices or indices");
+  if (total_vertices > max_mesh_vertices || total_triangles > max_mesh_triangles)
+    throw Error(fbx.path, "",
+                "the meshes have " + std::to_string(total_vertices) + " vertices and " +
+                    std::to_string(total_triangles) + " triangles; the most autorig reads is " +
+                    std::to_string(max_mesh_vertices) + " and " +
+                    std::to_string(max_mesh_triangles));
   if (other_faces)
     out.warnings.push_back(std::to_string(other_faces) +
                            " point and line faces left out (vertices kept)");

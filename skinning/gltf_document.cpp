@@ -1,6 +1,7 @@
 // Loading a glTF document (gltf_document.h): the GLB container, the JSON, the buffers (the GLB's
 // binary chunk in place, data URIs decoded, relative .bin files read), and the tables the reader
 // needs, every index and range checked once here so that the rest can trust them.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -18,6 +19,8 @@
 
 #include "framework/error.h"
 #include "framework/file_io.h"
+#include "framework/input_limits.h"
+#include "framework/json_file.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
 
@@ -293,6 +296,7 @@ json parse_json(const std::string& path, const Fields& f, std::string_view json_
   if (json_text.substr(0, 3) == "\xEF\xBB\xBF") json_text.remove_prefix(3);
   while (!json_text.empty() && (json_text.back() == '\0' || json_text.back() == ' '))
     json_text.remove_suffix(1);
+  check_json_depth(json_text, path);  // extras nested 10^5 deep would overflow a copy's stack
   json doc;
   try {
     doc = json::parse(json_text);
@@ -303,6 +307,8 @@ json parse_json(const std::string& path, const Fields& f, std::string_view json_
                 std::string("not a valid glTF file: ") +
                     (glb ? "its JSON chunk is broken: " : "broken JSON: ") + e.what(),
                 line, column);
+  } catch (const json::out_of_range& e) {
+    throw number_too_large(e, json_text, path, "not a valid glTF file");
   }
   if (!doc.is_object()) f.fail("", "not a valid glTF file: the JSON is not an object");
   const json& asset = doc.contains("asset") ? f.object(doc["asset"], "/asset") : json::object();
@@ -312,30 +318,84 @@ json parse_json(const std::string& path, const Fields& f, std::string_view json_
   return doc;
 }
 
-// The bytes of a buffer's uri: a base64 data URI, or a file relative to the glTF's folder `dir`.
+// The file a buffer's relative URI names, resolved (links too) inside `dir`, the asset's folder:
+// a URI that is not a relative path, or whose file lies outside that folder, is refused, so no
+// byte from elsewhere on the machine can reach an output.
+std::filesystem::path buffer_file(const Fields& f, const std::string& uri, const std::string& where,
+                                  const std::string& dir) {
+  namespace fs = std::filesystem;
+  const std::string at = where + "/uri";
+  const std::string decoded = percent_decode(uri);
+  const std::size_t first_slash = decoded.find('/');
+  if (decoded.front() == '/' || decoded.find(':') < first_slash ||
+      decoded.find('\0') != std::string::npos)
+    f.fail(at, "only a relative path inside the asset's folder is read, not '" + uri + "'");
+  if (decoded.size() > max_path_bytes)
+    f.fail(at, "the URI is " + std::to_string(decoded.size()) + " bytes long; a path is at most " +
+                   std::to_string(max_path_bytes));
+  for (const fs::path& part : fs::path(decoded))
+    if (part.native().size() > max_path_component_bytes)
+      f.fail(at, "a name in the URI is " + std::to_string(part.native().size()) +
+                     " bytes long; a file or folder name is at most " +
+                     std::to_string(max_path_component_bytes));
+  std::error_code ec;
+  const fs::path folder = fs::canonical(dir.empty() ? fs::path(".") : fs::path(dir), ec);
+  if (ec) f.fail(at, "cannot resolve the asset's folder " + dir + ": " + ec.message());
+  const fs::path file = fs::canonical(folder / decoded, ec);
+  if (ec) f.fail(at, "cannot open the buffer file " + uri + ": " + ec.message());
+  const auto [inside, rest] = std::mismatch(folder.begin(), folder.end(), file.begin(), file.end());
+  if (inside != folder.end())
+    f.fail(at, "the buffer file " + uri + " is outside the asset's folder (it is " + file.string() +
+                   "); only files inside it are read");
+  return file;
+}
+
+// `length` bytes of the regular file at `file` (never a device, a pipe or a folder; and never
+// more than the buffer's byteLength, however large the file).
+std::vector<unsigned char> read_buffer_file(const Fields& f, const std::filesystem::path& file,
+                                            const std::string& uri, const std::string& where,
+                                            std::size_t length) {
+  const std::string at = where + "/uri";
+  // O_NONBLOCK: opening a pipe does not wait for a writer; O_NOFOLLOW: no link put in since.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOFOLLOW);
+  if (fd < 0) f.fail(at, "cannot open the buffer file " + uri);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    f.fail(at, "the buffer file " + uri + " is not a regular file");
+  }
+  if (static_cast<std::uint64_t>(st.st_size) < length) {
+    ::close(fd);
+    f.fail(where, "the buffer has " + std::to_string(st.st_size) + " bytes, its byteLength says " +
+                      std::to_string(length));
+  }
+  std::vector<unsigned char> data(length);
+  std::size_t done = 0;
+  while (done < length) {
+    const ssize_t n = ::read(fd, data.data() + done, length - done);
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (done != length) f.fail(at, "cannot read the whole buffer file " + uri);
+  return data;
+}
+
+// The bytes of a buffer's uri: a base64 data URI, or `length` bytes of a file inside the glTF's
+// folder `dir`.
 std::vector<unsigned char> uri_bytes(const Fields& f, const std::string& uri,
-                                     const std::string& where, const std::string& dir) {
-  std::vector<unsigned char> data;
+                                     const std::string& where, const std::string& dir,
+                                     std::size_t length) {
   if (uri.rfind("data:", 0) == 0) {
     std::size_t comma = uri.find(',');
     if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
       f.fail(where + "/uri", "a data URI must be base64");
     bool ok = false;
-    data = decode_base64(std::string_view(uri).substr(comma + 1), ok);
+    std::vector<unsigned char> data = decode_base64(std::string_view(uri).substr(comma + 1), ok);
     if (!ok) f.fail(where + "/uri", "the data URI is not valid base64");
     return data;
   }
-  if (uri.find("://") != std::string::npos || uri.front() == '/')
-    f.fail(where + "/uri", "only relative file URIs are supported, not '" + uri + "'");
-  std::string file_path = (std::filesystem::path(dir) / percent_decode(uri)).string();
-  std::string read;
-  try {
-    read = read_file(file_path);
-  } catch (const Error&) {
-    f.fail(where + "/uri", "cannot open the buffer file " + file_path);
-  }
-  data.assign(read.begin(), read.end());
-  return data;
+  return read_buffer_file(f, buffer_file(f, uri, where, dir), uri, where, length);
 }
 
 // Every buffer's bytes: the GLB's binary chunk in place, data URIs decoded, .bin files read.
@@ -356,7 +416,7 @@ void load_buffers(Document& d, const Fields& f, const Container& c) {
                           std::to_string(c.bin.size));
       bytes = {c.bin.data, length};
     } else {
-      std::vector<unsigned char> data = uri_bytes(f, uri, where, dir);
+      std::vector<unsigned char> data = uri_bytes(f, uri, where, dir, length);
       if (data.size() < length)
         f.fail(where, "the buffer has " + std::to_string(data.size()) +
                           " bytes, its byteLength says " + std::to_string(length));
@@ -414,6 +474,33 @@ void parse_sparse(const Document& d, const Fields& f, const json& s, const std::
   check_view(d, f, acc.sparse_values_view, sw + "/values/bufferView");
 }
 
+// The elements an accessor declares must lie in the bytes of its bufferView, checked before
+// anything is allocated for them: a count of 2^31 in a small file is an Error here, not a 24 GB
+// allocation later. An accessor without a bufferView (zeros, then sparse values) holds no bytes
+// at all, so its count has a limit of its own.
+void check_declared_count(const Document& d, const Fields& f, const Accessor& acc,
+                          const std::string& where) {
+  if (acc.count == 0) return;
+  if (acc.buffer_view < 0) {
+    if (acc.count > max_elements_without_data)
+      f.fail(where + "/count", "an accessor without a bufferView may have at most " +
+                                   std::to_string(max_elements_without_data) + " elements, not " +
+                                   std::to_string(acc.count));
+    return;
+  }
+  const BufferView& view = d.buffer_views[acc.buffer_view];
+  const std::size_t element = acc.components * component_size(acc.component_type);
+  const std::size_t stride = std::max(view.byte_stride ? view.byte_stride : element, element);
+  const std::size_t room = view.byte_length;
+  if (acc.byte_offset > room || element > room - acc.byte_offset ||
+      acc.count - 1 > (room - acc.byte_offset - element) / stride)
+    f.fail(where + "/count", std::to_string(acc.count) + " elements of " + std::to_string(element) +
+                                 " bytes (stride " + std::to_string(stride) + ") from byte " +
+                                 std::to_string(acc.byte_offset) + " do not fit in bufferView " +
+                                 std::to_string(acc.buffer_view) + " (" + std::to_string(room) +
+                                 " bytes)");
+}
+
 Accessor parse_accessor(const Document& d, const Fields& f, const json& a,
                         const std::string& where) {
   Accessor acc;
@@ -432,7 +519,11 @@ Accessor parse_accessor(const Document& d, const Fields& f, const json& a,
   if (a.contains("sparse")) {
     const std::string sw = where + "/sparse";
     parse_sparse(d, f, f.object(a["sparse"], sw), sw, acc);
+    if (acc.sparse_count > acc.count)
+      f.fail(sw + "/count", "sparse count " + std::to_string(acc.sparse_count) +
+                                " is more than the accessor's count " + std::to_string(acc.count));
   }
+  check_declared_count(d, f, acc, where);
   return acc;
 }
 

@@ -110,8 +110,14 @@ struct Document {
   std::vector<std::vector<unsigned char>> loaded;  // decoded data URIs and external buffers
 };
 
+// The most elements an accessor without a bufferView may declare: it holds no bytes (its
+// elements are zeros, then sparse values), so nothing in the file bounds what it would cost
+// (docs/architecture.md, "Input limits").
+constexpr std::size_t max_elements_without_data = std::size_t{1} << 20;
+
 // Reads and checks a .glb or .gltf file: the container, the JSON, and the tables above (indices
-// in range, bufferViews inside their buffers). Throws Error naming the file and the JSON pointer.
+// in range, bufferViews inside their buffers, accessors inside their bufferViews, external
+// buffers inside the file's folder). Throws Error naming the file and the JSON pointer.
 std::unique_ptr<Document> load_document(const std::string& path);
 
 // "/accessors/7" and the like, for messages.

@@ -43,6 +43,7 @@
 #include <Eigen/LU>
 
 #include "framework/error.h"
+#include "framework/input_limits.h"
 #include "skinning/answer_key.h"
 #include "skinning/big_arrays.h"
 #include "skinning/gltf_document.h"
@@ -273,6 +274,11 @@ void read_skeleton(const Document& doc, const std::vector<SkinBinds>& skins,
   const UnitedJoints joints = skinned_read_detail::unite_joints(skins, state.to_ref, parent_of);
   std::vector<std::string> node_names;
   for (const gltf_detail::Node& node : doc.nodes) node_names.push_back(node.name);
+  for (const int node : joints.nodes)
+    if (node_names[node].size() > max_name_bytes)
+      throw Error(path, pointer("nodes", node) + "/name",
+                  "the joint's name is " + std::to_string(node_names[node].size()) +
+                      " bytes long; a name is at most " + std::to_string(max_name_bytes));
   JointsAsRig built = skinned_read_detail::rig_of_joints(
       joints, node_names, std::filesystem::path(path).stem().string(), path);
   out.rig = std::move(built.rig);
@@ -368,8 +374,12 @@ void allocate(const std::vector<TrianglePrimitive>& parts, SkinnedFile& out,
     total_corners += part.corners;
     most_sets = std::max(most_sets, part.sets);
   }
-  if (total_vertices >= 0xFFFFFFFFull || total_corners >= 0xFFFFFFFFull)
-    throw Error(path, "", "the skinned meshes have more than 4 billion vertices or indices");
+  if (total_vertices > max_mesh_vertices || total_corners / 3 > max_mesh_triangles)
+    throw Error(path, "",
+                "the skinned meshes have " + std::to_string(total_vertices) + " vertices and " +
+                    std::to_string(total_corners / 3) + " triangles; the most autorig reads is " +
+                    std::to_string(max_mesh_vertices) + " and " +
+                    std::to_string(max_mesh_triangles));
   Mesh& mesh = out.mesh;
   mesh.file = path;
   reserve_big(mesh.positions, total_vertices);

@@ -10,6 +10,7 @@
 
 #include "framework/closest_word.h"
 #include "framework/error.h"
+#include "framework/input_limits.h"
 #include "framework/json_file.h"
 
 namespace autorig {
@@ -90,6 +91,10 @@ Override parse_override(const json& j, const std::string& file, const std::strin
     if (!joint.is_string() || joint.get<std::string>().empty())
       throw Error(file, pointer + "/joint", "expected the name of a joint");
     o.joint = joint.get<std::string>();
+    if (o.joint.size() > max_name_bytes)
+      throw Error(file, pointer + "/joint",
+                  "the joint name is " + std::to_string(o.joint.size()) +
+                      " bytes long; a name is at most " + std::to_string(max_name_bytes));
     o.treatment = ForcedTreatment::rigid;
   }
   if (j.contains("note")) {

@@ -550,9 +550,28 @@ TEST(GltfRead, BrokenFilesGiveOneErrorNamingTheFile) {
   expect_error(b.write_glb("long_accessor.glb"), "do not fit in bufferView");
 
   b = two_bones();
+  std::vector<float> five = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 2, 2, 0};
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = b.accessor(five, kFloat, "VEC3");
+  expect_error(b.write_glb("more_positions.glb"), "JOINTS_0 must have one element per vertex (5)");
+
+  b = two_bones();  // a count its bufferView cannot hold is refused before anything is read
   b.doc["accessors"][b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()]
        ["count"] = 5;
-  expect_error(b.write_glb("more_positions.glb"), "JOINTS_0 must have one element per vertex (5)");
+  expect_error(b.write_glb("positions_past_their_view.glb"),
+               "/count: 5 elements of 12 bytes (stride 12) from byte 0 do not fit in bufferView");
+
+  b = two_bones();  // without a bufferView, elements are zeros that no byte bounds
+  b.doc["accessors"].push_back(
+      {{"componentType", kFloat}, {"count", (1u << 20) + 1}, {"type", "VEC3"}});
+  expect_error(b.write_glb("zeros.glb"),
+               "an accessor without a bufferView may have at most 1048576 elements, not 1048577");
+
+  b = two_bones();
+  b.doc["accessors"][0]["sparse"] = {{"count", 9},
+                                     {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+                                     {"values", {{"bufferView", 0}}}};
+  expect_error(b.write_glb("sparse_count.glb"),
+               "sparse count 9 is more than the accessor's count 2");
 
   b = two_bones();
   b.doc["bufferViews"][0]["byteLength"] = 100000;
