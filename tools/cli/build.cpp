@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/output_paths.h"
 #include "framework/builder.h"
 #include "framework/skeleton_json.h"
 
@@ -20,6 +21,8 @@ struct BuildArgs {
 };
 
 int run_build(const BuildArgs& args) {
+  check_output_paths({{"TEMPLATE", args.template_path}, {"--guides", args.guides_path}},
+                     {{"--output", args.output_path}});
   Input input = load_input(args.template_path, args.guides_path);
   Rig rig = build_rig(input.rig_template, input.guides_or_null());
   std::string text = skeleton_to_text(rig);

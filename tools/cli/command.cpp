@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "cli/output_paths.h"
 #include "framework/error.h"
 #include "framework/file_io.h"
 
@@ -30,6 +31,7 @@ void write_output(const std::string& path, const std::string& text) {
     print(text);
     return;
   }
+  refuse_output_read_as_input(path);
   write_file_atomically(path, text);
 }
 

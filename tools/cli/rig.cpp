@@ -11,6 +11,7 @@ namespace autorig::cli {
 
 void add_rig_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<RigAndMeshArgs>();
+  args->rig_option = "TEMPLATE";
   CLI::App* sub =
       app.add_subcommand("rig", "Build a rig template and rigid-skin a mesh to it in one step");
   sub->add_option("TEMPLATE", args->rig_path,

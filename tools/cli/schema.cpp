@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/command.h"
+#include "cli/output_paths.h"
 #include "framework/schema.h"
 
 namespace autorig::cli {
@@ -14,6 +15,7 @@ struct SchemaArgs {
 };
 
 int run_schema(const SchemaArgs& args) {
+  check_output_paths({}, {{"--output", args.output_path}});
   write_output(args.output_path, rig_template_schema().dump(2) + "\n");
   return exit_ok;
 }

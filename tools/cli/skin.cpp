@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/output_paths.h"
 #include "cli/skin_stage.h"
 #include "framework/skeleton_json.h"
 #include "skinning/maya_weights.h"
@@ -83,6 +84,8 @@ bool add_weights_output(OutputSet& outputs,
 
 int run_reskin(const SkinArgs& args) {
   const RigAndMeshArgs& a = args.rig;
+  check_output_paths({{"IN", args.input_path}, {"--overrides", a.overrides_path}},
+                     {{"--output", a.output_path}, {"--report", a.report_path}});
   SkinnedFile file = read_skinned_file(args.input_path);
   print_warnings(file.warnings);
   warn_not_finite_weights(args.input_path, file);
@@ -115,6 +118,12 @@ int run_reskin(const SkinArgs& args) {
 }  // namespace
 
 int skin_rig_and_mesh(const RigAndMeshArgs& a) {
+  check_output_paths(
+      {{a.rig_option, a.rig_path},
+       {"--mesh", a.mesh_path},
+       {"--guides", a.guides_path},
+       {"--overrides", a.overrides_path}},
+      {{"--output", a.output_path}, {"--report", a.report_path}, {"--skeleton", a.skeleton_path}});
   Rig rig = load_rig(a.rig_path, a.guides_path);
   std::vector<std::string> warnings;
   Mesh mesh = read_input_mesh(a.mesh_path, warnings);

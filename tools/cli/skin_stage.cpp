@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/output_paths.h"
 #include "framework/error.h"
 #include "framework/file_io.h"
 #include "framework/rig_template.h"
@@ -148,22 +149,17 @@ void OutputSet::add_text(const std::string& path, std::string text) {
 }
 
 void OutputSet::commit() {
-  // Every output is written whole before the first is placed; a failure removes the temporaries
-  // (StagedFile's destructor) and the outputs already placed.
+  // Every output is written whole before the first is placed, then all are committed as one set
+  // (framework/file_io.h): a failure leaves the previous files, all of them, and no temporary.
+  for (const Pending& p : pending_) refuse_output_read_as_input(p.path);
   std::vector<std::unique_ptr<StagedFile>> staged;
+  std::vector<StagedFile*> files;
   for (const Pending& p : pending_) {
     staged.push_back(std::make_unique<StagedFile>(p.path));
     p.write(*staged.back());
-    staged.back()->close();
+    files.push_back(staged.back().get());
   }
-  std::size_t placed = 0;
-  try {
-    for (; placed < staged.size(); ++placed) staged[placed]->commit();
-  } catch (...) {
-    std::error_code ignored;
-    for (std::size_t i = 0; i < placed; ++i) fs::remove(pending_[i].path, ignored);
-    throw;
-  }
+  commit_together(files);
 }
 
 }  // namespace autorig::cli

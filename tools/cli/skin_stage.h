@@ -44,10 +44,10 @@ SkinResult skin_mesh(const Mesh& mesh, const Rig& rig, const StrategyArgs& strat
 // Prints "autorig: warning: ..." on stderr.
 void warn(const std::string& message);
 
-// Several output files written together: each is first written whole to its StagedFile
-// (framework/file_io.h), then all are renamed into place. If anything fails, every temporary and
-// every file already placed is removed and the error is rethrown, so a failed command leaves no
-// output.
+// Several output files written together: each is first written whole to its StagedFile, then
+// all are committed as one set (commit_together, framework/file_io.h). If anything fails, or the
+// run is killed, the previous files are left, all of them (or the new set whole), and no
+// temporary. An output that this run read as an input is a UsageError.
 class OutputSet {
  public:
   // `write` writes the output's bytes into the StagedFile it is given.
@@ -68,6 +68,7 @@ class OutputSet {
 // .xml), the report and the skeleton file out. Returns the exit code.
 struct RigAndMeshArgs {
   std::string rig_path, guides_path, mesh_path;
+  std::string rig_option = "--rig";  // how errors name rig_path: "--rig" or "TEMPLATE"
   std::string output_path, report_path, skeleton_path, overrides_path;
   StrategyArgs strategy;
   // For an .xml output (Maya's deformerWeights): the shape and deformer names written in it.
