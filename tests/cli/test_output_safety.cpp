@@ -296,6 +296,15 @@ TEST(OutputBytes, TwoRunsWriteTheSameBytes) {
 
 class KilledMidCommit : public ::testing::TestWithParam<int> {};
 
+// Runs `rig` on mesh.obj in `dir`, killed (SIGKILL) by the hook after `renames` renames; whether it
+// died so.
+bool rig_killed_after(const fs::path& dir, int renames) {
+  Child child = spawn(rig_args(dir, "mesh.obj"),
+                      {{"AUTORIG_TEST_KILL_AFTER_RENAMES", std::to_string(renames)}}, dir, "rig");
+  const int status = wait_end(child);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
 // Killed (SIGKILL) after 0, 1, 2 or all 3 renames: the journal is there, and the next run that
 // writes in the folder puts every old output back before it does anything, then leaves no
 // temporary, backup or journal.
@@ -304,11 +313,7 @@ TEST_P(KilledMidCommit, LeavesTheOldOutputsAllOfThem) {
   write_bytes(dir / "mesh.obj", two_cubes_obj(0));
   write_old_outputs(dir);
   const auto old = read_outputs(dir);
-  Child child =
-      spawn(rig_args(dir, "mesh.obj"),
-            {{"AUTORIG_TEST_KILL_AFTER_RENAMES", std::to_string(GetParam())}}, dir, "rig");
-  const int status = wait_end(child);
-  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+  ASSERT_TRUE(rig_killed_after(dir, GetParam()))
       << "not killed at the commit: " << read_file(dir / "rig.stderr");
   bool journal = false;
   for (const std::string& name : leftovers(dir)) journal |= name.ends_with(".journal");
@@ -336,10 +341,7 @@ TEST(KilledMidCommit, ANewRunOfTheSameCommandGivesTheNewSetWhole) {
   ASSERT_EQ(run_cli(rig_args(dir, "mesh.obj"), dir).exit_code, 0);
   const auto clean = read_outputs(dir);
   write_old_outputs(dir);
-  Child child =
-      spawn(rig_args(dir, "mesh.obj"), {{"AUTORIG_TEST_KILL_AFTER_RENAMES", "1"}}, dir, "rig");
-  const int status = wait_end(child);
-  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  ASSERT_TRUE(rig_killed_after(dir, 1)) << read_file(dir / "rig.stderr");
   CliRun again = run_cli(rig_args(dir, "mesh.obj"), dir);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(read_outputs(dir), clean);
