@@ -222,8 +222,9 @@ class Builder {
     const ModuleSpec& s = inst.module->spec();
     std::map<std::string, std::string> label_to_id = label_map(inst);
     ModuleGuides g;
-    g.file = s.file;
-    g.pointer = s.pointer + "/guides";
+    // Nothing given yet: the guides are expected in the guides file when there is one.
+    g.file = guides_ ? guides_->file : s.file;
+    g.pointer = guides_ ? "/modules/" + s.name : s.pointer + "/guides";
     parse_guides(s.guides, s.file, s.pointer + "/guides", label_to_id, g);
     if (guides_) {
       for (const std::string& key : {inst.module->instance_name(), s.name}) {
@@ -242,18 +243,18 @@ class Builder {
       if (!ch.key.empty()) keys.push_back(ch.key);
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    auto check = [&](const std::string& key, const std::string& pointer) {
+    auto check = [&](const std::string& key, const GuidePlace& place) {
       if (key.empty() || std::binary_search(keys.begin(), keys.end(), key)) return;
       std::string hint = closest(key, keys);
       throw Error(
-          g.file, pointer,
+          place.file, place.pointer,
           fmt::format(
               "unknown guide '{}' for module type '{}'{}; it reads start/end, points, joints{}{}",
               key, inst.module->type(), hint.empty() ? "" : " (did you mean '" + hint + "'?)",
               keys.empty() ? "" : ", ", fmt::join(keys, ", ")));
     };
-    for (const auto& [key, line] : g.lines) check(key, line.pointer);
-    for (const auto& [key, point] : g.points) check(key, g.pointer + "/" + key);
+    for (const auto& [key, line] : g.lines) check(key, {line.file, line.pointer});
+    for (const auto& [key, point] : g.points) check(key, g.point_places.at(key));
   }
 
   // The twin's guides: the source's, mirrored across X = 0, with joint keys renamed.

@@ -68,6 +68,7 @@ bool is_point(const json& v) {
 
 GuideLine read_line(const json& v, const std::string& file, const std::string& pointer) {
   GuideLine line;
+  line.file = file;
   line.pointer = pointer;
   bool has_points = v.contains("points"), has_start = v.contains("start"),
        has_end = v.contains("end");
@@ -141,10 +142,8 @@ void parse_guides(const json& guides, const std::string& file, const std::string
   if (!guides.is_object())
     throw Error(file, pointer,
                 "expected a guides object ({\"start\", \"end\"}, \"points\" or \"joints\")");
-  if (out.pointer.empty()) {
-    out.file = file;
-    out.pointer = pointer;
-  }
+  out.file = file;
+  out.pointer = pointer;
   GuideLine main = read_line(guides, file, pointer);
   if (!main.points.empty()) out.lines[""] = main;
   for (const auto& [key, value] : guides.items()) {
@@ -182,6 +181,7 @@ void parse_guides(const json& guides, const std::string& file, const std::string
     }
     if (is_point(value)) {
       out.points[key] = read_point(value, file, where);
+      out.point_places[key] = {file, where};
     } else if (value.is_object()) {
       GuideLine l = read_line(value, file, where);
       if (l.points.empty())

@@ -19,7 +19,12 @@ namespace autorig {
 // A line to spread a chain along: two or more points.
 struct GuideLine {
   std::vector<Vec3> points;
-  std::string pointer;  // where it was given, for errors
+  std::string file, pointer;  // where it was given (the template or the guides file), for errors
+};
+
+// Where a guide was given: a file (the template or the guides file) and a JSON pointer in it.
+struct GuidePlace {
+  std::string file, pointer;
 };
 
 // Spreads `count` joints along a polyline by arc length: joint 0 at the first point, joint
@@ -31,11 +36,14 @@ Vec3 read_point(const nlohmann::json& value, const std::string& file, const std:
 
 // The guides of one module instance, gathered from the template and the guides file.
 struct ModuleGuides {
-  std::string file;                        // for errors
-  std::string pointer;                     // the module's "guides", for errors
+  // For errors about the module's guides as a whole: the last file that gave it guides (the
+  // guides file's entry wins over the template's), and the module's guides object in it.
+  std::string file;
+  std::string pointer;
   std::map<std::string, GuideLine> lines;  // key "" = the main chain; else a chain or part key
   std::map<std::string, Vec3> points;      // single-point guides by key ("eye", "cog", ...)
-  std::map<std::string, Vec3> joints;      // per-joint positions by joint ID
+  std::map<std::string, GuidePlace> point_places;     // where each single-point guide came from
+  std::map<std::string, Vec3> joints;                 // per-joint positions by joint ID
   std::map<std::string, std::string> joint_pointers;  // where each per-joint position came from
 
   std::optional<Vec3> joint(const std::string& id) const;
@@ -52,7 +60,8 @@ struct ModuleGuides {
 
 // Parses one guides object: {"start", "end"} | {"points"} for the main chain, "joints" (by label
 // or ID; `label_to_id` maps each usable label, and each ID, to the joint's ID), and any other key
-// holding a line object or a point. Adds into `out`; later calls override earlier ones.
+// holding a line object or a point. Adds into `out`; later calls override earlier ones, and a call
+// with guides makes `file` and `pointer` the place that errors about the module's guides name.
 void parse_guides(const nlohmann::json& guides, const std::string& file, const std::string& pointer,
                   const std::map<std::string, std::string>& label_to_id, ModuleGuides& out);
 
