@@ -44,7 +44,7 @@ Mesh read_mesh(const std::string& path) {
   if (ext != ".obj" && ext != ".off" && ext != ".stl" && ext != ".ply")
     throw Error(
         path, "",
-        "unknown mesh format '" + ext + "' (expected .obj, .ply, .off, .stl, .gltf or .glb)");
+        "unknown mesh format '" + ext + "' (expected .obj, .ply, .off, .stl, .gltf, .glb or .fbx)");
   std::string bytes = read_file(path);
   Mesh mesh;
   if (ext == ".obj")

@@ -1,10 +1,13 @@
 // autorig: build rigs from JSON templates and rigid-skin meshes to them on the command line. main
 // only wires the subcommands (each in tools/cli/) and turns failures into the documented exit codes
 // and one-line errors.
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -14,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/command.h"
+#include "framework/closest_word.h"
 #include "framework/error.h"
 
 namespace {
@@ -29,6 +33,24 @@ constexpr AddCommand commands[] = {
 int fail(const std::string& message, int code) {
   std::cerr << "autorig: error: " << message << std::endl;
   return code;
+}
+
+// The error for a first argument that names no subcommand ("autorig biuld"), with the closest
+// one; "" when the first argument is an option or a subcommand. CLI11 alone would only say that
+// a subcommand is required.
+std::string unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    names.push_back(sub->get_name());
+  if (std::find(names.begin(), names.end(), word) != names.end()) return "";
+  const std::string hint = autorig::closest(word, names);
+  std::string message = "unknown command '" + word + "'";
+  if (!hint.empty()) message += " (did you mean '" + hint + "'?)";
+  message += "; the commands are ";
+  for (std::size_t i = 0; i < names.size(); ++i) message += (i ? ", " : "") + names[i];
+  return message;
 }
 
 int run(const Action& action) {
@@ -92,6 +114,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Action action;
   for (AddCommand add : commands) add(app, action);
+  if (std::string unknown = unknown_command(app, argc, argv); !unknown.empty())
+    return fail(unknown + " (see 'autorig --help')", exit_usage);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

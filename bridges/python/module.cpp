@@ -69,8 +69,25 @@ struct PyGltf {
   std::vector<std::string> warnings;
 };
 
+// The values returned as arrays are numpy arrays. Without numpy, pybind11 fails inside its own
+// import of numpy.core.multiarray; this says which value needs numpy and how to get it. `what` is
+// the value's name as a user writes it ("SkinResult.vertex_joints").
+void require_numpy(const char* what) {
+  static bool available = false;
+  if (available) return;
+  try {
+    py::module_::import("numpy.core.multiarray");
+    available = true;
+  } catch (const py::error_already_set& e) {
+    throw py::import_error(std::string(what) + " is a numpy array, and numpy cannot be imported (" +
+                           e.what() +
+                           "): install numpy (Debian: apt install python3-numpy) in this Python");
+  }
+}
+
 template <class T>
-py::array_t<T> array_1d(const std::vector<T>& values) {
+py::array_t<T> array_1d(const std::vector<T>& values, const char* what) {
+  require_numpy(what);
   py::array_t<T> out(static_cast<py::ssize_t>(values.size()));
   if (!values.empty()) std::memcpy(out.mutable_data(), values.data(), values.size() * sizeof(T));
   return out;
@@ -121,6 +138,7 @@ py::list faces_of(const Mesh& mesh) {
 }
 
 py::array_t<float> positions_of(const Mesh& mesh) {
+  require_numpy("Mesh.positions");
   py::array_t<float> out({static_cast<py::ssize_t>(mesh.vertex_count()), py::ssize_t{3}});
   auto w = out.mutable_unchecked<2>();
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
@@ -253,7 +271,11 @@ RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double
     throw Error(options_input, "review_threshold", "expected a number from 0 to 1");
   RigidSkinOptions options;
   if (strategy) {
-    find_rigid_strategy(*strategy);  // an unknown name fails before any work
+    try {
+      find_rigid_strategy(*strategy);  // an unknown name fails before any work
+    } catch (const Error& e) {
+      throw Error(options_input, "strategy", e.message());  // the keyword, not the CLI's option
+    }
     options.strategy = *strategy;
   }
   options.review_threshold = review_threshold;
@@ -422,16 +444,17 @@ Vertices keep their order and count: weights come back one per vertex, in this o
             std::vector<std::uint32_t> sizes;
             for (std::size_t f = 0; f < m_.mesh->face_count(); ++f)
               sizes.push_back(m_.mesh->face_start[f + 1] - m_.mesh->face_start[f]);
-            return array_1d(sizes);
+            return array_1d(sizes, "Mesh.face_sizes");
           })
       .def_property_readonly(
-          "face_vertices", [](const PyMesh& m_) { return array_1d(m_.mesh->face_vertices); },
+          "face_vertices",
+          [](const PyMesh& m_) { return array_1d(m_.mesh->face_vertices, "Mesh.face_vertices"); },
           "the faces' indices, flat (uint32 array); face_sizes splits them")
       .def_property_readonly(
           "objects",
           [](const PyMesh& m_) -> py::object {
             if (m_.mesh->object.empty()) return py::none();
-            return array_1d(m_.mesh->object);
+            return array_1d(m_.mesh->object, "Mesh.objects");
           },
           "one object number per vertex (uint32 array), or None for one object")
       .def_property_readonly(
@@ -472,6 +495,7 @@ Vertices keep their order and count: weights come back one per vertex, in this o
           "positions",
           [](const PyRig& r) {
             const Skeleton& s = r.rig->skeleton;
+            require_numpy("Rig.positions");
             py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}});
             auto w = out.mutable_unchecked<2>();
             for (std::size_t j = 0; j < s.size(); ++j)
@@ -541,14 +565,15 @@ chains come from the hierarchy, as for an imported glTF.)");
       .def_property_readonly("count", [](const PyShells& s) { return s.shells->count(); })
       .def("__len__", [](const PyShells& s) { return s.shells->count(); })
       .def_property_readonly(
-          "shell_of", [](const PyShells& s) { return array_1d(s.shells->shell_of); },
+          "shell_of",
+          [](const PyShells& s) { return array_1d(s.shells->shell_of, "Shells.shell_of"); },
           "per vertex, its shell (int32 array; -1 for a vertex no face uses)")
       .def_property_readonly("sizes",
                              [](const PyShells& s) {
                                std::vector<std::uint32_t> sizes;
                                for (std::size_t k = 0; k < s.shells->count(); ++k)
                                  sizes.push_back(static_cast<std::uint32_t>(s.shells->size(k)));
-                               return array_1d(sizes);
+                               return array_1d(sizes, "Shells.sizes");
                              })
       .def(
           "members",
@@ -557,7 +582,8 @@ chains come from the hierarchy, as for an imported glTF.)");
               throw py::index_error("no shell " + std::to_string(shell));
             return array_1d(
                 std::vector<std::uint32_t>(s.shells->members.begin() + s.shells->start[shell],
-                                           s.shells->members.begin() + s.shells->start[shell + 1]));
+                                           s.shells->members.begin() + s.shells->start[shell + 1]),
+                "Shells.members()");
           },
           py::arg("shell"), "the shell's vertex indices, ascending")
       .def(
@@ -620,7 +646,7 @@ chains come from the hierarchy, as for an imported glTF.)");
                   out[v] = w.influences[i].joint;
                 }
             }
-            return array_1d(out);
+            return array_1d(out, "SkinResult.vertex_joints");
           },
           "per vertex, the index of its (heaviest) joint: int32 array in the mesh's vertex order")
       .def(
@@ -665,7 +691,7 @@ chains come from the hierarchy, as for an imported glTF.)");
                                std::vector<std::int32_t> out;
                                for (const ShellAssignment& a : s.result->assignments)
                                  out.push_back(a.joint);
-                               return array_1d(out);
+                               return array_1d(out, "SkinResult.shell_joints");
                              })
       .def_property_readonly(
           "smooth_shells",

@@ -4,6 +4,7 @@
 
 #include "framework/error.h"
 #include "framework/file_io.h"
+#include "framework/json_file.h"
 
 namespace autorig::cli {
 
@@ -20,7 +21,17 @@ std::string exit_codes_help() {
 }
 
 Input load_input(const std::string& template_path, const std::string& guides_path) {
-  Input input{load_template(template_path), std::nullopt};
+  const nlohmann::json document = read_json_file(template_path);
+  // A skeleton file read as a template would only get "unknown key 'axes'".
+  if (document.is_object() && document.contains("format") &&
+      document["format"] == "autorig-skeleton")
+    throw Error(template_path, "/format",
+                "this is a skeleton file (\"format\": \"autorig-skeleton\", as `autorig build` "
+                "writes), not a rig template: its joints are already placed, so there is nothing "
+                "to check or build. Skin a mesh to it with `autorig skin --rig " +
+                    template_path +
+                    " --mesh MESH -o OUT.glb`, or give the template it was built from");
+  Input input{load_template_json(document, template_path), std::nullopt};
   if (!guides_path.empty()) input.guides = load_guides(guides_path);
   return input;
 }

@@ -17,7 +17,7 @@ void add_rig_command(CLI::App& app, Action& action) {
                   "Rig template (JSON), or a skeleton file (\"format\": \"autorig-skeleton\")")
       ->required();
   sub->add_option("-m,--mesh", args->mesh_path,
-                  "Mesh to skin: OBJ, PLY, OFF, STL, or the meshes of a glTF")
+                  "Mesh to skin: OBJ, PLY, OFF, STL, or the meshes of a glTF or FBX")
       ->required();
   sub->add_option("-g,--guides", args->guides_path,
                   "Guides file (JSON) overriding the template's guides");

@@ -9,7 +9,10 @@ import json
 import math
 import os
 import random
+import subprocess
+import sys
 import tempfile
+import textwrap
 import unittest
 
 import numpy
@@ -587,6 +590,10 @@ class TestErrorsAsTheCli(unittest.TestCase):
         self.assertNotEqual(run.returncode, 0)
         self.assertIn(caught.exception.message, run.stderr)
         self.assertIn("bone_fit", caught.exception.message)
+        # From Python the place is the keyword argument, not the CLI's option.
+        self.assertEqual(caught.exception.pointer, "strategy")
+        self.assertNotIn("--strategy", str(caught.exception))
+        self.assertIn("--strategy", run.stderr)
         with self.assertRaises(autorig.Error):
             autorig.rigid_skin(mesh, rig, review_threshold=1.5)
         # An output that cannot be written: autorig.OutputError, a kind of autorig.Error.
@@ -602,6 +609,35 @@ class TestErrorsAsTheCli(unittest.TestCase):
                                         "--mesh", support.PIECES_OBJ, "-o", target)
             self.assertEqual(str(caught.exception).split(":")[0], message.split(":")[0])
             self.assertFalse(os.path.exists(target))
+
+    def test_arrays_without_numpy_raise_an_import_error_naming_the_value(self):
+        # A Python where numpy cannot be imported: skinning works, and only the values that are
+        # numpy arrays fail, each with an ImportError that names it and says what to install.
+        code = textwrap.dedent("""
+            import sys
+            sys.modules["numpy"] = None
+            import autorig
+            rig = autorig.load_rig(sys.argv[1], sys.argv[2])
+            result = autorig.rigid_skin(autorig.read_mesh(sys.argv[3]), rig)
+            print("weights", len(result.vertex_weights()))
+            for name in ("vertex_joints", "shell_joints"):
+                try:
+                    getattr(result, name)
+                    print(name, "returned")
+                except ImportError as e:
+                    print(type(e).__name__, e)
+            """)
+        run = subprocess.run([sys.executable, "-B", "-c", code, os.path.join(support.CONFIGS, "biped.json"),
+                              os.path.join(support.CONFIGS, "biped.guides.json"), support.PIECES_OBJ],
+                             capture_output=True, text=True)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        lines = run.stdout.splitlines()
+        self.assertEqual(lines[0], "weights 16")
+        for line, name in zip(lines[1:], ("vertex_joints", "shell_joints")):
+            self.assertTrue(line.startswith("ImportError SkinResult.%s is a numpy array, and numpy cannot be "
+                                            "imported" % name), line)
+            self.assertIn("install numpy (Debian: apt install python3-numpy)", line)
+        self.assertEqual(len(lines), 3, run.stdout)
 
 
 if __name__ == "__main__":
