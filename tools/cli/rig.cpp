@@ -37,6 +37,7 @@ void add_rig_command(CLI::App& app, Action& action) {
       "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
   add_strategy_options(sub, args->strategy);
   add_maya_options(sub, *args);
+  add_mesh_placement_options(sub, *args);
   sub->callback([args, &action] { action = [args] { return skin_rig_and_mesh(*args); }; });
 }
 

@@ -12,6 +12,7 @@
 // Everything is computed before any file is touched, and all outputs appear together or not at all.
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -19,6 +20,7 @@
 #include "cli/skin_stage.h"
 #include "framework/skeleton_json.h"
 #include "skinning/maya_weights.h"
+#include "skinning/mesh_fit.h"
 #include "skinning/skin_report.h"
 
 namespace autorig::cli {
@@ -117,20 +119,35 @@ int run_reskin(const SkinArgs& args) {
 int skin_rig_and_mesh(const RigAndMeshArgs& a) {
   Rig rig = load_rig(a.rig_path, a.guides_path);
   std::vector<std::string> warnings;
-  Mesh mesh = read_input_mesh(a.mesh_path, warnings);
+  const Mesh mesh = read_input_mesh(a.mesh_path, warnings);
   print_warnings(warnings);
-  SkinResult result = skin_mesh(mesh, rig, a.strategy, a.overrides_path);
+  // The mesh is skinned in the rig's space (--mesh-scale, --mesh-up); a .glb keeps the mesh as
+  // read, with the skeleton taken into the mesh's space, so that it lines up with the mesh file.
+  const MeshPlacement placement{a.mesh_scale > 0 ? a.mesh_scale : 1.0,
+                                a.mesh_up.empty() ? "y" : a.mesh_up};
+  std::optional<Mesh> placed;
+  if (!placement.is_identity()) placed = mesh_in_rig_space(mesh, placement);
+  const Mesh& skinned = placed ? *placed : mesh;
+  MeshFitCheck fit;
+  fit.scale = a.mesh_scale <= 0;
+  fit.up = a.mesh_up.empty();
+  check_mesh_fits_rig(skinned, rig.skeleton, fit);
+  SkinResult result = skin_mesh(skinned, rig, a.strategy, a.overrides_path);
   print_warnings(result.unmatched_overrides);
 
   OutputSet outputs;
   std::vector<std::pair<std::string, std::string>> written;
   if (!add_weights_output(outputs, written, a, mesh, rig.skeleton, result.weights)) {
-    outputs.add(a.output_path,
-                [&](StagedFile& out) { write_skinned_glb(mesh, rig, result.weights, out); });
+    outputs.add(a.output_path, [&](StagedFile& out) {
+      if (placed)
+        write_skinned_glb(mesh, rig_in_mesh_space(rig, placement), result.weights, out);
+      else
+        write_skinned_glb(mesh, rig, result.weights, out);
+    });
     written.emplace_back("skinned glTF", a.output_path);
   }
   if (!a.report_path.empty()) {
-    outputs.add_text(a.report_path, report_text(mesh, rig, result));
+    outputs.add_text(a.report_path, report_text(skinned, rig, result));
     written.emplace_back("shell report", a.report_path);
   }
   if (!a.skeleton_path.empty()) {
@@ -138,7 +155,7 @@ int skin_rig_and_mesh(const RigAndMeshArgs& a) {
     written.emplace_back("skeleton", a.skeleton_path);
   }
   outputs.commit();
-  print(skin_summary(a.mesh_path, mesh, rig, result) + written_text(written));
+  print(skin_summary(a.mesh_path, skinned, rig, result) + written_text(written));
   return exit_ok;
 }
 
@@ -180,6 +197,9 @@ void add_skin_command(CLI::App& app, Action& action) {
       "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
   add_strategy_options(sub, args->rig.strategy);
   add_maya_options(sub, args->rig);
+  add_mesh_placement_options(sub, args->rig);
+  for (const char* placement : {"--mesh-scale", "--mesh-up"})
+    sub->get_option(placement)->needs(mesh);
   input->excludes(rig)->excludes(mesh)->excludes(guides);
   rig->needs(mesh);
   mesh->needs(rig);

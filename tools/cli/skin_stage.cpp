@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -17,6 +18,7 @@
 #include "framework/rig_template.h"
 #include "framework/skeleton_json.h"
 #include "skinning/maya_weights.h"
+#include "skinning/mesh_fit.h"
 #include "skinning/mesh_io.h"
 
 namespace autorig::cli {
@@ -61,6 +63,33 @@ void add_maya_options(CLI::App* sub, RigAndMeshArgs& args) {
                   "For an .xml output: the skinCluster's name in Maya")
       ->check(maya_name)
       ->capture_default_str();
+}
+
+void add_mesh_placement_options(CLI::App* sub, RigAndMeshArgs& args) {
+  sub->add_option("--mesh-scale", args.mesh_scale,
+                  "Multiply the mesh's positions by this to take it into the rig's units (100 for "
+                  "a mesh in metres and a rig in centimetres) before skinning; giving it also "
+                  "turns off the check that the mesh and rig are about the same size")
+      ->type_name("S")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double value = 0;
+            if (CLI::detail::lexical_cast(text, value) && std::isfinite(value) && value > 0)
+              return "";
+            return "'" + text + "': expected a number greater than 0";
+          },
+          "", "scale"));
+  sub->add_option("--mesh-up", args.mesh_up,
+                  "The mesh's up axis (x, y, z, -x, -y or -z), turned to the rig's +Y before "
+                  "skinning; z for a Z-up tool's mesh: (x, y, z) -> (x, z, -y). Giving it also "
+                  "turns off the check that the mesh and rig lie along the same axes")
+      ->type_name("AXIS")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (is_mesh_up_axis(text)) return "";
+            return "'" + text + "': expected x, y, z, -x, -y or -z";
+          },
+          "", "axis"));
 }
 
 void add_strategy_options(CLI::App* sub, StrategyArgs& args) {

@@ -72,7 +72,12 @@ struct RigAndMeshArgs {
   StrategyArgs strategy;
   // For an .xml output (Maya's deformerWeights): the shape and deformer names written in it.
   std::string maya_shape, maya_deformer = "skinCluster1";
+  // --mesh-scale and --mesh-up (skinning/mesh_fit.h): 0 and "" when not given.
+  double mesh_scale = 0;
+  std::string mesh_up;
 };
+// --mesh-scale and --mesh-up: how the mesh is taken into the rig's units and up axis.
+void add_mesh_placement_options(CLI::App* sub, RigAndMeshArgs& args);
 // --maya-shape and --maya-deformer, checked as Maya node names.
 void add_maya_options(CLI::App* sub, RigAndMeshArgs& args);
 int skin_rig_and_mesh(const RigAndMeshArgs& args);
