@@ -18,7 +18,7 @@ void add_rig_command(CLI::App& app, Action& action) {
                   "Rig template (JSON), or a skeleton file (\"format\": \"autorig-skeleton\")")
       ->required();
   sub->add_option("-m,--mesh", args->mesh_path,
-                  "Mesh to skin: OBJ, PLY, OFF, STL, or the meshes of a glTF")
+                  "Mesh to skin: OBJ, PLY, OFF, STL, or the meshes of a glTF or FBX")
       ->required();
   sub->add_option("-g,--guides", args->guides_path,
                   "Guides file (JSON) overriding the template's guides");
@@ -38,6 +38,7 @@ void add_rig_command(CLI::App& app, Action& action) {
       "Manual fixes (JSON) applied after the strategy; ones matching no shell are warned about");
   add_strategy_options(sub, args->strategy);
   add_maya_options(sub, *args);
+  add_mesh_placement_options(sub, *args);
   sub->callback([args, &action] { action = [args] { return skin_rig_and_mesh(*args); }; });
 }
 
