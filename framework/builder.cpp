@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -39,12 +40,20 @@ class Builder {
   Builder(const RigTemplate& t, const GuideFile* guides, bool require_positions)
       : t_(t), guides_(guides), require_positions_(require_positions) {}
 
-  Rig run() {
+  // `check_positions`: whether the positions are the guides' (so the warnings about them hold).
+  Rig run(bool check_positions = true) {
     instantiate();
     order_joints();
     place();
     orient();
-    return assemble();
+    Rig rig = assemble();
+    warnings_.clear();
+    warn_second_roots(warnings_);
+    if (check_positions && placed_all_) {
+      warn_wrong_side(warnings_);
+      warn_far_from_parent(warnings_);
+    }
+    return rig;
   }
 
  private:
@@ -57,6 +66,104 @@ class Builder {
   std::map<std::string, std::string> parent_of_;  // joint ID -> parent joint ID ("" for roots)
   std::map<std::string, Vec3> positions_;
   std::map<std::string, Quat> orientations_;
+  bool placed_all_ = true;  // false where validation without guides left joints unplaced
+
+ public:
+  // What the last run found built but probably wrong.
+  std::vector<std::string> warnings_;
+
+ private:
+  static std::string warning(const std::string& file, const std::string& pointer,
+                             const std::string& message) {
+    return Error(file, pointer, message).what();
+  }
+
+  // Every parentless module after the first is a second root of the skeleton.
+  void warn_second_roots(std::vector<std::string>& out) const {
+    const Instance* first = nullptr;
+    for (const Instance& inst : instances_) {
+      if (inst.source >= 0 || !inst.parent.empty()) continue;
+      const ModuleSpec& s = inst.module->spec();
+      if (!first) {
+        first = &inst;
+        continue;
+      }
+      const ModuleSpec& root = first->module->spec();
+      out.push_back(warning(
+          s.file, s.pointer,
+          fmt::format("module '{}' has no \"parent\", so it is a second root of the skeleton "
+                      "beside module '{}' ({}); give it a parent (a joint ID or "
+                      "\"module.joint\")",
+                      s.name, root.name, root.pointer)));
+    }
+  }
+
+  // The diagonal of the box around every joint: the rig's size, which the warnings' rules scale by.
+  double rig_size() const {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& [id, p] : positions_) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    return positions_.empty() ? 0.0 : (hi - lo).norm();
+  }
+
+  // A left module whose joints lie at negative X (the left side is +X), or a right one at +X.
+  // Only written modules are checked: a twin mirrors its source's mistake.
+  void warn_wrong_side(std::vector<std::string>& out) const {
+    double size = rig_size();
+    if (size <= 0) return;
+    for (const Instance& inst : instances_) {
+      const ModuleSpec& s = inst.module->spec();
+      if (inst.source >= 0 || s.side == Side::center) continue;
+      double sum = 0;
+      int count = 0;
+      for (const ChainDef& ch : inst.chains) {
+        if (ch.side.value_or(s.side) != s.side) continue;
+        for (const std::string& id : ch.ids) {
+          sum += positions_.at(id).x();
+          ++count;
+        }
+      }
+      if (count == 0) continue;
+      double mean = sum / count;
+      double wrong = s.side == Side::left ? -mean : mean;
+      if (wrong <= kWrongSideTolerance * size) continue;
+      out.push_back(warning(
+          s.file, s.pointer,
+          fmt::format("module '{}' is on the {} side but its joints are guided on the {} (their "
+                      "mean X is {:.4g}; the left side is +X, the character facing +Z); guide it "
+                      "at {}X, or give it \"side\": \"{}\"",
+                      s.name, side_name(s.side), side_name(opposite(s.side)), mean,
+                      s.side == Side::left ? "+" : "-", side_name(opposite(s.side)))));
+    }
+  }
+
+  // A module whose nearest first joint is far from the joint it hangs from.
+  void warn_far_from_parent(std::vector<std::string>& out) const {
+    double size = rig_size();
+    if (size <= 0) return;
+    for (const Instance& inst : instances_) {
+      const ModuleSpec& s = inst.module->spec();
+      if (inst.source >= 0 || inst.parent.empty()) continue;
+      const Vec3& parent = positions_.at(inst.parent);
+      double gap = std::numeric_limits<double>::infinity();
+      for (const ChainDef& ch : inst.chains)
+        if (ch.attach.empty()) gap = std::min(gap, (positions_.at(ch.ids.front()) - parent).norm());
+      if (!(gap > kFarFromParent * size)) continue;
+      out.push_back(warning(
+          s.file, s.pointer,
+          fmt::format("module '{}' starts {:.4g} units from its parent joint '{}': {:.2f} of the "
+                      "rig's size ({:.4g}, the diagonal of the box around its joints), more than "
+                      "{}; check its guides",
+                      s.name, gap, inst.parent, gap / size, size, kFarFromParent)));
+    }
+  }
+
+  // "leg_L": a module name with a side label, as instance names are made.
+  std::string naming_with_side(const std::string& name, Side side) const {
+    return t_.naming.format(name, side, "");
+  }
 
   const ChainDef& chain(const JointRef& r) const { return instances_[r.instance].chains[r.chain]; }
 
@@ -103,6 +210,88 @@ class Builder {
     return twin.chains[it->second.chain].ids[it->second.position];
   }
 
+  // The instances a parent's module name can mean: the modules of that name, on `side` if given.
+  std::vector<int> modules_named(const std::string& name, std::optional<Side> side) const {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+      const ModuleSpec& s = instances_[i].module->spec();
+      if (s.name == name && (!side || s.side == *side)) out.push_back(static_cast<int>(i));
+    }
+    return out;
+  }
+
+  // The joint ID of a parent given as a joint ID, "module.label" or {"module", "joint", "side"}.
+  std::string resolve_parent(Instance& inst) const {
+    const ModuleSpec& s = inst.module->spec();
+    ParentRef ref = s.parent_ref;
+    std::string at = inst.parent_pointer;
+    if (ref.module.empty()) {
+      if (s.parent.empty() || joints_.count(s.parent)) return s.parent;
+      auto dot = s.parent.find('.');
+      if (dot == std::string::npos) throw unknown_parent(inst, s.parent);
+      ref.module = s.parent.substr(0, dot);
+      ref.joint = s.parent.substr(dot + 1);
+    } else {
+      at += "/module";
+    }
+    std::vector<int> named = modules_named(ref.module, ref.side);
+    if (named.size() > 1) {
+      // A module on both sides: the one on this module's side, else the side must be said.
+      std::vector<int> same_side = modules_named(ref.module, s.side);
+      if (same_side.size() == 1) {
+        named = same_side;
+      } else {
+        throw Error(s.file, at,
+                    fmt::format("parent module '{}' of module '{}' is on both sides; say which, "
+                                "e.g. {{\"module\": \"{}\", \"side\": \"left\", \"joint\": "
+                                "\"{}\"}}",
+                                ref.module, s.name, ref.module, ref.joint));
+      }
+    }
+    if (named.empty()) {
+      std::vector<std::string> names;
+      for (const Instance& other : instances_) names.push_back(other.module->name());
+      std::string hint = closest(ref.module, names);
+      throw Error(
+          s.file, at,
+          fmt::format("parent module '{}' of module '{}' is not a module of this rig{}{}",
+                      ref.module, s.name,
+                      ref.side ? std::string(" on the ") + side_name(*ref.side) + " side" : "",
+                      hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+    const Instance& parent = instances_[static_cast<std::size_t>(named.front())];
+    if (ref.joint.empty()) return parent.chains.front().ids.front();
+    std::map<std::string, std::string> labels = label_map(parent);
+    auto it = labels.find(ref.joint);
+    // A number names the same joint whatever the naming's padding: "spine.5" is spine_C_05.
+    bool number = ref.joint.size() <= 6 && std::all_of(ref.joint.begin(), ref.joint.end(),
+                                                       [](char c) { return c >= '0' && c <= '9'; });
+    if (it == labels.end() && number) it = labels.find(t_.naming.number(std::stoi(ref.joint)));
+    if (it != labels.end()) return it->second;
+    std::vector<std::string> known;
+    for (const ChainDef& ch : parent.chains)
+      for (const std::string& label : ch.labels)
+        if (labels.count(label) && !label.empty()) known.push_back(label);
+    std::string hint = closest(ref.joint, known);
+    throw Error(
+        s.file, s.parent_ref.module.empty() ? at : inst.parent_pointer + "/joint",
+        fmt::format("module '{}' ({}) has no joint '{}'{}; its joints are: {}",
+                    parent.module->name(), parent.module->type(), ref.joint,
+                    hint.empty() ? "" : " (did you mean '" + hint + "'?)", fmt::join(known, ", ")));
+  }
+
+  Error unknown_parent(const Instance& inst, const std::string& parent) const {
+    const ModuleSpec& s = inst.module->spec();
+    std::vector<std::string> ids;
+    for (const auto& [id, ref] : joints_) ids.push_back(id);
+    std::string hint = closest(parent, ids);
+    return Error(
+        s.file, inst.parent_pointer,
+        fmt::format("parent '{}' of module '{}' is not a joint of this rig{}; a parent is "
+                    "a joint ID or \"module.joint\" (a module's name and a joint label)",
+                    parent, s.name, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  }
+
   void instantiate() {
     for (const ModuleSpec& spec : t_.modules) {
       if (spec.mirror && spec.side == Side::center)
@@ -123,21 +312,18 @@ class Builder {
       spec.mirror = false;
       add_instance(spec, static_cast<int>(i));
     }
+    // Parents by module and label are resolved on the written modules; a twin hangs from the
+    // mirror image of its source's parent.
     for (auto& inst : instances_)
-      if (inst.source >= 0) inst.parent = mirrored_id(inst.parent);
+      if (inst.source < 0) inst.parent = resolve_parent(inst);
+    for (auto& inst : instances_)
+      if (inst.source >= 0) inst.parent = mirrored_id(instances_[inst.source].parent);
     // Every joint's parent: the chain's attach (or the module's parent) for a first joint.
     for (std::size_t i = 0; i < instances_.size(); ++i) {
       const Instance& inst = instances_[i];
       const ModuleSpec& s = inst.module->spec();
-      if (!inst.parent.empty() && !joints_.count(inst.parent)) {
-        std::vector<std::string> ids;
-        for (const auto& [id, ref] : joints_) ids.push_back(id);
-        std::string hint = closest(inst.parent, ids);
-        throw Error(
-            s.file, inst.parent_pointer,
-            fmt::format("parent '{}' of module '{}' is not a joint of this rig{}", inst.parent,
-                        s.name, hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-      }
+      if (!inst.parent.empty() && !joints_.count(inst.parent))
+        throw unknown_parent(inst, inst.parent);
       for (const ChainDef& ch : inst.chains) {
         std::string attach = ch.attach.empty() ? inst.parent : ch.attach;
         if (!ch.attach.empty()) {
@@ -223,12 +409,28 @@ class Builder {
     std::map<std::string, std::string> label_to_id = label_map(inst);
     ModuleGuides g;
     g.file = s.file;
-    g.pointer = s.pointer + "/guides";
-    parse_guides(s.guides, s.file, s.pointer + "/guides", label_to_id, g);
+    g.pointer = s.guides_pointer.empty() ? s.pointer + "/guides" : s.guides_pointer;
+    parse_guides(s.guides, s.file, g.pointer, label_to_id, g);
     if (guides_) {
-      for (const std::string& key : {inst.module->instance_name(), s.name}) {
-        if (!guides_->modules.contains(key)) continue;
-        parse_guides(guides_->modules[key], guides_->file, "/modules/" + key, label_to_id, g);
+      // A copy of a module with a count is also guided by its group's entry: a list with one
+      // guides object per copy, or one object for all.
+      std::string group = s.group.empty() ? "" : naming_with_side(s.group, s.side);
+      for (const std::string& key : {inst.module->instance_name(), s.name, group, s.group}) {
+        if (key.empty() || !guides_->modules.contains(key)) continue;
+        const json& entry = guides_->modules[key];
+        std::string at = "/modules/" + key;
+        if (!s.group.empty() && (key == group || key == s.group) && entry.is_array()) {
+          if (static_cast<int>(entry.size()) != s.copy_count)
+            throw Error(
+                guides_->file, at,
+                fmt::format("module '{}' has {} copies but {} guides objects here; give one "
+                            "per copy, or one object for all",
+                            s.group, s.copy_count, entry.size()));
+          std::size_t k = static_cast<std::size_t>(s.copy - 1);
+          parse_guides(entry[k], guides_->file, at + "/" + std::to_string(k), label_to_id, g);
+        } else {
+          parse_guides(entry, guides_->file, at, label_to_id, g);
+        }
         break;
       }
     }
@@ -294,13 +496,16 @@ class Builder {
       }
       for (const auto& [key, value] : guides_->modules.items()) {
         bool used = std::any_of(instances_.begin(), instances_.end(), [&](const Instance& inst) {
-          return inst.module->instance_name() == key || inst.module->name() == key;
+          const ModuleSpec& s = inst.module->spec();
+          return inst.module->instance_name() == key || s.name == key ||
+                 (!s.group.empty() && (s.group == key || naming_with_side(s.group, s.side) == key));
         });
         if (!used) {
           std::vector<std::string> names;
           for (const Instance& inst : instances_) {
             names.push_back(inst.module->name());
             names.push_back(inst.module->instance_name());
+            if (!inst.module->spec().group.empty()) names.push_back(inst.module->spec().group);
           }
           std::string hint = closest(key, names);
           throw Error(guides_->file, "/modules/" + key,
@@ -326,6 +531,7 @@ class Builder {
       try {
         placed = inst.module->place(g);
       } catch (const Error& e) {
+        placed_all_ = false;
         if (!require_positions_)
           continue;  // validation without guides: positions are the guides file's business
         const ModuleSpec& s = inst.module->spec();
@@ -355,8 +561,6 @@ class Builder {
   }
 
   void orient() {
-    AxisConvention mirrored_axes = t_.axes;
-    mirrored_axes.up_vector = mirror_position(t_.axes.up_vector);
     std::map<std::string, bool> oriented;
     for (const std::string& id : order_) {
       if (oriented[id]) continue;
@@ -378,6 +582,10 @@ class Builder {
                   inst.module->type()));
         plane.push_back(static_cast<int>(at - ch.ids.begin()));
       }
+      // The module's own axis convention where it has one ("orientation" on the module).
+      const AxisConvention& axes = inst.module->spec().axes.value_or(t_.axes);
+      AxisConvention mirrored_axes = axes;
+      mirrored_axes.up_vector = mirror_position(axes.up_vector);
       std::vector<Quat> q;
       if (ch.side.value_or(inst.module->side()) == Side::right) {
         // The right side is oriented as the mirror image of a left one (behaviour mirroring), so a
@@ -386,7 +594,7 @@ class Builder {
         q = orient_chain(pts, mirrored_axes, mirror_behavior(parent), plane);
         for (Quat& o : q) o = mirror_behavior(o);
       } else {
-        q = orient_chain(pts, t_.axes, parent, plane);
+        q = orient_chain(pts, axes, parent, plane);
       }
       for (std::size_t k = 0; k < ch.ids.size(); ++k) {
         orientations_[ch.ids[k]] = q[k];
@@ -438,19 +646,28 @@ class Builder {
 
 }  // namespace
 
-Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides) {
+Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides,
+              std::vector<std::string>* warnings) {
   if (rig_template.modules.empty())
     throw Error(rig_template.file, "/modules", "the template has no modules");
-  return Builder(rig_template, guides, true).run();
+  Builder builder(rig_template, guides, true);
+  Rig rig = builder.run();
+  if (warnings) *warnings = std::move(builder.warnings_);
+  return rig;
 }
 
-void validate_rig(const RigTemplate& rig_template, const GuideFile* guides) {
+std::vector<std::string> validate_rig(const RigTemplate& rig_template, const GuideFile* guides) {
   if (rig_template.modules.empty())
     throw Error(rig_template.file, "/modules", "the template has no modules");
-  Builder(rig_template, guides, guides != nullptr).run();
+  bool inline_guides = std::any_of(rig_template.modules.begin(), rig_template.modules.end(),
+                                   [](const ModuleSpec& m) { return !m.guides.is_null(); });
+  Builder builder(rig_template, guides, guides != nullptr);
+  builder.run(guides != nullptr || inline_guides);
+  return std::move(builder.warnings_);
 }
 
-Rig load_rig(const std::string& path, const std::string& guides_path) {
+Rig load_rig(const std::string& path, const std::string& guides_path,
+             std::vector<std::string>* warnings) {
   nlohmann::json document = read_json_file(path);
   if (document.is_object() && document.contains("format") &&
       document["format"] == "autorig-skeleton") {
@@ -463,7 +680,7 @@ Rig load_rig(const std::string& path, const std::string& guides_path) {
   RigTemplate rig_template = load_template_json(document, path);
   std::optional<GuideFile> guides;
   if (!guides_path.empty()) guides = load_guides(guides_path);
-  return build_rig(rig_template, guides ? &*guides : nullptr);
+  return build_rig(rig_template, guides ? &*guides : nullptr, warnings);
 }
 
 }  // namespace autorig

@@ -1,5 +1,13 @@
 #include "framework/module.h"
 
+#include <algorithm>
+#include <cctype>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "framework/error.h"
+
 namespace autorig {
 
 ModuleBase::ModuleBase(ModuleSpec spec, const Naming& naming)
@@ -62,13 +70,72 @@ std::vector<std::string> ModuleBase::numbered_labels(int n) const {
   return labels;
 }
 
-std::vector<OptionSpec> ModuleBasic::basic_options(int default_length, const std::string& what) {
-  return {integer_option("length", default_length,
-                         "number of " + what + " joints, not counting the end joint", 1, 1000)};
+std::vector<OptionSpec> ModuleBasic::basic_options(const nlohmann::json& default_length,
+                                                   const std::string& what) {
+  OptionSpec length = integer_option(
+      "length", default_length,
+      "number of " + (what.empty() ? "" : what + " ") + "joints, not counting the end joint" +
+          (default_length.is_null() ? "; required unless joint_names names them" : ""),
+      1, 1000);
+  if (default_length.is_null()) length.unless = "joint_names";
+  return {length, string_list_option("joint_names", nlohmann::json::array(),
+                                     "labels of the joints in chain order instead of numbers "
+                                     "(coxa, femur, tibia, tarsus); their count is the length")};
+}
+
+ModuleBasic::ModuleBasic(ModuleSpec spec, const Naming& naming)
+    : ModuleBase(std::move(spec), naming) {
+  std::vector<std::string> names = joint_names();
+  if (names.empty()) {
+    if (options().values().count("length") && options().raw("length").is_null())
+      throw Error(this->spec().file, this->spec().pointer,
+                  "option 'joint_names' is empty: give the chain's joint names or its length");
+    return;
+  }
+  auto fail = [&](const std::string& message) {
+    throw Error(this->spec().file, this->spec().pointer, message);
+  };
+  std::set<std::string> seen;
+  for (const std::string& label : names) {
+    bool word = !label.empty() && std::all_of(label.begin(), label.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!word)
+      fail(fmt::format("joint name '{}' in 'joint_names' must be letters, digits and underscores",
+                       label));
+    if (label == this->naming().end_label)
+      fail(
+          fmt::format("joint name '{}' in 'joint_names' is the end joint's label; the chain adds "
+                      "its end joint by itself",
+                      label));
+    if (!seen.insert(label).second)
+      fail(fmt::format("option 'joint_names' names '{}' twice", label));
+  }
+  if (options().given("length") && options().integer("length") != static_cast<int>(names.size()))
+    fail(fmt::format("option 'length' is {} but 'joint_names' names {} joints; give one of them",
+                     options().integer("length"), names.size()));
+}
+
+std::vector<std::string> ModuleBasic::joint_names() const {
+  if (!options().values().count("joint_names")) return {};
+  return options().strings("joint_names");
+}
+
+int ModuleBasic::length() const {
+  std::vector<std::string> names = joint_names();
+  if (!names.empty()) return static_cast<int>(names.size());
+  return options().integer("length");
+}
+
+std::vector<std::string> ModuleBasic::chain_labels() const {
+  std::vector<std::string> labels = joint_names();
+  if (labels.empty()) return numbered_labels(length());
+  labels.push_back(naming().end_label);
+  return labels;
 }
 
 std::vector<ChainDef> ModuleBasic::chains() const {
-  return {make_chain("", numbered_labels(length()))};
+  return {make_chain("", chain_labels())};
 }
 
 }  // namespace autorig

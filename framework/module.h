@@ -20,20 +20,38 @@
 #include "framework/math.h"
 #include "framework/naming.h"
 #include "framework/options.h"
+#include "framework/orientation.h"
 
 namespace autorig {
+
+// A parent named by module and joint label, independent of the naming pattern: the object form
+// {"module": "spine", "joint": "chest", "side": "left"} (joint and side optional). The string form
+// "spine.chest" is kept in ModuleSpec::parent and read the same way when it is not a joint ID.
+struct ParentRef {
+  std::string module;        // empty: the parent is ModuleSpec::parent
+  std::string joint;         // a joint label of that module; empty: its first joint
+  std::optional<Side> side;  // which side's module, where the name is on both sides
+};
 
 // One module instance as the template states it, already checked for form.
 struct ModuleSpec {
   std::string type;
   std::string name;
   Side side = Side::center;
-  std::string parent;  // ID of the joint it attaches to; empty for a root
+  std::string parent;    // ID of the joint it attaches to, or "module.label"; empty for a root
+  ParentRef parent_ref;  // the object form of the parent
   bool mirror = false;
+  // A module written once with "count": N is N copies named NAME1 ... NAMEN; each copy keeps the
+  // written name here and its number (1-based), for guides given as a list.
+  std::string group;
+  int copy = 0;
+  int copy_count = 0;
+  std::optional<AxisConvention> axes;  // the module's own "orientation"; none: the template's
   Options options;
-  nlohmann::json guides;  // the template's "guides" object (or null)
-  std::string file;       // where it was written, for errors
-  std::string pointer;    // JSON pointer of the module in that file
+  nlohmann::json guides;       // the template's "guides" object (or null)
+  std::string guides_pointer;  // where `guides` was written; empty: pointer + "/guides"
+  std::string file;            // where it was written, for errors
+  std::string pointer;         // JSON pointer of the module in that file
 };
 
 // One chain a module makes. Its first joint hangs from `attach` (a joint of this module, or empty
@@ -115,16 +133,28 @@ class ModuleBase {
   Naming naming_;
 };
 
-// A chain of variable length: `length` joints numbered from 1, and an end joint.
+// A chain of variable length: `length` joints numbered from 1, and an end joint; or, with the
+// option `joint_names`, joints labelled by those names (coxa, femur, tibia, tarsus) and an end.
 class ModuleBasic : public ModuleBase {
  public:
-  using ModuleBase::ModuleBase;
+  // Checks the joint names: distinct labels of letters, digits and underscores, not the end label.
+  ModuleBasic(ModuleSpec spec, const Naming& naming);
 
-  // The declaration every basic chain shares, with the module type's own default length.
-  static std::vector<OptionSpec> basic_options(int default_length, const std::string& what);
+  // The declaration every basic chain shares, with the module type's own default length
+  // (required when `default_length` is null).
+  static std::vector<OptionSpec> basic_options(const nlohmann::json& default_length,
+                                               const std::string& what);
 
-  int length() const { return options().integer("length"); }
+  // The number of joints before the end joint: the count of joint names, else `length`.
+  int length() const;
   std::vector<ChainDef> chains() const override;
+
+ protected:
+  // The chain's labels: the joint names (or "1" ... "length"), then the end label.
+  std::vector<std::string> chain_labels() const;
+
+ private:
+  std::vector<std::string> joint_names() const;
 };
 
 }  // namespace autorig

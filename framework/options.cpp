@@ -238,6 +238,10 @@ Options parse_options(const std::vector<OptionSpec>& specs,
   for (const OptionSpec& spec : specs) {
     auto it = given.find(spec.name);
     if (it == given.end()) {
+      if (spec.required() && !spec.unless.empty() && given.count(spec.unless)) {
+        values[spec.name] = nullptr;
+        continue;
+      }
       if (spec.required())
         throw Error(file, module_pointer,
                     fmt::format("missing option '{}' ({}): {}; module type '{}' requires it",
@@ -268,7 +272,9 @@ Options parse_options(const std::vector<OptionSpec>& specs,
     }
     values[spec.name] = v;
   }
-  return Options(std::move(values));
+  std::set<std::string> given_names;
+  for (const auto& [name, value] : given) given_names.insert(name);
+  return Options(std::move(values), std::move(given_names));
 }
 
 }  // namespace autorig

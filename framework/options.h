@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct OptionSpec {
   double minimum = -std::numeric_limits<double>::infinity();  // integer, number, and list items
   double maximum = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices;  // allowed strings (string and string_list); empty: any
+  // For a required option: another option that, when given, makes this one optional (a chain's
+  // length is required unless its joints are named). Its value is then null.
+  std::string unless;
 
   bool required() const { return default_value.is_null(); }
   // This option's JSON Schema fragment.
@@ -50,7 +54,8 @@ OptionSpec integer_list_option(std::string name, nlohmann::json default_value, s
 class Options {
  public:
   Options() = default;
-  explicit Options(std::map<std::string, nlohmann::json> values) : values_(std::move(values)) {}
+  explicit Options(std::map<std::string, nlohmann::json> values, std::set<std::string> given = {})
+      : values_(std::move(values)), given_(std::move(given)) {}
 
   int integer(const std::string& name) const;
   double number(const std::string& name) const;
@@ -60,9 +65,12 @@ class Options {
   std::vector<int> integers(const std::string& name) const;
   const nlohmann::json& raw(const std::string& name) const;
   const std::map<std::string, nlohmann::json>& values() const { return values_; }
+  // Whether the template gave the option (rather than it taking its default).
+  bool given(const std::string& name) const { return given_.count(name) > 0; }
 
  private:
   std::map<std::string, nlohmann::json> values_;
+  std::set<std::string> given_;
 };
 
 // Checks `given` (option name -> value, each found at `pointers[name]`) against the declaration and

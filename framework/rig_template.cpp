@@ -91,8 +91,8 @@ void parse_naming(const json& v, const std::string& file, Naming& naming) {
   }
 }
 
-void parse_orientation(const json& v, const std::string& file, AxisConvention& axes) {
-  const std::string at = "/orientation";
+void parse_orientation(const json& v, const std::string& file, AxisConvention& axes,
+                       const std::string& at = "/orientation") {
   if (!v.is_object()) throw Error(file, at, "expected an object {\"aim\", \"up\", \"up_vector\"}");
   reject_unknown_keys(v, {"aim", "up", "up_vector"}, file, at, "orientation");
   auto axis = [&](const char* key, int& a, bool& neg) {
@@ -111,10 +111,104 @@ void parse_orientation(const json& v, const std::string& file, AxisConvention& a
   }
 }
 
-const std::vector<std::string> kModuleKeys = {"type",   "name",   "side",   "parent",
-                                              "mirror", "guides", "options"};
+const std::vector<std::string> kModuleKeys = {
+    "type", "name", "side", "parent", "mirror", "guides", "options", "orientation", "count"};
 
-ModuleSpec parse_module(const json& m, const std::string& file, const std::string& at) {
+// The largest "count": more copies of one module than any creature has legs is surely a typo.
+constexpr int kMaxCopies = 64;
+
+Side parse_side(const json& v, const std::string& file, const std::string& at) {
+  std::string side = expect_string(v, file, at, "a side");
+  if (side == "left") return Side::left;
+  if (side == "right") return Side::right;
+  if (side == "center") return Side::center;
+  throw Error(file, at, "expected \"left\", \"right\" or \"center\", got \"" + side + "\"");
+}
+
+// "parent": a joint ID, "module.label", or {"module", "joint", "side"}.
+void parse_parent(const json& v, const std::string& file, const std::string& at, ModuleSpec& spec) {
+  if (v.is_string()) {
+    spec.parent = v.get<std::string>();
+    if (spec.parent.empty())
+      throw Error(file, at, "expected a joint ID or \"module.joint\", got an empty string");
+    return;
+  }
+  if (!v.is_object())
+    throw Error(file, at,
+                "expected a parent: a joint ID, \"module.joint\" or {\"module\": ..., \"joint\": "
+                "...}, got " +
+                    v.dump());
+  reject_unknown_keys(v, {"module", "joint", "side"}, file, at, "a parent");
+  if (!v.contains("module"))
+    throw Error(file, at, "a parent object needs \"module\": the name of the module to hang from");
+  spec.parent_ref.module = expect_string(v["module"], file, at + "/module", "a module name");
+  if (spec.parent_ref.module.empty())
+    throw Error(file, at + "/module", "expected a module name, got an empty string");
+  if (v.contains("joint")) {
+    spec.parent_ref.joint = expect_string(v["joint"], file, at + "/joint", "a joint label");
+    if (spec.parent_ref.joint.empty())
+      throw Error(file, at + "/joint", "expected a joint label, got an empty string");
+  }
+  if (v.contains("side")) spec.parent_ref.side = parse_side(v["side"], file, at + "/side");
+}
+
+// "count" and "guides" (a list of guides objects, one per copy, when there is a count).
+void parse_count_and_guides(const json& m, const std::string& file, const std::string& at,
+                            ModuleSpec& spec) {
+  int count = 0;
+  if (m.contains("count")) {
+    const json& c = m["count"];
+    if (!c.is_number_integer() || c.get<long long>() < 1 || c.get<long long>() > kMaxCopies)
+      throw Error(
+          file, at + "/count",
+          fmt::format("expected a number of copies from 1 to {}, got {}", kMaxCopies, c.dump()));
+    count = c.get<int>();
+    spec.copy = -count;  // expanded into copies by the caller
+  }
+  if (!m.contains("guides")) return;
+  const json& g = m["guides"];
+  if (g.is_array()) {
+    if (count == 0)
+      throw Error(file, at + "/guides",
+                  "a list of guides objects is for a module with a \"count\" (one per copy); "
+                  "give this module one guides object");
+    if (static_cast<int>(g.size()) != count)
+      throw Error(file, at + "/guides",
+                  fmt::format("the module has \"count\": {} but {} guides objects; give one per "
+                              "copy, or one object for all",
+                              count, g.size()));
+    for (std::size_t k = 0; k < g.size(); ++k)
+      if (!g[k].is_object())
+        throw Error(file, at + "/guides/" + std::to_string(k), "expected a guides object");
+  } else if (!g.is_object()) {
+    throw Error(file, at + "/guides", "expected a guides object");
+  }
+  spec.guides = g;
+}
+
+// A module written with "count": N becomes N modules NAME1 ... NAMEN, each with its own guides
+// when the guides are a list.
+std::vector<ModuleSpec> expand_copies(ModuleSpec spec) {
+  if (spec.copy >= 0) return {std::move(spec)};
+  int count = -spec.copy;
+  std::vector<ModuleSpec> out;
+  for (int k = 1; k <= count; ++k) {
+    ModuleSpec copy = spec;
+    copy.group = spec.name;
+    copy.copy = k;
+    copy.copy_count = count;
+    copy.name = spec.name + std::to_string(k);
+    if (spec.guides.is_array()) {
+      copy.guides = spec.guides[static_cast<std::size_t>(k - 1)];
+      copy.guides_pointer = spec.pointer + "/guides/" + std::to_string(k - 1);
+    }
+    out.push_back(std::move(copy));
+  }
+  return out;
+}
+
+ModuleSpec parse_module(const json& m, const std::string& file, const std::string& at,
+                        const AxisConvention& template_axes) {
   if (!m.is_object()) throw Error(file, at, "expected a module object with \"type\" and \"name\"");
   if (!m.contains("type"))
     throw Error(file, at, "a module needs a \"type\" (see `autorig modules`)");
@@ -142,16 +236,17 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
       throw Error(file, at + "/side",
                   "expected \"left\", \"right\" or \"center\", got \"" + side + "\"");
   }
-  if (m.contains("parent"))
-    spec.parent = expect_string(m["parent"], file, at + "/parent", "a parent joint ID");
+  if (m.contains("parent")) parse_parent(m["parent"], file, at + "/parent", spec);
   if (m.contains("mirror")) {
     if (!m["mirror"].is_boolean())
       throw Error(file, at + "/mirror", "expected true or false, got " + m["mirror"].dump());
     spec.mirror = m["mirror"].get<bool>();
   }
-  if (m.contains("guides")) {
-    if (!m["guides"].is_object()) throw Error(file, at + "/guides", "expected a guides object");
-    spec.guides = m["guides"];
+  parse_count_and_guides(m, file, at, spec);
+  if (m.contains("orientation")) {
+    AxisConvention axes = template_axes;
+    parse_orientation(m["orientation"], file, axes, at + "/orientation");
+    spec.axes = axes;
   }
   std::map<std::string, json> given;
   std::map<std::string, std::string> pointers;
@@ -186,6 +281,37 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
   }
   spec.options = parse_options(type.options, given, pointers, file, at, spec.type);
   return spec;
+}
+
+// The modules as written: a module with the name and side of an extended template's module
+// replaces it where it stood (all its copies, for a module with a count); any other is added.
+void add_modules(const json& modules, const std::string& file, RigTemplate& t) {
+  auto key_of = [](const ModuleSpec& m) {
+    return (m.group.empty() ? m.name : m.group) + "/" + side_name(m.side);
+  };
+  std::size_t inherited = t.modules.size();
+  for (std::size_t i = 0; i < modules.size(); ++i) {
+    std::vector<ModuleSpec> copies =
+        expand_copies(parse_module(modules[i], file, "/modules/" + std::to_string(i), t.axes));
+    const std::string key = key_of(copies.front());
+    auto end = t.modules.begin() + static_cast<std::ptrdiff_t>(inherited);
+    auto same =
+        std::find_if(t.modules.begin(), end, [&](const ModuleSpec& m) { return key_of(m) == key; });
+    if (same == end) {
+      for (ModuleSpec& copy : copies) t.modules.push_back(std::move(copy));
+      continue;
+    }
+    // Replaces the extended template's module (or all its copies) in place.
+    auto at = same - t.modules.begin();
+    auto removed = std::count_if(t.modules.begin(), end,
+                                 [&](const ModuleSpec& m) { return key_of(m) == key; });
+    t.modules.erase(std::remove_if(t.modules.begin(), end,
+                                   [&](const ModuleSpec& m) { return key_of(m) == key; }),
+                    end);
+    t.modules.insert(t.modules.begin() + at, std::make_move_iterator(copies.begin()),
+                     std::make_move_iterator(copies.end()));
+    inherited = inherited - static_cast<std::size_t>(removed) + copies.size();
+  }
 }
 
 RigTemplate load_template_impl(const json& j, const std::string& file,
@@ -224,7 +350,6 @@ RigTemplate load_template_impl(const json& j, const std::string& file,
   if (j.contains("naming")) parse_naming(j["naming"], file, t.naming);
   if (j.contains("orientation")) parse_orientation(j["orientation"], file, t.axes);
 
-  auto key_of = [](const ModuleSpec& m) { return m.name + "/" + side_name(m.side); };
   if (j.contains("remove")) {
     if (!j.contains("extends"))
       throw Error(file, "/remove",
@@ -235,9 +360,10 @@ RigTemplate load_template_impl(const json& j, const std::string& file,
       std::string name =
           expect_string(remove[i], file, "/remove/" + std::to_string(i), "a module name");
       auto before = t.modules.size();
-      t.modules.erase(std::remove_if(t.modules.begin(), t.modules.end(),
-                                     [&](const ModuleSpec& m) { return m.name == name; }),
-                      t.modules.end());
+      t.modules.erase(
+          std::remove_if(t.modules.begin(), t.modules.end(),
+                         [&](const ModuleSpec& m) { return m.name == name || m.group == name; }),
+          t.modules.end());
       if (t.modules.size() == before)
         throw Error(file, "/remove/" + std::to_string(i),
                     "the extended template has no module named '" + name + "'");
@@ -249,18 +375,7 @@ RigTemplate load_template_impl(const json& j, const std::string& file,
   }
   const json& modules = j["modules"];
   if (!modules.is_array()) throw Error(file, "/modules", "expected a list of modules");
-  std::size_t inherited = t.modules.size();
-  for (std::size_t i = 0; i < modules.size(); ++i) {
-    ModuleSpec spec = parse_module(modules[i], file, "/modules/" + std::to_string(i));
-    auto same =
-        std::find_if(t.modules.begin(), t.modules.begin() + static_cast<std::ptrdiff_t>(inherited),
-                     [&](const ModuleSpec& m) { return key_of(m) == key_of(spec); });
-    if (same != t.modules.begin() + static_cast<std::ptrdiff_t>(inherited)) {
-      *same = std::move(spec);  // replaces the extended template's module in place
-    } else {
-      t.modules.push_back(std::move(spec));
-    }
-  }
+  add_modules(modules, file, t);
   return t;
 }
 

@@ -52,12 +52,35 @@ ordered_json module_schema(const ModuleType& type) {
         {"pattern", "^[A-Za-z][A-Za-z0-9_]*$"},
         {"description", "the module's name, used in its joints' IDs"}}},
       {"side", {{"enum", {"left", "right", "center"}}, {"default", "center"}}},
-      {"parent", {{"type", "string"}, {"description", "ID of the joint the module attaches to"}}},
+      {"parent",
+       {{"description",
+         "the joint the module attaches to: a joint ID, \"module.joint\" (a module's name and "
+         "one of its joint labels), or {\"module\", \"joint\", \"side\"}"},
+        {"anyOf",
+         {{{"type", "string"}},
+          {{"type", "object"},
+           {"properties",
+            {{"module", {{"type", "string"}}},
+             {"joint", {{"type", "string"}}},
+             {"side", {{"enum", {"left", "right", "center"}}}}}},
+           {"required", {"module"}},
+           {"additionalProperties", false}}}}}},
       {"mirror",
        {{"type", "boolean"},
         {"default", false},
         {"description", "also build the opposite side's twin, mirrored across X = 0"}}},
-      {"guides", {{"$ref", "#/definitions/guides"}}}};
+      {"count",
+       {{"type", "integer"},
+        {"minimum", 1},
+        {"maximum", 64},
+        {"description",
+         "make this many copies of the module, named NAME1 ... NAMEN; \"guides\" may then be a "
+         "list with one guides object per copy"}}},
+      {"orientation", {{"$ref", "#/definitions/orientation"}}},
+      {"guides",
+       {{"anyOf",
+         {{{"$ref", "#/definitions/guides"}},
+          {{"type", "array"}, {"items", {{"$ref", "#/definitions/guides"}}}}}}}}};
   ordered_json option_props = ordered_json::object();
   ordered_json required = ordered_json::array();
   for (const OptionSpec& o : type.options) {
@@ -66,10 +89,14 @@ ordered_json module_schema(const ModuleType& type) {
     option_props[o.name] = s;
     if (o.required()) {
       // Options may sit on the module or in its "options" object.
-      required.push_back({{"anyOf",
-                           {{{"required", {o.name}}},
-                            {{"required", {"options"}},
-                             {"properties", {{"options", {{"required", {o.name}}}}}}}}}});
+      ordered_json either = ordered_json::array();
+      for (const std::string& name : {o.name, o.unless}) {
+        if (name.empty()) continue;
+        either.push_back({{"required", {name}}});
+        either.push_back(
+            {{"required", {"options"}}, {"properties", {{"options", {{"required", {name}}}}}}});
+      }
+      required.push_back({{"anyOf", either}});
     }
   }
   props["options"] = {
@@ -108,6 +135,16 @@ ordered_json rig_template_schema() {
          {{"enum", type_names}, {"description", "the module type (see `autorig modules`)"}}}}},
       {"allOf", dispatch}};
   ordered_json axis = {{"enum", {"x", "y", "z", "-x", "-y", "-z"}}};
+  definitions["orientation"] = {
+      {"type", "object"},
+      {"description",
+       "which local axis aims down the bone and which points up; a module's own keys override "
+       "the template's"},
+      {"properties",
+       {{"aim", {{"enum", axis["enum"]}, {"default", "x"}}},
+        {"up", {{"enum", axis["enum"]}, {"default", "y"}}},
+        {"up_vector", {{"$ref", "#/definitions/point"}}}}},
+      {"additionalProperties", false}};
   ordered_json schema;
   schema["$schema"] = "http://json-schema.org/draft-07/schema#";
   schema["$id"] = "https://autorig.dev/rig.schema.json";
@@ -144,13 +181,7 @@ ordered_json rig_template_schema() {
             {"description", "index label of a chain's end joint"}}},
           {"padding", {{"type", "integer"}, {"minimum", 0}, {"maximum", 6}, {"default", 0}}}}},
         {"additionalProperties", false}}},
-      {"orientation",
-       {{"type", "object"},
-        {"properties",
-         {{"aim", {{"enum", axis["enum"]}, {"default", "x"}}},
-          {"up", {{"enum", axis["enum"]}, {"default", "y"}}},
-          {"up_vector", {{"$ref", "#/definitions/point"}}}}},
-        {"additionalProperties", false}}},
+      {"orientation", {{"$ref", "#/definitions/orientation"}}},
       {"modules", {{"type", "array"}, {"items", module}}}};
   schema["additionalProperties"] = false;
   schema["definitions"] = definitions;

@@ -36,7 +36,7 @@ ordered_json id_or_null(const Skeleton& s, int index) {
 
 }  // namespace
 
-ordered_json skeleton_to_json(const Rig& rig) {
+ordered_json skeleton_to_json(const Rig& rig, const std::vector<std::string>& warnings) {
   const Skeleton& s = rig.skeleton;
   ordered_json out;
   out["format"] = "autorig-skeleton";
@@ -76,11 +76,13 @@ ordered_json skeleton_to_json(const Rig& rig) {
     chains.push_back(std::move(o));
   }
   out["chains"] = std::move(chains);
+  // Only when there are some, so a clean template's file is as it always was.
+  if (!warnings.empty()) out["warnings"] = warnings;
   return out;
 }
 
-std::string skeleton_to_text(const Rig& rig) {
-  return skeleton_to_json(rig).dump(2) + "\n";
+std::string skeleton_to_text(const Rig& rig, const std::vector<std::string>& warnings) {
+  return skeleton_to_json(rig, warnings).dump(2) + "\n";
 }
 
 Rig rig_from_skeleton_json(const json& j, const std::string& file) {

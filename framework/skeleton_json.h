@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -11,8 +12,11 @@
 
 namespace autorig {
 
-nlohmann::ordered_json skeleton_to_json(const Rig& rig);
-std::string skeleton_to_text(const Rig& rig);  // the JSON above, indented, with a final newline
+// `warnings` (a template's, from build_rig) go under "warnings", only when there are some.
+nlohmann::ordered_json skeleton_to_json(const Rig& rig,
+                                        const std::vector<std::string>& warnings = {});
+// The JSON above, indented, with a final newline.
+std::string skeleton_to_text(const Rig& rig, const std::vector<std::string>& warnings = {});
 // Reads a skeleton file back (for `autorig skin --rig SKELETON.json`).
 Rig rig_from_skeleton_json(const nlohmann::json& json, const std::string& file);
 

@@ -1,5 +1,6 @@
 // basic_chain: a plain chain of any length, for parts that have no module of their own (an antenna,
-// a strap, a quadruped's ear). Its length has no default: the rigger always says how long it is.
+// a strap, a quadruped's ear, a spider's leg). Its length has no default: the rigger says how long
+// it is, or names its joints with joint_names (coxa, femur, tibia, tarsus).
 #include "framework/module.h"
 #include "framework/registry.h"
 
@@ -8,6 +9,6 @@ namespace autorig {
 AUTORIG_REGISTER_MODULE(
     ModuleBasic, "basic_chain",
     "a chain of any length with an end joint, for parts without a module of their own",
-    {integer_option("length", nullptr, "number of joints, not counting the end joint", 1, 1000)});
+    ModuleBasic::basic_options(nullptr, ""));
 
 }  // namespace autorig

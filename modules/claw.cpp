@@ -30,7 +30,7 @@ class Claw : public ModuleBasic {
   // One finger of the pincer: labels "upper_1" ... "upper_end", hanging from the base.
   ChainDef finger(const std::string& part) const {
     std::vector<std::string> labels;
-    for (const std::string& label : numbered_labels(length())) labels.push_back(part + "_" + label);
+    for (const std::string& label : chain_labels()) labels.push_back(part + "_" + label);
     return make_chain(part, labels, id("base"));
   }
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "framework/builder.h"
 #include "framework/rig_template.h"
@@ -206,6 +207,42 @@ TEST(Configs, ASkeletonFileWithoutModulesLikeAnImportedOneHasNoChainEndMarkers) 
   file.erase("chains");  // chains from the hierarchy, as for an imported skeleton
   const Rig rig = rig_from_skeleton_json(file, "imported.skeleton.json");
   for (const Joint& joint : rig.skeleton.joints()) EXPECT_FALSE(joint.chain_end_marker) << joint.id;
+}
+
+// The templates in configs/ are what users copy: none may give a warning (a second root, a side
+// guided on the other side, a module far from its parent), through build or validate.
+TEST(Configs, NoTemplateGivesAWarning) {
+  const std::string dir = std::string(AUTORIG_SOURCE_DIR) + "/configs/";
+  for (const std::string& name : config_names()) {
+    GuideFile guides = load_guides(dir + name + ".guides.json");
+    std::vector<std::string> warnings;
+    build_rig(load_template(dir + name + ".json"), &guides, &warnings);
+    for (const std::string& w : warnings) ADD_FAILURE() << name << ": " << w;
+    EXPECT_TRUE(validate_rig(load_template(dir + name + ".json"), &guides).empty()) << name;
+  }
+}
+
+// Their parents are given by module and label, so a template that extends one with its own
+// naming pattern keeps them: every config builds the same joints (renamed) under another pattern.
+TEST(Configs, EveryTemplateBuildsUnderAnotherNamingPattern) {
+  const std::string dir = std::string(AUTORIG_SOURCE_DIR) + "/configs/";
+  const std::string out = std::string(AUTORIG_BINARY_DIR) + "/test_output/configs_renamed/";
+  std::filesystem::create_directories(out);
+  for (const std::string& name : config_names()) {
+    const std::string file = out + name + ".json";
+    std::ofstream(file)
+        << R"({"extends": ")" << dir << name
+        << R"(.json", "naming": {"pattern": "{side}_{name}_{index}_jnt", "padding": 2}})";
+    GuideFile guides = load_guides(dir + name + ".guides.json");
+    const Rig renamed = build_rig(load_template(file), &guides);
+    const Rig rig = build_config(name);
+    ASSERT_EQ(renamed.skeleton.size(), rig.skeleton.size()) << name;
+    for (std::size_t i = 0; i < rig.skeleton.size(); ++i) {
+      expect_near(renamed.skeleton[i].position, rig.skeleton[i].position, 1e-9);
+      EXPECT_EQ(renamed.skeleton[i].parent, rig.skeleton[i].parent)
+          << name << " " << rig.skeleton[i].id;
+    }
+  }
 }
 
 }  // namespace autorig::testing

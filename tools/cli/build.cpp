@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/skin_stage.h"
 #include "framework/builder.h"
 #include "framework/skeleton_json.h"
 
@@ -21,8 +22,10 @@ struct BuildArgs {
 
 int run_build(const BuildArgs& args) {
   Input input = load_input(args.template_path, args.guides_path);
-  Rig rig = build_rig(input.rig_template, input.guides_or_null());
-  std::string text = skeleton_to_text(rig);
+  std::vector<std::string> warnings;
+  Rig rig = build_rig(input.rig_template, input.guides_or_null(), &warnings);
+  for (const std::string& w : warnings) warn(w);
+  std::string text = skeleton_to_text(rig, warnings);
   write_output(args.output_path, text);
   std::string summary =
       fmt::format("built {}: {} joints, {} chains -> {}\n", rig.name, rig.skeleton.size(),

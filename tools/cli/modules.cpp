@@ -67,8 +67,9 @@ std::string modules_text(const std::vector<const ModuleType*>& types) {
   std::string out;
   if (types.size() > 1)
     out += fmt::format(
-        "{} module types. Every module also takes type, name, side, parent, mirror and guides\n"
-        "(see docs/templates.md); the options below go at module level or under \"options\".\n\n",
+        "{} module types. Every module also takes type, name, side, parent, mirror, count,\n"
+        "orientation and guides (see docs/templates.md); the options below go at module level or\n"
+        "under \"options\".\n\n",
         types.size());
   for (const ModuleType* type : types) {
     out += fmt::format("{}\n    {}\n", type->name, type->help);

@@ -115,7 +115,9 @@ int run_reskin(const SkinArgs& args) {
 }  // namespace
 
 int skin_rig_and_mesh(const RigAndMeshArgs& a) {
-  Rig rig = load_rig(a.rig_path, a.guides_path);
+  std::vector<std::string> rig_warnings;
+  Rig rig = load_rig(a.rig_path, a.guides_path, &rig_warnings);
+  print_warnings(rig_warnings);
   std::vector<std::string> warnings;
   Mesh mesh = read_input_mesh(a.mesh_path, warnings);
   print_warnings(warnings);
@@ -134,7 +136,7 @@ int skin_rig_and_mesh(const RigAndMeshArgs& a) {
     written.emplace_back("shell report", a.report_path);
   }
   if (!a.skeleton_path.empty()) {
-    outputs.add_text(a.skeleton_path, skeleton_to_text(rig));
+    outputs.add_text(a.skeleton_path, skeleton_to_text(rig, rig_warnings));
     written.emplace_back("skeleton", a.skeleton_path);
   }
   outputs.commit();

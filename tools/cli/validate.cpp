@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/skin_stage.h"
 #include "framework/builder.h"
 
 namespace autorig::cli {
@@ -18,7 +19,7 @@ struct ValidateArgs {
 
 int run_validate(const ValidateArgs& args) {
   Input input = load_input(args.template_path, args.guides_path);
-  validate_rig(input.rig_template, input.guides_or_null());
+  for (const std::string& w : validate_rig(input.rig_template, input.guides_or_null())) warn(w);
   const auto& modules = input.rig_template.modules;
   // Mirror twins are modules of the rig too, though the template writes them once.
   auto count = modules.size() +
