@@ -138,3 +138,6 @@ add_test(NAME skinning.BoneRankParametersAreTheFitOfTheCorpus
           ${AUTORIG_SHARED_DIR}/models ${AUTORIG_SHARED_DIR}/models/corpus/rigid)
 set_tests_properties(skinning.BoneRankParametersAreTheFitOfTheCorpus PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 1500)
+
+# The fuzz harness: fuzz_replay runs every reader over its seed corpus and regressions (fuzz/).
+add_subdirectory(fuzz)
