@@ -292,6 +292,9 @@ void read_ascii_body(const std::string& path, const PlyHeader& header, std::stri
   AsciiValues values(bytes.substr(header.body), header.body_line);
   std::string_view token;
   for (const PlyElement& element : header.elements) {
+    // An element without properties has no values in the body, however many the header declares
+    // (walking 2^31 of them, element after element, would hang).
+    if (element.properties.empty()) continue;
     const bool vertex = element.name == "vertex";
     // No more than the text can hold (6 bytes a vertex at least), whatever the header says.
     if (vertex) mesh.reserve_vertices(std::min<long long>(element.count, bytes.size() / 6));
