@@ -292,7 +292,9 @@ class Builder {
         }
         file_joints[it->second.instance][id] = p;
       }
-      for (const auto& [key, value] : guides_->modules.items()) {
+      for (const auto& item : guides_->modules.items()) {
+        // Not a structured binding: clang 14 cannot capture one in a lambda.
+        const std::string& key = item.key();
         bool used = std::any_of(instances_.begin(), instances_.end(), [&](const Instance& inst) {
           return inst.module->instance_name() == key || inst.module->name() == key;
         });

@@ -94,12 +94,12 @@ int main(int argc, char** argv) {
     }
     const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     std::snprintf(current_input, sizeof current_input, "%s", input.c_str());
+    std::cout << input.filename().string() << ": " << std::flush;  // named before a crash
     alarm(seconds);
     const autorig::fuzz::Outcome outcome = autorig::fuzz::run_reader(
         reader, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     alarm(0);
-    std::cout << input.filename().string() << ": "
-              << (outcome.input_error ? "input error: " + outcome.message : "read") << "\n";
+    std::cout << (outcome.input_error ? "input error: " + outcome.message : "read") << std::endl;
   }
   std::cout << "fuzz replay " << reader << ": " << inputs.size() << " inputs, no finding\n";
   return 0;

@@ -1,39 +1,73 @@
 #!/bin/bash
-# Runs the libFuzzer targets of a fuzz build (tests/fuzz/README.md) one after the other, each as one
-# process on one core at nice 19, for SECONDS of wall time each:
+# Runs the libFuzzer targets of a fuzz build (tests/fuzz/README.md) until each has used CPU_SECONDS
+# of CPU time, one process on one core at a time, at nice 19:
 #
-#   tests/fuzz/run.sh BUILD_DIR SECONDS [READER...]      (default: every reader)
+#   tests/fuzz/run.sh BUILD_DIR CPU_SECONDS [READER...]      (default: every reader)
 #
-# Each target works on its own copy of its corpus (BUILD_DIR/fuzz_corpus/READER, seeded from
-# tests/fuzz/corpus/READER and tests/data/fuzz/READER) and keeps going after a finding (-fork=1),
-# writing every crash, timeout and over-sized allocation to BUILD_DIR/fuzz_findings/READER/. Its log
-# is BUILD_DIR/fuzz_logs/READER.log; one line per target goes to BUILD_DIR/fuzz_logs/summary.txt:
-# the reader, the CPU seconds it used (user + system), its executions and its findings.
+# A target whose binary is not there yet is tried again on the next turn. The readers take turns, a chunk of CHUNK seconds of wall time each (environment, default 60), so
+# that all of them have had some time when the run is stopped early; STOP_AT (environment, a Unix
+# time) ends the run after the chunk running at that time. Each target works on its own copy of its
+# corpus (BUILD_DIR/fuzz_corpus/READER, seeded from tests/fuzz/corpus/READER and
+# tests/data/fuzz/READER), keeps going after a finding (-fork=1) and writes every crash, timeout and
+# over-sized allocation to BUILD_DIR/fuzz_findings/READER/. Logs go to BUILD_DIR/fuzz_logs/; after
+# each chunk, BUILD_DIR/fuzz_logs/summary.txt has one line a reader: the CPU seconds it has used
+# (user + system), its executions and its findings.
 set -u
 build=$(realpath "$1")
-seconds=$2
+budget=$2
 shift 2
+chunk=${CHUNK:-60}
+stop_at=${STOP_AT:-0}
 source_dir=$(realpath "$(dirname "$0")/../..")
 readers=("$@")
 [ ${#readers[@]} -eq 0 ] && readers=(template guides overrides obj ply off stl gltf glb fbx)
-mkdir -p "$build/fuzz_logs"
+logs=$build/fuzz_logs
+mkdir -p "$logs"
+declare -A cpu runs
 for reader in "${readers[@]}"; do
   corpus=$build/fuzz_corpus/$reader
-  findings=$build/fuzz_findings/$reader
-  log=$build/fuzz_logs/$reader.log
-  mkdir -p "$corpus" "$findings"
+  mkdir -p "$corpus" "$build/fuzz_findings/$reader"
   cp -n "$source_dir/tests/fuzz/corpus/$reader"/* "$corpus"/ 2>/dev/null
   rm -f "$corpus/README.md"
   [ -d "$source_dir/tests/data/fuzz/$reader" ] && cp -n "$source_dir/tests/data/fuzz/$reader"/* "$corpus"/
-  start=$(date +%s)
-  # -fork=1: one child at a time; its CPU time is counted by /usr/bin/time once it is waited for.
-  /usr/bin/time -f "%U %S" -o "$build/fuzz_logs/$reader.time" \
-    nice -n 19 "$build/tests/fuzz/fuzz_$reader" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 \
-    -ignore_ooms=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
-    -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1
-  cpu=$(awk '{print $1 + $2}' "$build/fuzz_logs/$reader.time")
-  # The fork-mode status lines start "#EXECUTIONS: cov: ..."; the last one has the total.
-  runs=$(grep -oE '^#[0-9]+: cov' "$log" | tail -1 | tr -dc 0-9)
-  echo "$reader cpu_seconds=$cpu executions=${runs:-0} findings=$(ls "$findings" | wc -l)" \
-    "wall_seconds=$(($(date +%s) - start))" | tee -a "$build/fuzz_logs/summary.txt"
+  cpu[$reader]=0
+  runs[$reader]=0
 done
+
+summary() {
+  : >"$logs/summary.txt"
+  local total_cpu=0 total_runs=0
+  for reader in "${readers[@]}"; do
+    echo "$reader cpu_seconds=${cpu[$reader]} executions=${runs[$reader]}" \
+      "findings=$(ls "$build/fuzz_findings/$reader" | wc -l)" >>"$logs/summary.txt"
+    total_cpu=$(awk -v a="$total_cpu" -v b="${cpu[$reader]}" 'BEGIN { print a + b }')
+    total_runs=$((total_runs + runs[$reader]))
+  done
+  echo "total cpu_seconds=$total_cpu executions=$total_runs" >>"$logs/summary.txt"
+}
+
+while :; do
+  ran=0
+  for reader in "${readers[@]}"; do
+    awk -v used="${cpu[$reader]}" -v budget="$budget" 'BEGIN { exit !(used >= budget) }' && continue
+    [ "$stop_at" -gt 0 ] && [ "$(date +%s)" -ge "$stop_at" ] && break 2
+    ran=1
+    # A target not built (yet) waits for a later turn.
+    [ -x "$build/tests/fuzz/fuzz_$reader" ] || { sleep 5; continue; }
+    log=$logs/$reader.$(date +%H%M%S).log
+    # -fork=1: one child at a time; /usr/bin/time counts its CPU time once it is waited for.
+    /usr/bin/time -f "%U %S" -o "$logs/$reader.time" \
+      nice -n 19 "$build/tests/fuzz/fuzz_$reader" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 \
+      -ignore_ooms=1 -max_total_time="$chunk" -timeout=10 -rss_limit_mb=2048 \
+      -malloc_limit_mb=1024 -artifact_prefix="$build/fuzz_findings/$reader/" \
+      "$build/fuzz_corpus/$reader" >"$log" 2>&1
+    cpu[$reader]=$(awk -v before="${cpu[$reader]}" '{print before + $1 + $2}' "$logs/$reader.time")
+    # The fork-mode status lines start "#EXECUTIONS: cov: ..."; the last one has the chunk's total.
+    chunk_runs=$(grep -oE '^#[0-9]+: cov' "$log" | tail -1 | tr -dc 0-9)
+    runs[$reader]=$((runs[$reader] + ${chunk_runs:-0}))
+    summary
+  done
+  [ $ran = 0 ] && break
+done
+summary
+cat "$logs/summary.txt"
