@@ -18,12 +18,14 @@
 // every attribute gives back the file's vertices split at seams, as a glTF exporter writes them.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <assimp/config.h>
@@ -107,6 +109,67 @@ void check_fbx_bytes(const std::string& bytes, const std::string& path) {
                     std::to_string(bytes.size()) + " bytes do not)");
 }
 
+// The 1-based column of byte `at` on its line.
+int column_at(std::string_view text, std::size_t at) {
+  const std::size_t line_start = at == 0 ? 0 : text.rfind('\n', at - 1);
+  return static_cast<int>(line_start == std::string_view::npos ? at + 1 : at - line_start);
+}
+
+// An ASCII FBX array ("Vertices: *18 { a: ... }") declares its element count, and Assimp reserves
+// that many before it reads them: 12 bytes declaring *1800000000 took gigabytes. Each element takes
+// a byte of the text at least, so a count beyond the bytes after it is refused (strings and ';'
+// comments are skipped, as the text inside them is no count).
+void check_ascii_array_counts(std::string_view text, const std::string& path) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '"' || c == ';') {
+      const std::size_t end = text.find(c == '"' ? '"' : '\n', i + 1);
+      if (end == std::string_view::npos) return;
+      i = c == '"' ? end : end - 1;  // a comment's line end is counted by the next turn
+    } else if (c == '*') {
+      std::size_t j = i + 1;
+      std::uint64_t count = 0;  // stops growing past the file's size (no overflow)
+      for (; j < text.size() && text[j] >= '0' && text[j] <= '9'; ++j)
+        if (count <= text.size()) count = count * 10 + static_cast<std::uint64_t>(text[j] - '0');
+      if (j == i + 1 || count <= text.size() - j) continue;
+      throw Error(path, "",
+                  "the FBX cannot be read: an array declares more elements (" +
+                      std::string(text.substr(i, std::min<std::size_t>(j - i, 24))) +
+                      ") than the rest of the file can hold",
+                  line, column_at(text, i));
+    }
+  }
+}
+
+std::string name_of(const aiString& s);
+
+// Debian's Assimp 5.2 gives the clusters of two bones of one name the same aiBone (its converter
+// keys bones by name), then frees it twice (Assimp issue 5085): its own check of repeated bone
+// names deletes the scene that way, and so would the importer. Each repeated pointer is cleared
+// (so that every bone is freed once) and the file refused, before any post-processing step runs.
+void refuse_repeated_bones(const aiScene& scene, const std::string& path) {
+  std::unordered_set<const aiBone*> seen;
+  std::string repeated, mesh_name;
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    aiMesh& mesh = *scene.mMeshes[m];
+    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+      if (!mesh.mBones[b] || seen.insert(mesh.mBones[b]).second) continue;
+      if (repeated.empty()) {
+        repeated = name_of(mesh.mBones[b]->mName);
+        mesh_name = name_of(mesh.mName);
+      }
+      mesh.mBones[b] = nullptr;
+    }
+  }
+  if (!repeated.empty())
+    throw Error(path, "mesh '" + mesh_name + "'",
+                "two bones are named '" + repeated +
+                    "': the FBX's bone (LimbNode) names must be unique; rename one");
+}
+
 // The scene as Assimp reads it (owned by `importer`), or an Error saying why not.
 const aiScene* import_scene(Assimp::Importer& importer, const std::string& bytes,
                             const std::string& path) {
@@ -121,13 +184,20 @@ const aiScene* import_scene(Assimp::Importer& importer, const std::string& bytes
   const aiScene* scene = nullptr;
   fbx_detail::failed_check.clear();
   try {
-    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), flags, "fbx");
+    // Read first, the steps (the check of the scene first) once its repeated bones are cleared.
+    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, "fbx");
+    // Assimp marks a scene without meshes incomplete: say what is missing rather than "corrupt".
+    if (scene && scene->mRootNode && scene->mNumMeshes == 0)
+      throw Error(path, "", "the FBX has no mesh: expected a skinned mesh");
+    if (scene) {
+      refuse_repeated_bones(*scene, path);
+      scene = importer.ApplyPostProcessing(flags);
+    }
+  } catch (const Error&) {
+    throw;
   } catch (const std::exception& e) {
     throw Error(path, "", std::string("the FBX cannot be read: ") + e.what());
   }
-  // Assimp marks a scene without meshes incomplete: say what is missing rather than "corrupt".
-  if (scene && scene->mRootNode && scene->mNumMeshes == 0)
-    throw Error(path, "", "the FBX has no mesh: expected a skinned mesh");
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     std::string why =
         fbx_detail::failed_check.empty() ? importer.GetErrorString() : fbx_detail::failed_check;
@@ -468,6 +538,7 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
 SkinnedFile read_skinned_fbx(const std::string& path) {
   const std::string bytes = read_file(path);
   check_fbx_bytes(bytes, path);
+  if (bytes.substr(0, binary_magic.size()) != binary_magic) check_ascii_array_counts(bytes, path);
   Assimp::Importer importer;
   const aiScene* scene = import_scene(importer, bytes, path);
   SkinnedFile out;

@@ -22,6 +22,8 @@ source_dir=$(realpath "$(dirname "$0")/../..")
 readers=("$@")
 [ ${#readers[@]} -eq 0 ] && readers=(template guides overrides obj ply off stl gltf glb fbx)
 logs=$build/fuzz_logs
+# Assimp leaks what a failed import had built (tools/lsan.supp says more): not a finding.
+export LSAN_OPTIONS=suppressions=$source_dir/tools/lsan.supp:print_suppressions=0
 mkdir -p "$logs"
 declare -A cpu runs
 for reader in "${readers[@]}"; do

@@ -238,3 +238,32 @@ TEST(FbxRead, ASkinClusterNamingAMissingVertexIsAnErrorNotAnAbort) {
   fbx_test::write_file(path, fbx_test::leg_fbx());
   EXPECT_EQ(autorig::read_skinned_fbx(path.string()).mesh.vertex_count(), 9u);
 }
+
+// Found by the fuzz harness (tests/data/fuzz/fbx/): Debian's Assimp gives two bones of one name
+// one aiBone and frees it twice; the file is refused with the name instead.
+TEST(FbxRead, TwoBonesOfOneNameAreAnErrorNotADoubleFree) {
+  std::string leg = fbx_test::leg_fbx();
+  leg.replace(leg.find("\"Model::knee\""), 13, "\"Model::hip\"");
+  const fs::path path = fbx_test::fbx_test_dir("one_name") / "leg.fbx";
+  fbx_test::write_file(path, leg);
+  EXPECT_NE(error_of(path.string()).find("two bones are named 'hip'"), std::string::npos)
+      << error_of(path.string());
+}
+
+// Found by the fuzz harness: an ASCII array declaring more elements than the file holds made
+// Assimp reserve gigabytes; it is refused first, at its place. A '*' inside a name is no count.
+TEST(FbxRead, AnAsciiArrayCountBeyondTheFileIsRefused) {
+  std::string leg = fbx_test::leg_fbx();
+  const fs::path dir = fbx_test::fbx_test_dir("array_count");
+  std::string huge = leg;
+  huge.replace(huge.find("Vertices: *18"), 13, "Vertices: *1800000000");
+  fbx_test::write_file(dir / "huge.fbx", huge);
+  const std::string error = error_of((dir / "huge.fbx").string());
+  EXPECT_NE(error.find("the FBX cannot be read: an array declares more elements (*1800000000)"),
+            std::string::npos)
+      << error;
+  std::string starred = leg;
+  starred.replace(starred.find("\"Model::body\""), 13, "\"Model::body*99999999999\"");
+  fbx_test::write_file(dir / "starred.fbx", starred);
+  EXPECT_EQ(autorig::read_skinned_fbx((dir / "starred.fbx").string()).mesh.vertex_count(), 9u);
+}
