@@ -24,10 +24,17 @@ std::string read_file(const std::string& path) {
   if (!file) throw Error(path, "", "cannot open the file for reading");
   std::string bytes;
   const auto size = fs::file_size(path, ec);
-  if (!ec) bytes.reserve(size);
-  char buffer[1 << 16];
-  std::size_t got;
-  while ((got = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.append(buffer, got);
+  try {
+    if (!ec) bytes.reserve(size);
+    char buffer[1 << 16];
+    std::size_t got;
+    while ((got = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.append(buffer, got);
+  } catch (const std::exception&) {  // std::bad_alloc or std::length_error: no memory for it
+    std::fclose(file);
+    throw Error(path, "",
+                "cannot read the file: it is too large to hold in memory" +
+                    (ec ? std::string() : " (" + std::to_string(size) + " bytes)"));
+  }
   const bool failed = std::ferror(file) != 0;
   std::fclose(file);
   if (failed) throw Error(path, "", "cannot read the whole file");

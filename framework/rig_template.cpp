@@ -159,8 +159,9 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
   for (const auto& o : type.options) known.push_back(o.name);
   for (const auto& [key, value] : m.items()) {
     if (std::find(kModuleKeys.begin(), kModuleKeys.end(), key) != kModuleKeys.end()) continue;
+    const std::string& name = key;  // clang 14 cannot capture a structured binding in a lambda
     bool is_option = std::any_of(type.options.begin(), type.options.end(),
-                                 [&](const OptionSpec& o) { return o.name == key; });
+                                 [&](const OptionSpec& o) { return o.name == name; });
     if (!is_option) {
       std::string hint = closest(key, known);
       throw Error(file, at + "/" + key,

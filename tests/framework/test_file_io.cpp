@@ -33,6 +33,33 @@ TEST(FileIo, ReadFileGivesEveryByteAndNamesAMissingFile) {
   EXPECT_THROW(read_file(dir.string()), Error) << "a folder is not a file";
 }
 
+// A file larger than memory (here a sparse one of 1 TiB) is an input error naming it, not the
+// allocator's std::bad_alloc ("internal error"). Needs an allocator that refuses the reservation.
+TEST(FileIo, AFileTooLargeForMemoryIsAnInputError) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reports a failed allocation instead of throwing std::bad_alloc";
+#endif
+  std::ifstream policy("/proc/sys/vm/overcommit_memory");
+  int overcommit = 0;
+  if (policy >> overcommit && overcommit == 1)
+    GTEST_SKIP() << "vm.overcommit_memory is 1: a 1 TiB reservation would be granted";
+  const fs::path path = fresh_dir("huge") / "huge.obj";
+  std::ofstream(path, std::ios::binary).put('v');
+  std::error_code ec;
+  fs::resize_file(path, std::uintmax_t{1} << 40, ec);
+  if (ec) GTEST_SKIP() << "the file system holds no sparse file of 1 TiB: " << ec.message();
+  try {
+    read_file(path.string());
+    FAIL() << "no error for a file of 1 TiB";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_NE(e.message().find("too large to hold in memory (1099511627776 bytes)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(path);
+}
+
 TEST(FileIo, AStagedFileAppearsOnlyWhenCommitted) {
   const fs::path dir = fresh_dir("staged");
   const fs::path target = dir / "sub" / "out.txt";
