@@ -118,6 +118,24 @@ void expect_near(const Point& a, const Point& b, double tolerance, const std::st
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], tolerance) << what << "[" << c << "]";
 }
 
+// Equal JSON, numbers within 1e-3.
+void expect_same_weights(const json& a, const json& b, const std::string& where) {
+  if (a.is_number() && b.is_number()) {
+    EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-3) << where;
+  } else if (a.is_object() || a.is_array()) {
+    ASSERT_EQ(a.type(), b.type()) << where;
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j) {
+      if (a.is_object()) {
+        ASSERT_EQ(i.key(), j.key()) << where;
+      }
+      expect_same_weights(*i, *j, where + "/" + (a.is_object() ? i.key() : ""));
+    }
+  } else {
+    EXPECT_EQ(a, b) << where;
+  }
+}
+
 TEST(MeshFit, AMeshThatFitsItsRigIsSkinnedAsBefore) {
   fs::path dir = fresh_test_dir();
   write_text(dir / "body.obj", body_obj(dir, as_is));
@@ -153,7 +171,9 @@ TEST(MeshFit, MeshScaleSkinsTheMetreMeshAsTheCentimetreOne) {
   CliRun run =
       skin(dir, (dir / "body_m.obj").string(), (dir / "m.json").string(), {"--mesh-scale", "100"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_EQ(read_file(dir / "m.json"), read_file(dir / "cm.json"));
+  // The same weights, but for the rounding of the metre file's 6 decimals (smooth shells).
+  expect_same_weights(json::parse(read_file(dir / "m.json")),
+                      json::parse(read_file(dir / "cm.json")), "");
 }
 
 TEST(MeshFit, AGlbKeepsTheMeshAsReadWithTheSkeletonInTheMeshsUnits) {

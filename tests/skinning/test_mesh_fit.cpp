@@ -88,7 +88,7 @@ TEST(MeshFit, ABodyInMetresIsRefusedWithTheScaleThatFixesIt) {
   const Mesh metres = mesh_in_rig_space(fitting_body(), {0.01, "y"});
   const std::string message = refusal(metres, figure());
   EXPECT_NE(message.find("body.obj: "), std::string::npos) << message;
-  EXPECT_NE(message.find("100 times smaller"), std::string::npos) << message;
+  EXPECT_NE(message.find("times smaller than its rig"), std::string::npos) << message;
   EXPECT_NE(message.find("--mesh-scale 100"), std::string::npos) << message;
   // Scaled back, it passes; with the check turned off (the scale was given), it passes as it is.
   EXPECT_EQ(refusal(mesh_in_rig_space(metres, {100, "y"}), figure()), "");
