@@ -42,6 +42,7 @@
 #include "framework/input_limits.h"
 #include "skinning/answer_key.h"
 #include "skinning/big_arrays.h"
+#include "skinning/fbx_records.h"
 #include "skinning/gltf_io.h"
 #include "skinning/skinned_read_detail.h"
 #include "skinning/skinned_skeleton.h"
@@ -97,46 +98,24 @@ bool looks_like_fbx(std::string_view bytes) {
 
 // A binary FBX's array properties (fdlib) declare their element count before their data, and
 // Assimp allocates that many before it inflates or checks them: a 200 KB file declaring 2^32
-// doubles took 4 GB. The records are walked here first (the layout Blender and Assimp document:
-// each node's end offset, property count and length, name, properties, then its children ended
-// by a null record) and an array whose count its bytes cannot hold is refused: stored, count *
-// size must not pass their length; deflated, 1032 times it (zlib's greatest ratio). A file
-// whose records do not parse is left to Assimp, which says why.
+// doubles took 4 GB. The records are walked here first (fbx_records.h) and an array whose count
+// its bytes cannot hold is refused: stored, count * size must not pass their length; deflated,
+// 1032 times it (zlib's greatest ratio). A file whose records do not parse is left to Assimp,
+// which says why.
 class BinaryFbxArrays {
  public:
   BinaryFbxArrays(std::string_view bytes, const std::string& path) : b_(bytes), path_(path) {}
 
   void check() const {
-    const bool wide = u32(23) >= 7500;  // FBX 7.5 has 64-bit record headers
-    const std::size_t header = wide ? 25 : 13;
-    std::vector<std::uint64_t> open_ends;
-    for (std::size_t at = 27; at + header <= b_.size();) {
-      const std::uint64_t end = wide ? u64(at) : u32(at);
-      const std::uint64_t list = wide ? u64(at + 16) : u32(at + 8);
-      if (end == 0) {  // a null record closes the innermost node's children, or the file
-        if (open_ends.empty()) return;
-        open_ends.pop_back();
-        at += header;
-        continue;
-      }
-      const std::size_t name = static_cast<unsigned char>(b_[at + header - 1]);
-      const std::size_t first = at + header + name;
-      if (end > b_.size() || end <= at || first > end || list > end - first) return;
-      if (!properties(first, first + list, b_.substr(at + header, name))) return;
-      if (end > first + list) open_ends.push_back(end);
-      at = first + list;
-    }
+    fbx_detail::walk_binary_fbx(b_, [this](const fbx_detail::BinaryRecord& r) {
+      return properties(r.properties, r.properties_end, r.name);
+    });
   }
 
  private:
   std::uint32_t u32(std::size_t at) const {
     std::uint32_t v = 0;
     if (at + 4 <= b_.size()) std::memcpy(&v, b_.data() + at, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t at) const {
-    std::uint64_t v = 0;
-    if (at + 8 <= b_.size()) std::memcpy(&v, b_.data() + at, 8);
     return v;
   }
 
@@ -661,7 +640,9 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
 SkinnedFile read_skinned_fbx(const std::string& path) {
   const std::string bytes = read_file(path);
   check_fbx_bytes(bytes, path);
-  if (bytes.substr(0, binary_magic.size()) != binary_magic) check_ascii_array_counts(bytes, path);
+  const bool binary = bytes.substr(0, binary_magic.size()) == binary_magic;
+  if (!binary) check_ascii_array_counts(bytes, path);
+  fbx_detail::refuse_model_cycles(bytes, binary, path);
   Assimp::Importer importer;
   const aiScene* scene = import_scene(importer, bytes, path);
   SkinnedFile out;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,6 +15,7 @@
 #include "fbx_test_files.h"
 #include "framework/error.h"
 #include "skinning/evaluation.h"
+#include "skinning/fbx_records.h"
 #include "skinning/gltf_io.h"
 #include "skinning/pipeline.h"
 
@@ -266,4 +269,78 @@ TEST(FbxRead, AnAsciiArrayCountBeyondTheFileIsRefused) {
   starred.replace(starred.find("\"Model::body\""), 13, "\"Model::body*99999999999\"");
   fbx_test::write_file(dir / "starred.fbx", starred);
   EXPECT_EQ(autorig::read_skinned_fbx((dir / "starred.fbx").string()).mesh.vertex_count(), 9u);
+}
+
+namespace {
+
+// Found by the fuzz harness: a model connected under its own child made Assimp's converter recurse
+// until the stack overflowed. The cycle is found in the Connections first and refused.
+std::string ascii_cycle_error(const std::string& connection) {
+  std::string leg = fbx_test::leg_fbx();
+  const std::size_t at = leg.find("\tC: \"OO\",310,300\n");
+  leg.insert(at, connection);
+  const fs::path path = fbx_test::fbx_test_dir("model_cycle") / "leg.fbx";
+  fbx_test::write_file(path, leg);
+  return error_of(path.string());
+}
+
+}  // namespace
+
+TEST(FbxRead, AModelUnderItsOwnChildIsRefusedBeforeAssimpRecurses) {
+  const std::string error = ascii_cycle_error("\tC: \"OO\",300,310\n");
+  EXPECT_NE(
+      error.find("its models are connected in a cycle, each under the next and the last under "
+                 "the first ('hip' (300), 'knee' (310))"),
+      std::string::npos)
+      << error;
+  EXPECT_NE(ascii_cycle_error("\tC: \"OO\",310,310\n").find("first ('knee' (310))"),
+            std::string::npos);
+  // A mesh under a bone that skins it links the bone to itself through its cluster, skin and
+  // geometry, which are no models: not a cycle (the body under the hip).
+  std::string leg = fbx_test::leg_fbx();
+  leg.replace(leg.find("\tC: \"OO\",200,0\n"), 15, "\tC: \"OO\",200,300\n");
+  const fs::path path = fbx_test::fbx_test_dir("model_cycle") / "body_under_hip.fbx";
+  fbx_test::write_file(path, leg);
+  EXPECT_GT(autorig::read_skinned_fbx(path.string()).mesh.vertex_count(), 0u);
+}
+
+TEST(FbxRead, AModelUnderItsOwnChildInABinaryFbxIsRefused) {
+  const fs::path skeleton = fs::path(AUTORIG_SHARED_DIR) / "models" / "Skeleton.fbx";
+  if (!fs::exists(skeleton)) GTEST_SKIP() << skeleton << " is absent: no binary FBX to change";
+  std::ifstream in(skeleton, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The Models and their connections (a 'C' record: "OO", then the child's and the parent's id).
+  std::vector<std::int64_t> models;
+  std::vector<std::size_t> links;  // offsets of the connections' child ids
+  autorig::fbx_detail::walk_binary_fbx(bytes, [&](const autorig::fbx_detail::BinaryRecord& r) {
+    std::int64_t id = 0;
+    if (r.name == "Model" && r.parent == "Objects") {
+      std::memcpy(&id, bytes.data() + r.properties + 1, 8);
+      models.push_back(id);
+    } else if (r.name == "C" && r.parent == "Connections" &&
+               bytes.compare(r.properties, 7, std::string("S\x02\0\0\0OO", 7)) == 0) {
+      links.push_back(r.properties + 8);
+    }
+    return true;
+  });
+  auto id_at = [&](std::size_t at) {
+    std::int64_t id = 0;
+    std::memcpy(&id, bytes.data() + at, 8);
+    return id;
+  };
+  auto is_model = [&](std::int64_t id) {
+    return std::find(models.begin(), models.end(), id) != models.end();
+  };
+  // A model A under a model B; B's own connection up is turned to point at A.
+  for (std::size_t a : links) {
+    const std::int64_t child = id_at(a), parent = id_at(a + 9);
+    if (!is_model(child) || !is_model(parent)) continue;
+    for (std::size_t b : links)
+      if (id_at(b) == parent) std::memcpy(bytes.data() + b + 9, &child, 8);
+    break;
+  }
+  const fs::path path = fbx_test::fbx_test_dir("model_cycle") / "skeleton_cycle.fbx";
+  fbx_test::write_file(path, bytes);
+  const std::string error = error_of(path.string());
+  EXPECT_NE(error.find("its models are connected in a cycle"), std::string::npos) << error;
 }
