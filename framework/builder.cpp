@@ -40,18 +40,20 @@ class Builder {
   Builder(const RigTemplate& t, const GuideFile* guides, bool require_positions)
       : t_(t), guides_(guides), require_positions_(require_positions) {}
 
-  // `check_positions`: whether the positions are the guides' (so the warnings about them hold).
-  Rig run(bool check_positions = true) {
+  // Runs once per Builder. The warnings about positions hold only when every module was placed
+  // from its guides; with no guides anywhere none is (every module type's place() needs a guide
+  // point or line), so placed_all_ is false then.
+  Rig run() {
     instantiate();
     order_joints();
     place();
     orient();
     Rig rig = assemble();
-    warnings_.clear();
-    warn_second_roots(warnings_);
-    if (check_positions && placed_all_) {
-      warn_wrong_side(warnings_);
-      warn_far_from_parent(warnings_);
+    warn_second_roots();
+    if (placed_all_) {
+      const double size = rig_size();
+      warn_wrong_side(size);
+      warn_far_from_parent(size);
     }
     return rig;
   }
@@ -69,7 +71,7 @@ class Builder {
   bool placed_all_ = true;  // false where validation without guides left joints unplaced
 
  public:
-  // What the last run found built but probably wrong.
+  // What the run found built but probably wrong.
   std::vector<std::string> warnings_;
 
  private:
@@ -79,7 +81,7 @@ class Builder {
   }
 
   // Every parentless module after the first is a second root of the skeleton.
-  void warn_second_roots(std::vector<std::string>& out) const {
+  void warn_second_roots() {
     const Instance* first = nullptr;
     for (const Instance& inst : instances_) {
       if (inst.source >= 0 || !inst.parent.empty()) continue;
@@ -89,7 +91,7 @@ class Builder {
         continue;
       }
       const ModuleSpec& root = first->module->spec();
-      out.push_back(warning(
+      warnings_.push_back(warning(
           s.file, s.pointer,
           fmt::format("module '{}' has no \"parent\", so it is a second root of the skeleton "
                       "beside module '{}' ({}); give it a parent (a joint ID or "
@@ -110,8 +112,7 @@ class Builder {
 
   // A left module whose joints lie at negative X (the left side is +X), or a right one at +X.
   // Only written modules are checked: a twin mirrors its source's mistake.
-  void warn_wrong_side(std::vector<std::string>& out) const {
-    double size = rig_size();
+  void warn_wrong_side(double size) {
     if (size <= 0) return;
     for (const Instance& inst : instances_) {
       const ModuleSpec& s = inst.module->spec();
@@ -129,7 +130,7 @@ class Builder {
       double mean = sum / count;
       double wrong = s.side == Side::left ? -mean : mean;
       if (wrong <= kWrongSideTolerance * size) continue;
-      out.push_back(warning(
+      warnings_.push_back(warning(
           s.file, s.pointer,
           fmt::format("module '{}' is on the {} side but its joints are guided on the {} (their "
                       "mean X is {:.4g}; the left side is +X, the character facing +Z); guide it "
@@ -140,8 +141,7 @@ class Builder {
   }
 
   // A module whose nearest first joint is far from the joint it hangs from.
-  void warn_far_from_parent(std::vector<std::string>& out) const {
-    double size = rig_size();
+  void warn_far_from_parent(double size) {
     if (size <= 0) return;
     for (const Instance& inst : instances_) {
       const ModuleSpec& s = inst.module->spec();
@@ -151,7 +151,7 @@ class Builder {
       for (const ChainDef& ch : inst.chains)
         if (ch.attach.empty()) gap = std::min(gap, (positions_.at(ch.ids.front()) - parent).norm());
       if (!(gap > kFarFromParent * size)) continue;
-      out.push_back(warning(
+      warnings_.push_back(warning(
           s.file, s.pointer,
           fmt::format("module '{}' starts {:.4g} units from its parent joint '{}': {:.2f} of the "
                       "rig's size ({:.4g}, the diagonal of the box around its joints), more than "
@@ -163,6 +163,19 @@ class Builder {
   // "leg_L": a module name with a side label, as instance names are made.
   std::string naming_with_side(const std::string& name, Side side) const {
     return t_.naming.format(name, side, "");
+  }
+
+  // The keys a module answers to in a guides file, in the order they are looked up: its instance
+  // name ("leg1_L"), its name ("leg1") and, for a copy of a module with a count, its group's name
+  // with the side label ("leg_L") and without it ("leg"). None is empty: a name never is.
+  std::vector<std::string> guide_keys(const Instance& inst) const {
+    const ModuleSpec& s = inst.module->spec();
+    std::vector<std::string> keys = {inst.module->instance_name(), s.name};
+    if (!s.group.empty()) {
+      keys.push_back(naming_with_side(s.group, s.side));
+      keys.push_back(s.group);
+    }
+    return keys;
   }
 
   const ChainDef& chain(const JointRef& r) const { return instances_[r.instance].chains[r.chain]; }
@@ -417,12 +430,13 @@ class Builder {
     if (guides_) {
       // A copy of a module with a count is also guided by its group's entry: a list with one
       // guides object per copy, or one object for all.
-      std::string group = s.group.empty() ? "" : naming_with_side(s.group, s.side);
-      for (const std::string& key : {inst.module->instance_name(), s.name, group, s.group}) {
-        if (key.empty() || !guides_->modules.contains(key)) continue;
+      for (const std::string& key : guide_keys(inst)) {
+        if (!guides_->modules.contains(key)) continue;
         const json& entry = guides_->modules[key];
         std::string at = "/modules/" + key;
-        if (!s.group.empty() && (key == group || key == s.group) && entry.is_array()) {
+        bool group_key =
+            !s.group.empty() && (key == s.group || key == naming_with_side(s.group, s.side));
+        if (group_key && entry.is_array()) {
           if (static_cast<int>(entry.size()) != s.copy_count)
             throw Error(
                 guides_->file, at,
@@ -457,7 +471,7 @@ class Builder {
               key, inst.module->type(), hint.empty() ? "" : " (did you mean '" + hint + "'?)",
               keys.empty() ? "" : ", ", fmt::join(keys, ", ")));
     };
-    for (const auto& [key, line] : g.lines) check(key, {line.file, line.pointer});
+    for (const auto& [key, line] : g.lines) check(key, line.place);
     for (const auto& [key, point] : g.points) check(key, g.point_places.at(key));
   }
 
@@ -501,9 +515,8 @@ class Builder {
         // Not a structured binding: clang 14 cannot capture one in a lambda.
         const std::string& key = item.key();
         bool used = std::any_of(instances_.begin(), instances_.end(), [&](const Instance& inst) {
-          const ModuleSpec& s = inst.module->spec();
-          return inst.module->instance_name() == key || s.name == key ||
-                 (!s.group.empty() && (s.group == key || naming_with_side(s.group, s.side) == key));
+          std::vector<std::string> keys = guide_keys(inst);
+          return std::find(keys.begin(), keys.end(), key) != keys.end();
         });
         if (!used) {
           std::vector<std::string> names;
@@ -664,10 +677,8 @@ Rig build_rig(const RigTemplate& rig_template, const GuideFile* guides,
 std::vector<std::string> validate_rig(const RigTemplate& rig_template, const GuideFile* guides) {
   if (rig_template.modules.empty())
     throw Error(rig_template.file, "/modules", "the template has no modules");
-  bool inline_guides = std::any_of(rig_template.modules.begin(), rig_template.modules.end(),
-                                   [](const ModuleSpec& m) { return !m.guides.is_null(); });
   Builder builder(rig_template, guides, guides != nullptr);
-  builder.run(guides != nullptr || inline_guides);
+  builder.run();
   return std::move(builder.warnings_);
 }
 

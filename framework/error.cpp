@@ -23,7 +23,7 @@ Error::Error(std::string file, std::string pointer, std::string message, int lin
       line_(line),
       column_(column) {}
 
-void line_column(const std::string& text, std::size_t offset, int& line, int& column) {
+void line_column(std::string_view text, std::size_t offset, int& line, int& column) {
   line = 1;
   column = 1;
   for (std::size_t i = 0; i < offset && i < text.size(); ++i) {

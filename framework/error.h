@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace autorig {
 
@@ -33,6 +34,6 @@ class OutputError : public Error {
 };
 
 // Turns a byte offset into a text into a 1-based line and column.
-void line_column(const std::string& text, std::size_t offset, int& line, int& column);
+void line_column(std::string_view text, std::size_t offset, int& line, int& column);
 
 }  // namespace autorig

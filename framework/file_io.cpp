@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -119,13 +120,15 @@ OwnName parse_own_name(const std::string& name) {
   return own;
 }
 
-// autorig's own files of one kind in `folder`.
-std::vector<std::pair<fs::path, OwnName>> own_files(const fs::path& folder, Kind kind) {
+// autorig's own files of the given kinds in `folder`, in one pass over it.
+std::vector<std::pair<fs::path, OwnName>> own_files(const fs::path& folder,
+                                                    std::initializer_list<Kind> kinds) {
   std::vector<std::pair<fs::path, OwnName>> found;
   std::error_code ec;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     OwnName own = parse_own_name(it->path().filename().string());
-    if (own.kind == kind) found.emplace_back(it->path(), std::move(own));
+    if (std::find(kinds.begin(), kinds.end(), own.kind) != kinds.end())
+      found.emplace_back(it->path(), std::move(own));
   }
   return found;
 }
@@ -397,17 +400,6 @@ void remove_if_stale(const fs::path& path, long pid) {
   ::close(fd);
 }
 
-void tidy_once(const fs::path& folder) {
-  static std::mutex mutex;
-  static std::set<std::string> done;
-  const std::string key = folder.lexically_normal().string();
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!done.insert(key).second) return;
-  }
-  recover_interrupted_writes(key);
-}
-
 // ---- inputs read ------------------------------------------------------------------------------
 
 struct InputRead {
@@ -418,13 +410,17 @@ struct InputRead {
 std::mutex inputs_mutex;
 std::vector<InputRead> inputs_read;
 
-void remember_input(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return;
-  std::lock_guard<std::mutex> lock(inputs_mutex);
+// The input read that is the file `st` describes; nullptr when none. inputs_mutex is held.
+const InputRead* find_input(const struct stat& st) {
   for (const InputRead& r : inputs_read)
-    if (r.device == st.st_dev && r.inode == st.st_ino) return;
-  inputs_read.push_back({st.st_dev, st.st_ino, path});
+    if (r.device == st.st_dev && r.inode == st.st_ino) return &r;
+  return nullptr;
+}
+
+// Remembers that `path`, the file `st` describes (the one opened), was read.
+void remember_input(const std::string& path, const struct stat& st) {
+  std::lock_guard<std::mutex> lock(inputs_mutex);
+  if (!find_input(st)) inputs_read.push_back({st.st_dev, st.st_ino, path});
 }
 
 // ---- test-only hooks --------------------------------------------------------------------------
@@ -468,14 +464,16 @@ void require_regular_file(const std::string& path) {
 
 std::string read_file(const std::string& path) {
   require_regular_file(path);
-  std::error_code ec;
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) throw Error(path, "", "cannot open the file for reading");
-  remember_input(path);
+  // The file opened, which is the one read and remembered (the path may have changed since).
+  struct stat st {};
+  const bool known = ::fstat(::fileno(file), &st) == 0;
+  if (known) remember_input(path, st);
+  const auto size = known ? static_cast<std::uintmax_t>(st.st_size) : 0;
   std::string bytes;
-  const auto size = fs::file_size(path, ec);
   try {
-    if (!ec) bytes.reserve(size);
+    if (known) bytes.reserve(size);
     char buffer[1 << 16];
     std::size_t got;
     while ((got = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.append(buffer, got);
@@ -483,7 +481,7 @@ std::string read_file(const std::string& path) {
     std::fclose(file);
     throw Error(path, "",
                 "cannot read the file: it is too large to hold in memory" +
-                    (ec ? std::string() : " (" + std::to_string(size) + " bytes)"));
+                    (known ? " (" + std::to_string(size) + " bytes)" : std::string()));
   }
   const bool failed = std::ferror(file) != 0;
   std::fclose(file);
@@ -495,12 +493,19 @@ std::string input_read_as(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return "";
   std::lock_guard<std::mutex> lock(inputs_mutex);
-  for (const InputRead& r : inputs_read)
-    if (r.device == st.st_dev && r.inode == st.st_ino) return r.path;
-  return "";
+  const InputRead* read = find_input(st);
+  return read ? read->path : "";
 }
 
 // ---- StagedFile -------------------------------------------------------------------------------
+
+namespace file_io_detail {
+
+int create_new_file(const std::string& path) {
+  return ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+}
+
+}  // namespace file_io_detail
 
 StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
   const fs::path target(path_);
@@ -511,7 +516,7 @@ StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
     throw OutputError(
         path_, "",
         "cannot create the folder " + target.parent_path().string() + ": " + ec.message());
-  tidy_once(fs::absolute(target, ec).parent_path());
+  tidy_folder_once(fs::absolute(target, ec).parent_path().string());
   open_temporary();
 }
 
@@ -524,11 +529,10 @@ void StagedFile::open_temporary() {
   const fs::path target(path_);
   int fd = -1;
   for (int attempt = 0; fd < 0; ++attempt) {
-    // Hidden and beside the target, so the rename stays on one file system. O_EXCL|O_NOFOLLOW:
-    // whatever is already at that name (a planted symlink) makes the open fail, and a new name is
-    // drawn; 0644 as any new file, less the umask.
+    // Hidden and beside the target, so the rename stays on one file system. Whatever is already
+    // at that name (a planted symlink) makes create_new_file fail, and a new name is drawn.
     temp_ = (target.parent_path() / hidden_name(target, new_tag(), ".tmp")).string();
-    fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    fd = file_io_detail::create_new_file(temp_);
     if (fd < 0 && (errno != EEXIST || attempt == 10)) {
       const std::string why = system_error();
       temp_.clear();
@@ -592,24 +596,19 @@ class Commit {
   explicit Commit(const std::vector<StagedFile*>& files) : files_(files) {}
 
   void run() {
-    std::vector<fs::path> folders;
     for (StagedFile* f : files_) {
       std::error_code ec;
       if (fs::is_directory(f->path_, ec))
         throw OutputError(f->path_, "", "is a folder, not a file");
-      folders.push_back(fs::absolute(f->path_, ec).parent_path());
     }
+    const std::vector<fs::path> folders = target_folders();
     test_hook(-1);
     SignalsHeld held;
     const std::unique_ptr<FolderLocks> locks = lock_for_commit(folders);
-    if (files_.size() == 1) {
-      test_hook(0);
-      rename_into_place(0);
-      test_hook(1);
-      return;
+    if (files_.size() > 1) {  // one file needs no journal: its rename is all or nothing
+      write_journals(folders);
+      keep_backups();
     }
-    write_journals(folders);
-    keep_backups();
     for (std::size_t i = 0; i < files_.size(); ++i) {
       test_hook(static_cast<int>(i));
       rename_into_place(i);
@@ -622,27 +621,43 @@ class Commit {
   }
 
  private:
-  // The locks of `folders`, with every journal a dead process left in them rolled back first: a
-  // journal there under the locks cannot be a living commit's.
+  // The folders of the targets, each once (by device and inode, as FolderLocks takes them).
+  std::vector<fs::path> target_folders() const {
+    std::vector<fs::path> folders;
+    std::set<std::pair<dev_t, ino_t>> seen;
+    std::set<std::string> seen_names;  // a folder that cannot be looked at: by its name
+    for (StagedFile* f : files_) {
+      std::error_code ec;
+      fs::path folder = fs::absolute(f->path_, ec).parent_path();
+      struct stat st {};
+      const bool is_new = ::stat(folder.c_str(), &st) == 0
+                              ? seen.emplace(st.st_dev, st.st_ino).second
+                              : seen_names.insert(folder.lexically_normal().string()).second;
+      if (is_new) folders.push_back(std::move(folder));
+    }
+    return folders;
+  }
+
+  // The locks of `folders` (each once), with every journal a dead process left in them rolled back
+  // first: a journal there under the locks cannot be a living commit's.
   static std::unique_ptr<FolderLocks> lock_for_commit(const std::vector<fs::path>& folders) {
     for (int round = 0;; ++round) {
       auto locks = std::make_unique<FolderLocks>(folders);
       if (!locks->all_held() || round == 4) return locks;
       std::vector<fs::path> stale;
       for (const fs::path& folder : folders)
-        for (const auto& [path, own] : own_files(folder, Kind::journal)) stale.push_back(path);
+        for (const auto& [path, own] : own_files(folder, {Kind::journal})) stale.push_back(path);
       if (stale.empty()) return locks;
       locks.reset();
       for (const fs::path& journal : stale) roll_back_journal(journal);
     }
   }
 
+  // `folders`: the targets' folders, each once.
   void write_journals(const std::vector<fs::path>& folders) {
     const std::string tag = new_tag();
-    std::set<std::string> seen;
     for (const fs::path& folder : folders)
-      if (seen.insert(folder.lexically_normal().string()).second)
-        journal_.copies.push_back((folder / (tag + ".journal")).string());
+      journal_.copies.push_back((folder / (tag + ".journal")).string());
     for (std::size_t i = 0; i < files_.size(); ++i) {
       std::error_code ec;
       const fs::path target = fs::absolute(files_[i]->path_, ec);
@@ -710,15 +725,33 @@ void recover_interrupted_writes(const std::string& folder_name) {
   std::error_code ec;
   const fs::path folder = fs::absolute(folder_name.empty() ? "." : folder_name, ec);
   SignalsHeld held;
-  for (const auto& [journal, own] : own_files(folder, Kind::journal)) roll_back_journal(journal);
+  for (const auto& [journal, own] : own_files(folder, {Kind::journal})) roll_back_journal(journal);
   const FolderLocks lock({folder});
   if (!lock.all_held()) return;
   // Under the lock no commit is under way here: a backup without its journal is left over from a
   // commit that was done (or rolled back) when its process died.
-  for (const auto& [backup, own] : own_files(folder, Kind::backup))
-    if (!fs::exists(folder / (own.tag + ".journal"), ec)) ::unlink(backup.c_str());
-  for (const auto& [temporary, own] : own_files(folder, Kind::temporary))
-    remove_if_stale(temporary, own.pid);
+  for (const auto& [path, own] : own_files(folder, {Kind::backup, Kind::temporary})) {
+    if (own.kind == Kind::temporary)
+      remove_if_stale(path, own.pid);
+    else if (!fs::exists(folder / (own.tag + ".journal"), ec))
+      ::unlink(path.c_str());
+  }
+}
+
+void tidy_folder_once(const std::string& folder_name) {
+  static std::mutex mutex;
+  static std::set<std::string> done;
+  std::error_code ec;
+  // One spelling per folder: absolute, its links resolved, no "." or "..", no trailing '/'.
+  fs::path key = fs::absolute(folder_name.empty() ? "." : folder_name, ec);
+  const fs::path resolved = fs::weakly_canonical(key, ec);
+  key = ec ? key.lexically_normal() : resolved;
+  if (!key.has_filename() && key.has_relative_path()) key = key.parent_path();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!done.insert(key.string()).second) return;
+  }
+  recover_interrupted_writes(folder_name);
 }
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {

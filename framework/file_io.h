@@ -37,7 +37,7 @@ std::string read_file(const std::string& path);
 std::string input_read_as(const std::string& path);
 
 // An output written whole or not at all. The constructor creates missing parent folders, first
-// tidies the folder (recover_interrupted_writes) and creates the temporary beside `path`; write()
+// tidies the folder (tidy_folder_once) and creates the temporary beside `path`; write()
 // appends; commit() closes it and renames it onto `path`. A StagedFile destroyed before commit()
 // removes its temporary. Several StagedFiles are committed as one with commit_together.
 class StagedFile {
@@ -82,11 +82,24 @@ void commit_together(const std::vector<StagedFile*>& files);
 
 // Tidies `folder` after runs that died: rolls back a commit that a dead process left half done
 // (its journal), removes that commit's backups, and removes the temporaries of dead processes.
-// Errors are ignored (a folder that cannot be read or written is left as it is). StagedFile calls
-// it once per folder per process.
+// Errors are ignored (a folder that cannot be read or written is left as it is). It tidies every
+// time it is called; StagedFile and the CLI go through tidy_folder_once.
 void recover_interrupted_writes(const std::string& folder);
+
+// recover_interrupted_writes(folder) the first time this process asks for that folder, whatever
+// its spelling ("out", "./out/", a symlink to it); nothing the times after.
+void tidy_folder_once(const std::string& folder);
 
 // `bytes` to `path` through a StagedFile.
 void write_file_atomically(const std::string& path, std::string_view bytes);
+
+namespace file_io_detail {  // for StagedFile, and exposed for its tests
+
+// Creates a new file at exactly `path` for writing, mode 0644 less the umask, with
+// O_CREAT|O_EXCL|O_NOFOLLOW: when anything is already there (a file, a symlink, even a dangling
+// one) it fails with EEXIST, and nothing is followed nor reused. The descriptor, or -1 (errno).
+int create_new_file(const std::string& path);
+
+}  // namespace file_io_detail
 
 }  // namespace autorig

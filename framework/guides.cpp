@@ -68,8 +68,7 @@ bool is_point(const json& v) {
 
 GuideLine read_line(const json& v, const std::string& file, const std::string& pointer) {
   GuideLine line;
-  line.file = file;
-  line.pointer = pointer;
+  line.place = {file, pointer};
   bool has_points = v.contains("points"), has_start = v.contains("start"),
        has_end = v.contains("end");
   if (has_points && (has_start || has_end))

@@ -16,15 +16,15 @@
 
 namespace autorig {
 
-// A line to spread a chain along: two or more points.
-struct GuideLine {
-  std::vector<Vec3> points;
-  std::string file, pointer;  // where it was given (the template or the guides file), for errors
-};
-
 // Where a guide was given: a file (the template or the guides file) and a JSON pointer in it.
 struct GuidePlace {
   std::string file, pointer;
+};
+
+// A line to spread a chain along: two or more points.
+struct GuideLine {
+  std::vector<Vec3> points;
+  GuidePlace place;  // where it was given, for errors
 };
 
 // Spreads `count` joints along a polyline by arc length: joint 0 at the first point, joint

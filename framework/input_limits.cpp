@@ -50,9 +50,14 @@ std::string valid_utf8(std::string_view text) {
   return out;
 }
 
+std::string shortened_path(const std::string& path) {
+  if (path.size() <= max_path_bytes) return path;
+  return valid_utf8(path.substr(0, 60)) + "...";
+}
+
 void check_path_length(const std::string& path) {
   if (path.size() > max_path_bytes)
-    throw Error(valid_utf8(path.substr(0, 60)) + "...", "",
+    throw Error(shortened_path(path), "",
                 "the path is " + std::to_string(path.size()) + " bytes long; a path is at most " +
                     std::to_string(max_path_bytes));
   for (std::size_t begin = 0; begin < path.size();) {

@@ -29,6 +29,10 @@ constexpr std::size_t max_mesh_triangles = std::size_t{1} << 26;
 // clear "File name too long", or a "does not exist").
 void check_path_length(const std::string& path);
 
+// `path` as an error names it: whole, or when it is longer than max_path_bytes its first 60 bytes
+// (made valid UTF-8) and "...".
+std::string shortened_path(const std::string& path);
+
 // `text` with each byte that is not part of a well-formed UTF-8 sequence (a stray byte, a
 // truncated or overlong sequence, a surrogate) replaced by U+FFFD, so that a name read from a
 // binary format can go into JSON and glTF outputs. Valid text comes back unchanged.

@@ -63,7 +63,7 @@ void check_json_depth(std::string_view text, const std::string& file) {
     } else if (c == '[' || c == '{') {
       if (++depth <= max_json_depth) continue;
       int line = 0, column = 0;
-      line_column(std::string(text), i, line, column);
+      line_column(text, i, line, column);
       throw Error(file, "",
                   "invalid JSON: arrays and objects nest deeper than " +
                       std::to_string(max_json_depth) + " levels here, the most autorig reads",
@@ -83,7 +83,7 @@ Error number_too_large(const json::out_of_range& e, std::string_view text, const
       q1 != std::string::npos && q2 > q1 ? message.substr(q1 + 1, q2 - q1 - 1) : "";
   int line = 0, column = 0;
   std::size_t at = literal.empty() ? std::string::npos : text.find(literal);
-  if (at != std::string::npos) line_column(std::string(text), at, line, column);
+  if (at != std::string::npos) line_column(text, at, line, column);
   return Error(file, "",
                what + ": the number " + literal + " is too large (beyond a double's range)", line,
                column);

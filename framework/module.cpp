@@ -87,7 +87,7 @@ ModuleBasic::ModuleBasic(ModuleSpec spec, const Naming& naming)
     : ModuleBase(std::move(spec), naming) {
   std::vector<std::string> names = joint_names();
   if (names.empty()) {
-    if (options().values().count("length") && options().raw("length").is_null())
+    if (options().raw("length").is_null())
       throw Error(this->spec().file, this->spec().pointer,
                   "option 'joint_names' is empty: give the chain's joint names or its length");
     return;
@@ -117,7 +117,6 @@ ModuleBasic::ModuleBasic(ModuleSpec spec, const Naming& naming)
 }
 
 std::vector<std::string> ModuleBasic::joint_names() const {
-  if (!options().values().count("joint_names")) return {};
   return options().strings("joint_names");
 }
 
@@ -129,7 +128,7 @@ int ModuleBasic::length() const {
 
 std::vector<std::string> ModuleBasic::chain_labels() const {
   std::vector<std::string> labels = joint_names();
-  if (labels.empty()) return numbered_labels(length());
+  if (labels.empty()) return numbered_labels(options().integer("length"));
   labels.push_back(naming().end_label);
   return labels;
 }

@@ -120,9 +120,6 @@ void parse_orientation(const json& v, const std::string& file, AxisConvention& a
 const std::vector<std::string> kModuleKeys = {
     "type", "name", "side", "parent", "mirror", "guides", "options", "orientation", "count"};
 
-// The largest "count": more copies of one module than any creature has legs is surely a typo.
-constexpr int kMaxCopies = 64;
-
 Side parse_side(const json& v, const std::string& file, const std::string& at) {
   std::string side = expect_string(v, file, at, "a side");
   if (side == "left") return Side::left;
@@ -169,7 +166,7 @@ void parse_count_and_guides(const json& m, const std::string& file, const std::s
           file, at + "/count",
           fmt::format("expected a number of copies from 1 to {}, got {}", kMaxCopies, c.dump()));
     count = c.get<int>();
-    spec.copy = -count;  // expanded into copies by the caller
+    spec.copy_count = count;  // expanded into copies by the caller
   }
   if (!m.contains("guides")) return;
   const json& g = m["guides"];
@@ -195,14 +192,12 @@ void parse_count_and_guides(const json& m, const std::string& file, const std::s
 // A module written with "count": N becomes N modules NAME1 ... NAMEN, each with its own guides
 // when the guides are a list.
 std::vector<ModuleSpec> expand_copies(ModuleSpec spec) {
-  if (spec.copy >= 0) return {std::move(spec)};
-  int count = -spec.copy;
+  if (spec.copy_count == 0) return {std::move(spec)};
   std::vector<ModuleSpec> out;
-  for (int k = 1; k <= count; ++k) {
+  for (int k = 1; k <= spec.copy_count; ++k) {
     ModuleSpec copy = spec;
     copy.group = spec.name;
     copy.copy = k;
-    copy.copy_count = count;
     copy.name = spec.name + std::to_string(k);
     if (spec.guides.is_array()) {
       copy.guides = spec.guides[static_cast<std::size_t>(k - 1)];
@@ -238,18 +233,7 @@ ModuleSpec parse_module(const json& m, const std::string& file, const std::strin
         file, at + "/name",
         "expected a name of letters, digits and underscores starting with a letter, got \"" +
             spec.name + "\"");
-  if (m.contains("side")) {
-    std::string side = expect_string(m["side"], file, at + "/side", "a side");
-    if (side == "left")
-      spec.side = Side::left;
-    else if (side == "right")
-      spec.side = Side::right;
-    else if (side == "center")
-      spec.side = Side::center;
-    else
-      throw Error(file, at + "/side",
-                  "expected \"left\", \"right\" or \"center\", got \"" + side + "\"");
-  }
+  if (m.contains("side")) spec.side = parse_side(m["side"], file, at + "/side");
   if (m.contains("parent")) parse_parent(m["parent"], file, at + "/parent", spec);
   if (m.contains("mirror")) {
     if (!m["mirror"].is_boolean())
@@ -310,19 +294,17 @@ void add_modules(const json& modules, const std::string& file, RigTemplate& t) {
         expand_copies(parse_module(modules[i], file, "/modules/" + std::to_string(i), t.axes));
     const std::string key = key_of(copies.front());
     auto end = t.modules.begin() + static_cast<std::ptrdiff_t>(inherited);
-    auto same =
-        std::find_if(t.modules.begin(), end, [&](const ModuleSpec& m) { return key_of(m) == key; });
+    auto matches = [&](const ModuleSpec& m) { return key_of(m) == key; };
+    auto same = std::find_if(t.modules.begin(), end, matches);
     if (same == end) {
       for (ModuleSpec& copy : copies) t.modules.push_back(std::move(copy));
       continue;
     }
     // Replaces the extended template's module (or all its copies) in place.
     auto at = same - t.modules.begin();
-    auto removed = std::count_if(t.modules.begin(), end,
-                                 [&](const ModuleSpec& m) { return key_of(m) == key; });
-    t.modules.erase(std::remove_if(t.modules.begin(), end,
-                                   [&](const ModuleSpec& m) { return key_of(m) == key; }),
-                    end);
+    auto kept = std::remove_if(same, end, matches);
+    auto removed = end - kept;
+    t.modules.erase(kept, end);
     t.modules.insert(t.modules.begin() + at, std::make_move_iterator(copies.begin()),
                      std::make_move_iterator(copies.end()));
     inherited = inherited - static_cast<std::size_t>(removed) + copies.size();

@@ -16,6 +16,10 @@
 
 namespace autorig {
 
+// The largest "count" of a module: more copies of one module than any creature has legs is surely a
+// typo. The schema (configs/rig.schema.json) gives the same maximum.
+constexpr int kMaxCopies = 64;
+
 struct RigTemplate {
   std::string name;
   std::string file;  // the template's own path

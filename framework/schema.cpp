@@ -1,6 +1,7 @@
 #include "framework/schema.h"
 
 #include "framework/registry.h"
+#include "framework/rig_template.h"
 
 namespace autorig {
 
@@ -72,7 +73,7 @@ ordered_json module_schema(const ModuleType& type) {
       {"count",
        {{"type", "integer"},
         {"minimum", 1},
-        {"maximum", 64},
+        {"maximum", kMaxCopies},
         {"description",
          "make this many copies of the module, named NAME1 ... NAMEN; \"guides\" may then be a "
          "list with one guides object per copy"}}},

@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -89,146 +88,39 @@ constexpr std::string_view binary_footer{
 
 // Binary FBX opens with its magic; ASCII FBX has no magic, but every exporter writes the
 // FBXHeaderExtension section (and usually a "; FBX" comment) at the top.
-bool looks_like_fbx(std::string_view bytes) {
-  if (bytes.substr(0, binary_magic.size()) == binary_magic) return true;
+bool looks_like_fbx(std::string_view bytes, bool binary) {
+  if (binary) return true;
   std::string_view head = bytes.substr(0, 4096);
   if (head.find('\0') != std::string_view::npos) return false;
   return head.find("FBXHeaderExtension") != std::string_view::npos || head.rfind("; FBX", 0) == 0;
 }
 
-// A binary FBX's array properties (fdlib) declare their element count before their data, and
-// Assimp allocates that many before it inflates or checks them: a 200 KB file declaring 2^32
-// doubles took 4 GB. The records are walked here first (fbx_records.h) and an array whose count
-// its bytes cannot hold is refused: stored, count * size must not pass their length; deflated,
-// 1032 times it (zlib's greatest ratio). A file whose records do not parse is left to Assimp,
-// which says why.
-class BinaryFbxArrays {
- public:
-  BinaryFbxArrays(std::string_view bytes, const std::string& path) : b_(bytes), path_(path) {}
-
-  void check() const {
-    fbx_detail::walk_binary_fbx(b_, [this](const fbx_detail::BinaryRecord& r) {
-      return properties(r.properties, r.properties_end, r.name);
-    });
-  }
-
- private:
-  std::uint32_t u32(std::size_t at) const {
-    std::uint32_t v = 0;
-    if (at + 4 <= b_.size()) std::memcpy(&v, b_.data() + at, 4);
-    return v;
-  }
-
-  // Walks the properties in [at, end); false where they do not parse.
-  bool properties(std::size_t at, std::size_t end, std::string_view node) const {
-    while (at < end) {
-      const char type = b_[at++];
-      std::size_t size = 0;
-      switch (type) {
-        case 'C':
-          size = 1;
-          break;
-        case 'Y':
-          size = 2;
-          break;
-        case 'I':
-        case 'F':
-          size = 4;
-          break;
-        case 'D':
-        case 'L':
-          size = 8;
-          break;
-        case 'S':
-        case 'R':
-          size = 4 + std::size_t{u32(at)};
-          break;
-        case 'b':
-        case 'f':
-        case 'i':
-        case 'd':
-        case 'l':
-          size = 12 + std::size_t{u32(at + 8)};
-          if (at + size <= end) check_array(type, at, node);
-          break;
-        default:
-          return false;
-      }
-      if (size > end - at) return false;
-      at += size;
-    }
-    return true;
-  }
-
-  void check_array(char type, std::size_t at, std::string_view node) const {
-    const std::uint64_t count = u32(at), encoding = u32(at + 4), stored = u32(at + 8);
-    const std::uint64_t element = type == 'b' ? 1 : type == 'f' || type == 'i' ? 4 : 8;
-    const std::uint64_t bytes = count * element;
-    const bool fits = encoding == 0 ? bytes <= stored : bytes <= 1032 * stored + 64;
-    if (!fits)
-      throw Error(path_, "byte " + std::to_string(at - 1),
-                  "the FBX cannot be read: its array '" + valid_utf8(node) + "' declares " +
-                      std::to_string(count) + " elements (" + std::to_string(bytes) +
-                      " bytes) in " + std::to_string(stored) + (encoding == 0 ? "" : " deflated") +
-                      " bytes, which cannot hold them");
-  }
-
-  std::string_view b_;
-  const std::string& path_;
-};
-
-// Refuses what is no FBX, and a binary FBX cut short.
-void check_fbx_bytes(const std::string& bytes, const std::string& path) {
-  if (!looks_like_fbx(bytes))
+// Refuses what is no FBX, and a binary FBX (`binary`: it opens with the magic) cut short.
+void check_fbx_bytes(const std::string& bytes, bool binary, const std::string& path) {
+  if (!looks_like_fbx(bytes, binary))
     throw Error(path, "",
                 "not an FBX file: expected a binary FBX (starting \"Kaydara FBX Binary\") or an "
                 "ASCII FBX (with an FBXHeaderExtension)");
-  if (bytes.substr(0, binary_magic.size()) == binary_magic &&
+  if (binary &&
       (bytes.size() < binary_magic.size() + binary_footer.size() ||
        std::string_view(bytes).substr(bytes.size() - binary_footer.size()) != binary_footer))
     throw Error(path, "",
                 "the FBX cannot be read: it is truncated (a binary FBX ends with its footer, and "
                 "these " +
                     std::to_string(bytes.size()) + " bytes do not)");
-  if (bytes.substr(0, binary_magic.size()) == binary_magic) BinaryFbxArrays(bytes, path).check();
 }
 
-// The 1-based column of byte `at` on its line.
-int column_at(std::string_view text, std::size_t at) {
-  const std::size_t line_start = at == 0 ? 0 : text.rfind('\n', at - 1);
-  return static_cast<int>(line_start == std::string_view::npos ? at + 1 : at - line_start);
+// A name as the file spells it: the key that ties a bone to its node.
+std::string raw_name(const aiString& s) {
+  return std::string(s.data, s.length);
 }
 
-// An ASCII FBX array ("Vertices: *18 { a: ... }") declares its element count, and Assimp reserves
-// that many before it reads them: 12 bytes declaring *1800000000 took gigabytes. Each element takes
-// a byte of the text at least, so a count beyond the bytes after it is refused (strings and ';'
-// comments are skipped, as the text inside them is no count).
-void check_ascii_array_counts(std::string_view text, const std::string& path) {
-  int line = 1;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-    } else if (c == '"' || c == ';') {
-      const std::size_t end = text.find(c == '"' ? '"' : '\n', i + 1);
-      if (end == std::string_view::npos) return;
-      i = c == '"' ? end : end - 1;  // a comment's line end is counted by the next turn
-    } else if (c == '*') {
-      std::size_t j = i + 1;
-      std::uint64_t count = 0;  // stops growing past the file's size (no overflow)
-      for (; j < text.size() && text[j] >= '0' && text[j] <= '9'; ++j)
-        if (count <= text.size()) count = count * 10 + static_cast<std::uint64_t>(text[j] - '0');
-      if (j == i + 1 || count <= text.size() - j) continue;
-      throw Error(path, "",
-                  "the FBX cannot be read: an array declares more elements (" +
-                      std::string(text.substr(i, std::min<std::size_t>(j - i, 24))) +
-                      ") than the rest of the file can hold",
-                  line, column_at(text, i));
-    }
-  }
+// A name as autorig shows and writes it: FBX strings are bytes, and one that is not UTF-8 would
+// break every JSON and glTF output, so each byte that is no part of a UTF-8 sequence becomes
+// U+FFFD (docs/architecture.md, "Input limits").
+std::string name_of(const aiString& s) {
+  return valid_utf8(raw_name(s));
 }
-
-std::string name_of(const aiString& s);
 
 // Debian's Assimp 5.2 gives the clusters of two bones of one name the same aiBone (its converter
 // keys bones by name), then frees it twice (Assimp issue 5085): its own check of repeated bone
@@ -297,18 +189,6 @@ Mat4 to_eigen(const aiMatrix4x4& m) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) out(r, c) = static_cast<double>(rows[r][c]);
   return out;
-}
-
-// A name as the file spells it: the key that ties a bone to its node.
-std::string raw_name(const aiString& s) {
-  return std::string(s.data, s.length);
-}
-
-// A name as autorig shows and writes it: FBX strings are bytes, and one that is not UTF-8 would
-// break every JSON and glTF output, so each byte that is no part of a UTF-8 sequence becomes
-// U+FFFD (docs/architecture.md, "Input limits").
-std::string name_of(const aiString& s) {
-  return valid_utf8(raw_name(s));
 }
 
 // The hierarchy flattened depth first, parents before children.
@@ -639,9 +519,9 @@ void read_parts(const FbxScene& fbx, const std::vector<Part>& kept,
 
 SkinnedFile read_skinned_fbx(const std::string& path) {
   const std::string bytes = read_file(path);
-  check_fbx_bytes(bytes, path);
   const bool binary = bytes.substr(0, binary_magic.size()) == binary_magic;
-  if (!binary) check_ascii_array_counts(bytes, path);
+  check_fbx_bytes(bytes, binary, path);
+  fbx_detail::refuse_oversized_arrays(bytes, binary, path);
   fbx_detail::refuse_model_cycles(bytes, binary, path);
   Assimp::Importer importer;
   const aiScene* scene = import_scene(importer, bytes, path);

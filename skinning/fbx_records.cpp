@@ -1,5 +1,6 @@
 #include "skinning/fbx_records.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -18,6 +19,117 @@ std::uint64_t read_u64(std::string_view b, std::size_t at, std::size_t size) {
   std::uint64_t v = 0;
   if (at + size <= b.size()) std::memcpy(&v, b.data() + at, size);  // little-endian, as FBX is
   return v;
+}
+
+// A binary FBX's array properties (fdlib) declare their element count before their data, and
+// Assimp allocates that many before it inflates or checks them: a 200 KB file declaring 2^32
+// doubles took 4 GB. The records are walked first (walk_binary_fbx) and an array whose count
+// its bytes cannot hold is refused: stored, count * size must not pass their length; deflated,
+// 1032 times it (zlib's greatest ratio). A file whose records do not parse is left to Assimp,
+// which says why.
+class BinaryFbxArrays {
+ public:
+  BinaryFbxArrays(std::string_view bytes, const std::string& path) : b_(bytes), path_(path) {}
+
+  void check() const {
+    walk_binary_fbx(b_, [this](const BinaryRecord& r) {
+      return properties(r.properties, r.properties_end, r.name);
+    });
+  }
+
+ private:
+  // Walks the properties in [at, end); false where they do not parse.
+  bool properties(std::size_t at, std::size_t end, std::string_view node) const {
+    while (at < end) {
+      const char type = b_[at++];
+      std::size_t size = 0;
+      switch (type) {
+        case 'C':
+          size = 1;
+          break;
+        case 'Y':
+          size = 2;
+          break;
+        case 'I':
+        case 'F':
+          size = 4;
+          break;
+        case 'D':
+        case 'L':
+          size = 8;
+          break;
+        case 'S':
+        case 'R':
+          size = 4 + read_u64(b_, at, 4);
+          break;
+        case 'b':
+        case 'f':
+        case 'i':
+        case 'd':
+        case 'l':
+          size = 12 + read_u64(b_, at + 8, 4);
+          if (at + size <= end) check_array(type, at, node);
+          break;
+        default:
+          return false;
+      }
+      if (size > end - at) return false;
+      at += size;
+    }
+    return true;
+  }
+
+  void check_array(char type, std::size_t at, std::string_view node) const {
+    const std::uint64_t count = read_u64(b_, at, 4), encoding = read_u64(b_, at + 4, 4),
+                        stored = read_u64(b_, at + 8, 4);
+    const std::uint64_t element = type == 'b' ? 1 : type == 'f' || type == 'i' ? 4 : 8;
+    const std::uint64_t bytes = count * element;
+    const bool fits = encoding == 0 ? bytes <= stored : bytes <= 1032 * stored + 64;
+    if (!fits)
+      throw Error(path_, "byte " + std::to_string(at - 1),
+                  "the FBX cannot be read: its array '" + valid_utf8(node) + "' declares " +
+                      std::to_string(count) + " elements (" + std::to_string(bytes) +
+                      " bytes) in " + std::to_string(stored) + (encoding == 0 ? "" : " deflated") +
+                      " bytes, which cannot hold them");
+  }
+
+  std::string_view b_;
+  const std::string& path_;
+};
+
+// The 1-based column of byte `at` on its line.
+int column_at(std::string_view text, std::size_t at) {
+  const std::size_t line_start = at == 0 ? 0 : text.rfind('\n', at - 1);
+  return static_cast<int>(line_start == std::string_view::npos ? at + 1 : at - line_start);
+}
+
+// An ASCII FBX array ("Vertices: *18 { a: ... }") declares its element count, and Assimp reserves
+// that many before it reads them: 12 bytes declaring *1800000000 took gigabytes. Each element takes
+// a byte of the text at least, so a count beyond the bytes after it is refused (strings and ';'
+// comments are skipped, as the text inside them is no count).
+void check_ascii_array_counts(std::string_view text, const std::string& path) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '"' || c == ';') {
+      const std::size_t end = text.find(c == '"' ? '"' : '\n', i + 1);
+      if (end == std::string_view::npos) return;
+      i = c == '"' ? end : end - 1;  // a comment's line end is counted by the next turn
+    } else if (c == '*') {
+      std::size_t j = i + 1;
+      std::uint64_t count = 0;  // stops growing past the file's size (no overflow)
+      for (; j < text.size() && text[j] >= '0' && text[j] <= '9'; ++j)
+        if (count <= text.size()) count = count * 10 + static_cast<std::uint64_t>(text[j] - '0');
+      if (j == i + 1 || count <= text.size() - j) continue;
+      throw Error(path, "",
+                  "the FBX cannot be read: an array declares more elements (" +
+                      std::string(text.substr(i, std::min<std::size_t>(j - i, 24))) +
+                      ") than the rest of the file can hold",
+                  line, column_at(text, i));
+    }
+  }
 }
 
 // The models of a file (id -> name) and its connections between two objects (child, parent).
@@ -176,6 +288,13 @@ void walk_binary_fbx(std::string_view b, const std::function<bool(const BinaryRe
     if (end > first + list) open.emplace_back(end, record.name);
     at = first + list;
   }
+}
+
+void refuse_oversized_arrays(std::string_view bytes, bool binary, const std::string& path) {
+  if (binary)
+    BinaryFbxArrays(bytes, path).check();
+  else
+    check_ascii_array_counts(bytes, path);
 }
 
 void refuse_model_cycles(std::string_view bytes, bool binary, const std::string& path) {

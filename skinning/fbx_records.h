@@ -25,6 +25,13 @@ struct BinaryRecord {
 // false: a file whose records do not parse is left to Assimp, which says why.
 void walk_binary_fbx(std::string_view bytes, const std::function<bool(const BinaryRecord&)>& visit);
 
+// Assimp allocates the element count an FBX array declares before it reads the elements: a small
+// file declaring billions took gigabytes. Each array's count is checked here against the bytes
+// that could hold it (binary: its stored or deflated bytes; ASCII: the rest of the text), and an
+// array that cannot hold its count is refused with an Error naming `path`. `binary`: the file
+// opens with the binary FBX magic.
+void refuse_oversized_arrays(std::string_view bytes, bool binary, const std::string& path);
+
 // Assimp's FBX converter walks the model hierarchy recursively, through every "OO" connection of
 // a Model to a Model: a Model connected under itself, directly or through its own children,
 // recurses until the stack overflows. The Models and their connections are read here first

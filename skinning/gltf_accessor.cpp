@@ -34,6 +34,19 @@ const Accessor& accessor(const Document& doc, int index) {
   return doc.accessors[index];
 }
 
+std::string misfit_in_view(int view, std::size_t length, std::size_t offset, std::size_t count,
+                           std::size_t element_size, std::size_t stride) {
+  if (count == 0) return "";
+  const bool fits =
+      offset <= length && element_size <= length - offset &&
+      (count - 1) <= (length - offset - element_size) / std::max<std::size_t>(stride, 1);
+  if (fits) return "";
+  return std::to_string(count) + " elements of " + std::to_string(element_size) +
+         " bytes (stride " + std::to_string(stride) + ") from byte " + std::to_string(offset) +
+         " do not fit in bufferView " + std::to_string(view) + " (" + std::to_string(length) +
+         " bytes)";
+}
+
 namespace {
 
 // The start of `count` elements of `element_size` bytes, `stride` apart, from byte `offset` of
@@ -43,17 +56,9 @@ const unsigned char* locate(const Document& doc, const std::string& where, int v
                             std::size_t offset, std::size_t count, std::size_t element_size,
                             std::size_t stride) {
   const BufferView& bv = doc.buffer_views.at(view);
-  if (count > 0) {
-    const std::size_t length = bv.byte_length;
-    bool fits = offset <= length && element_size <= length - offset &&
-                (count - 1) <= (length - offset - element_size) / std::max<std::size_t>(stride, 1);
-    if (!fits)
-      throw Error(doc.path, where,
-                  std::to_string(count) + " elements of " + std::to_string(element_size) +
-                      " bytes (stride " + std::to_string(stride) + ") from byte " +
-                      std::to_string(offset) + " do not fit in bufferView " + std::to_string(view) +
-                      " (" + std::to_string(length) + " bytes)");
-  }
+  const std::string misfit =
+      misfit_in_view(view, bv.byte_length, offset, count, element_size, stride);
+  if (!misfit.empty()) throw Error(doc.path, where, misfit);
   return doc.buffers[bv.buffer].data + bv.byte_offset + offset;
 }
 
@@ -182,9 +187,6 @@ void decode(const Document& doc, int index, int components, Out* out, std::size_
 
   if (a.sparse) {
     const std::string sparse_where = where + "/sparse";
-    if (a.sparse_count > a.count)
-      throw Error(doc.path, sparse_where,
-                  "sparse count " + std::to_string(a.sparse_count) + " is more than count");
     const int index_type = a.sparse_indices_type;
     if (index_type != kUnsignedByte && index_type != kUnsignedShort && index_type != kUnsignedInt)
       throw Error(doc.path, sparse_where + "/indices", "sparse indices must be unsigned integers");

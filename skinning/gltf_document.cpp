@@ -491,14 +491,9 @@ void check_declared_count(const Document& d, const Fields& f, const Accessor& ac
   const BufferView& view = d.buffer_views[acc.buffer_view];
   const std::size_t element = acc.components * component_size(acc.component_type);
   const std::size_t stride = std::max(view.byte_stride ? view.byte_stride : element, element);
-  const std::size_t room = view.byte_length;
-  if (acc.byte_offset > room || element > room - acc.byte_offset ||
-      acc.count - 1 > (room - acc.byte_offset - element) / stride)
-    f.fail(where + "/count", std::to_string(acc.count) + " elements of " + std::to_string(element) +
-                                 " bytes (stride " + std::to_string(stride) + ") from byte " +
-                                 std::to_string(acc.byte_offset) + " do not fit in bufferView " +
-                                 std::to_string(acc.buffer_view) + " (" + std::to_string(room) +
-                                 " bytes)");
+  const std::string misfit = misfit_in_view(acc.buffer_view, view.byte_length, acc.byte_offset,
+                                            acc.count, element, stride);
+  if (!misfit.empty()) f.fail(where + "/count", misfit);
 }
 
 Accessor parse_accessor(const Document& d, const Fields& f, const json& a,
@@ -620,6 +615,15 @@ void load_nodes(Document& d, const Fields& f, const json& nodes) {
 }
 
 }  // namespace
+
+std::vector<std::vector<char>> skinned_triangle_flags(const Document& doc) {
+  std::vector<std::vector<char>> read(doc.meshes.size());
+  for (std::size_t m = 0; m < doc.meshes.size(); ++m) read[m].assign(doc.meshes[m].size(), 0);
+  for (const Node& node : doc.nodes)
+    for (std::size_t p = 0; node.mesh >= 0 && p < doc.meshes[node.mesh].size(); ++p)
+      if (skinned_triangles(node, doc.meshes[node.mesh][p])) read[node.mesh][p] = 1;
+  return read;
+}
 
 std::unique_ptr<Document> load_document(const std::string& path) {
   auto owner = std::make_unique<Document>();

@@ -113,6 +113,14 @@ struct Document {
   std::vector<std::vector<unsigned char>> loaded;  // decoded data URIs and external buffers
 };
 
+// The primitives autorig reads (read_skinned_gltf) and decodes (decode_draco_primitives): of mode
+// 4 (triangles), in the mesh of a node with both "mesh" and "skin".
+inline bool skinned_triangles(const Node& node, const Primitive& primitive) {
+  return node.mesh >= 0 && node.skin >= 0 && primitive.mode == kTriangles;
+}
+// Per mesh and primitive: 1 where some node reads it (skinned_triangles).
+std::vector<std::vector<char>> skinned_triangle_flags(const Document& doc);
+
 // The most elements an accessor without a bufferView may declare: it holds no bytes (its
 // elements are zeros, then sparse values), so nothing in the file bounds what it would cost
 // (docs/architecture.md, "Input limits").
@@ -137,6 +145,10 @@ void decode_uints(const Document& doc, int index, int components, std::uint32_t*
                   std::size_t first, std::size_t count);
 // Bytes of one component of a glTF component type; 0 for an unknown type.
 int component_size(int type);
+// "" when `count` elements of `element_size` bytes, `stride` apart, from byte `offset` lie in
+// bufferView `view` (`length` bytes), else the message that says they do not fit.
+std::string misfit_in_view(int view, std::size_t length, std::size_t offset, std::size_t count,
+                           std::size_t element_size, std::size_t stride);
 // The accessor, checked to exist.
 const Accessor& accessor(const Document& doc, int index);
 

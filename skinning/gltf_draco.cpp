@@ -150,10 +150,9 @@ bool convert_points(const draco::PointAttribute& att, std::size_t points, const 
   }
 }
 
-// Claims accessor `index` for decoded data: it must exist and not be decoded already.
+// Claims accessor `index` (load_document checked that it exists) for decoded data: it must not be
+// decoded already.
 const Accessor& claim(const Document& doc, int index, Decoded& out, const std::string& where) {
-  if (index < 0 || static_cast<std::size_t>(index) >= doc.accessors.size())
-    throw Error(doc.path, where, "accessor " + std::to_string(index) + " does not exist");
   if (out.taken[index])
     throw Error(doc.path, where,
                 "accessor " + std::to_string(index) + " is the data of two Draco primitives");
@@ -218,11 +217,10 @@ void decode_indices(const Document& doc, const draco::Mesh& mesh, int index, Dec
     throw Error(doc.path, where + "/indices",
                 "the Draco stream has " + std::to_string(faces) + " triangles, " + name +
                     " should be " + std::to_string(3 * faces) + " SCALAR elements");
-  const int size = a.component_type == kUnsignedInt     ? 4
-                   : a.component_type == kUnsignedShort ? 2
-                   : a.component_type == kUnsignedByte  ? 1
-                                                        : 0;
-  if (size == 0) throw Error(doc.path, where + "/indices", name + " must be unsigned integers");
+  if (a.component_type != kUnsignedInt && a.component_type != kUnsignedShort &&
+      a.component_type != kUnsignedByte)
+    throw Error(doc.path, where + "/indices", name + " must be unsigned integers");
+  const int size = component_size(a.component_type);
   const std::uint64_t largest = size == 4 ? 0xFFFFFFFFull : (1ull << (8 * size)) - 1;
   DecodedAccessor d;
   d.accessor = index;
@@ -322,15 +320,13 @@ void drop_extension(Document& doc, const std::vector<std::pair<std::size_t, std:
 }  // namespace
 
 void decode_draco_primitives(Document& doc) {
-  std::vector<char> skinned(doc.meshes.size(), 0);
-  for (const Node& node : doc.nodes)
-    if (node.mesh >= 0 && node.skin >= 0) skinned[node.mesh] = 1;
+  const std::vector<std::vector<char>> read = skinned_triangle_flags(doc);
   Decoded decoded;
   decoded.taken.assign(doc.accessors.size(), 0);
   std::vector<std::pair<std::size_t, std::size_t>> done;
   for (std::size_t m = 0; m < doc.meshes.size(); ++m)
-    for (std::size_t p = 0; skinned[m] && p < doc.meshes[m].size(); ++p)
-      if (doc.meshes[m][p].compressed && doc.meshes[m][p].mode == kTriangles) {
+    for (std::size_t p = 0; p < doc.meshes[m].size(); ++p)
+      if (read[m][p] && doc.meshes[m][p].compressed) {
         decode_primitive(doc, m, p, decoded);
         done.emplace_back(m, p);
       }

@@ -347,15 +347,15 @@ TrianglePrimitive triangle_primitive(const Document& doc, std::size_t n, std::si
   return part;
 }
 
-// Every node with both "mesh" and "skin", every primitive of mode 4, in node then primitive order.
+// Every primitive of a node that gltf_detail::skinned_triangles reads (of mode 4, the node with
+// both "mesh" and "skin"), in node then primitive order.
 std::vector<TrianglePrimitive> skinned_triangle_primitives(const Document& doc,
                                                            const std::string& path) {
   std::vector<TrianglePrimitive> parts;
   for (std::size_t n = 0; n < doc.nodes.size(); ++n) {
     const gltf_detail::Node& node = doc.nodes[n];
-    if (node.mesh < 0 || node.skin < 0) continue;
-    for (std::size_t p = 0; p < doc.meshes[node.mesh].size(); ++p)
-      if (doc.meshes[node.mesh][p].mode == gltf_detail::kTriangles)
+    for (std::size_t p = 0; node.mesh >= 0 && p < doc.meshes[node.mesh].size(); ++p)
+      if (gltf_detail::skinned_triangles(node, doc.meshes[node.mesh][p]))
         parts.push_back(triangle_primitive(doc, n, p, path));
   }
   if (parts.empty()) throw Error(path, "", "the file has no skinned triangle mesh");
@@ -623,11 +623,11 @@ void read_primitives(const Document& doc, const ReskinState& state, SkinnedFile&
 SkinnedFile read_skinned_gltf(const std::string& path) {
   auto source = std::make_shared<GltfSource>();
   source->document = gltf_detail::load_document(path);
+  refuse_compressed_geometry(*source->document, path);      // meshopt, before any decoding
   gltf_detail::decode_draco_primitives(*source->document);  // KHR_draco_mesh_compression
   const Document& doc = *source->document;
   ReskinState& state = source->state;
   SkinnedFile out;
-  refuse_compressed_geometry(doc, path);
   const std::vector<int> parent_of = node_parents(doc, path);
   const std::vector<SkinBinds> skins = read_skin_binds(doc, parent_of, state, out, path);
   align_skins(skins, state, out, path);

@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include "framework/error.h"
+#include "skinning/deform_joints.h"
+#include "skinning/spatial_grid.h"
 
 namespace autorig {
 namespace {
@@ -19,24 +21,12 @@ std::string lower(std::string s) {
   return s;
 }
 
-struct Extent {
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  Vec3 size() const { return hi - lo; }
-};
-
-Extent mesh_extent(const Mesh& mesh) {
-  Extent e;
-  if (mesh.positions.empty()) return e;
-  e.lo = e.hi = mesh.positions.front().cast<double>();
-  for (const Vec3f& p : mesh.positions) {
-    e.lo = e.lo.cwiseMin(p.cast<double>());
-    e.hi = e.hi.cwiseMax(p.cast<double>());
-  }
-  return e;
+Vec3 size(const Box& b) {
+  return b.hi - b.lo;
 }
 
-Extent joint_extent(const Skeleton& skeleton) {
-  Extent e;
+Box joint_box(const Skeleton& skeleton) {
+  Box e{Vec3::Zero(), Vec3::Zero()};
   if (skeleton.empty()) return e;
   e.lo = e.hi = skeleton[0].position;
   for (const Joint& j : skeleton.joints()) {
@@ -46,19 +36,19 @@ Extent joint_extent(const Skeleton& skeleton) {
   return e;
 }
 
-std::string describe(const Extent& e) {
-  const Vec3 s = e.size();
+std::string describe(const Box& e) {
+  const Vec3 s = size(e);
   return fmt::format(
       "[{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}] ({:.4g} x {:.4g} x {:.4g})", e.lo.x(),
       e.lo.y(), e.lo.z(), e.hi.x(), e.hi.y(), e.hi.z(), s.x(), s.y(), s.z());
 }
 
-std::string both_boxes(const Extent& mesh, const Extent& joints) {
+std::string both_boxes(const Box& mesh, const Box& joints) {
   return "the mesh's box is " + describe(mesh) + ", its rig's joints span " + describe(joints);
 }
 
-void check_size(const Mesh& mesh, const Extent& m, const Extent& s, const MeshFitCheck& check) {
-  const double ratio = m.size().norm() / s.size().norm();
+void check_size(const Mesh& mesh, const Box& m, const Box& s, const MeshFitCheck& check) {
+  const double ratio = size(m).norm() / size(s).norm();
   if (ratio < kMeshTooBigFactor && ratio > 1.0 / kMeshTooSmallFactor) return;
   // The factor that takes the mesh into the rig's units, as the power of ten nearest to it.
   const double fix = std::pow(10.0, std::round(-std::log10(ratio)));
@@ -72,7 +62,7 @@ void check_size(const Mesh& mesh, const Extent& m, const Extent& s, const MeshFi
 }
 
 // The share of the mesh's vertices that `turn` takes outside `box`.
-double share_outside(const Mesh& mesh, const Mat3& turn, const Extent& box) {
+double share_outside(const Mesh& mesh, const Mat3& turn, const Box& box) {
   std::size_t outside = 0;
   for (const Vec3f& p : mesh.positions) {
     const Vec3 q = turn * p.cast<double>();
@@ -81,9 +71,9 @@ double share_outside(const Mesh& mesh, const Mat3& turn, const Extent& box) {
   return static_cast<double>(outside) / static_cast<double>(mesh.positions.size());
 }
 
-void check_axes(const Mesh& mesh, const Extent& m, const Extent& s, const MeshFitCheck& check) {
-  Extent near = s;  // the joints' box, with room for what no joint reaches (a head, the toes)
-  const double margin = kJointBoxMargin * s.size().maxCoeff();
+void check_axes(const Mesh& mesh, const Box& m, const Box& s, const MeshFitCheck& check) {
+  Box near = s;  // the joints' box, with room for what no joint reaches (a head, the toes)
+  const double margin = kJointBoxMargin * size(s).maxCoeff();
   near.lo.array() -= margin;
   near.hi.array() += margin;
   const double as_is = share_outside(mesh, Mat3::Identity(), near);
@@ -156,8 +146,8 @@ Rig rig_in_mesh_space(const Rig& rig, const MeshPlacement& placement) {
 }
 
 void check_mesh_fits_rig(const Mesh& mesh, const Skeleton& skeleton, const MeshFitCheck& check) {
-  const Extent m = mesh_extent(mesh), s = joint_extent(skeleton);
-  if (!(s.size().norm() > 0) || !(m.size().norm() > 0)) return;
+  const Box m = mesh_box(mesh), s = joint_box(skeleton);
+  if (!(size(s).norm() > 0) || !(size(m).norm() > 0)) return;
   if (check.scale) check_size(mesh, m, s, check);
   if (check.up) check_axes(mesh, m, s, check);
 }

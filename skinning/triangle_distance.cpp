@@ -220,15 +220,18 @@ double TriangleTree::first_crossing(const Vec3& from, const Vec3& to, double ski
     if (c <= 1) at.push_back(c);
     return false;
   });
-  std::sort(at.begin(), at.end());
-  if (count) {
-    // A segment through an edge or a vertex meets each triangle there at the same place: one
-    // crossing of the surface.
-    *count = 0;
-    for (std::size_t k = 0; k < at.size(); ++k)
-      if (k == 0 || at[k] - at[k - 1] > 1e-9) ++*count;
+  if (at.empty()) {
+    if (count) *count = 0;
+    return 1.0;
   }
-  return at.empty() ? 1.0 : at.front();
+  if (!count) return *std::min_element(at.begin(), at.end());
+  std::sort(at.begin(), at.end());
+  // A segment through an edge or a vertex meets each triangle there at the same place: one
+  // crossing of the surface.
+  *count = 0;
+  for (std::size_t k = 0; k < at.size(); ++k)
+    if (k == 0 || at[k] - at[k - 1] > 1e-9) ++*count;
+  return at.front();
 }
 
 }  // namespace autorig

@@ -39,8 +39,7 @@ int fail(const std::string& message, int code) {
 
 // "PATH: cannot use the path: File name too long", the path shortened past the system's limit.
 std::string path_problem(const std::filesystem::filesystem_error& e) {
-  std::string path = e.path1().string();
-  if (path.size() > autorig::max_path_bytes) path = autorig::valid_utf8(path.substr(0, 60)) + "...";
+  const std::string path = autorig::shortened_path(e.path1().string());
   if (path.empty()) return e.what();
   return path + ": cannot use the path: " + e.code().message();
 }

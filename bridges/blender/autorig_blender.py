@@ -149,22 +149,6 @@ def check_names(names):
             raise ValueError(f"joint name '{name}' is longer than Blender's {MAX_NAME_BYTES} bytes for bone names")
 
 
-def chain_end_markers(skeleton):
-    """The ids of a template chain's end markers (finger_L_end, a leg's toe): joints a module made
-    that nothing hangs from and that are not the first of their chain (autorig's own rule,
-    framework/chain.cpp). They only say where their parent's bone stops."""
-    joints = skeleton["joints"]
-    by_id = {j["id"]: j for j in joints}
-    has_child = {j["parent"] for j in joints if j["parent"] is not None}
-    markers = set()
-    for j in joints:
-        before = by_id[j["previous"]]
-        first_of_chain = before["id"] == j["id"] or before["next"] != j["id"]
-        if j.get("module") and j["id"] not in has_child and not first_of_chain:
-            markers.add(j["id"])
-    return markers
-
-
 SEPARATORS = "_.- "
 
 
@@ -286,16 +270,17 @@ def mirror_right_rolls(edit_bones, right, size):
 
 
 def build_armature(skeleton, mesh_object, y_up, bone_names=None, reuse=None, template="", mirror_rolls=False,
-                   weighted=()):
+                   weighted=(), end_markers=()):
     """The armature of an autorig skeleton dict, its joints placed in world space (Z-up when y_up):
     a new armature object at the origin, or `reuse` (an armature an earlier run made) with its bones
     made anew in its own space. `bone_names` maps joint ids to bone names (default: the ids). A
-    chain's end marker gets no bone: it is the tail of its parent's bone (unless it is in `weighted`,
-    the ids of the joints that carry weight: an override or u_direction may put a shell on one). `mirror_rolls`:
-    right bones that mirror a left bone get its negated roll (Blender's mirror convention)."""
+    chain's end marker (`end_markers`, the ids autorig marks: Rig.chain_end_markers) gets no bone: it
+    is the tail of its parent's bone (unless it is in `weighted`, the ids of the joints that carry
+    weight: an override or u_direction may put a shell on one). `mirror_rolls`: right bones that
+    mirror a left bone get its negated roll (Blender's mirror convention)."""
     joints = skeleton["joints"]
     bone_names = bone_names or {j["id"]: j["id"] for j in joints}
-    markers = chain_end_markers(skeleton) - set(weighted)
+    markers = set(end_markers) - set(weighted)
     check_names(bone_names[j["id"]] for j in joints)
     name = (skeleton.get("name") or mesh_object.name) + "_rig"
     arm = reuse or new_armature(name, mesh_object)
@@ -432,7 +417,8 @@ def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None
             names = blender_bone_names(skeleton)
         armature_object = build_armature(skeleton, mesh_object, y_up, names, reuse=own_armature(mesh_object),
                                          template=template, mirror_rolls=bone_names == "blender",
-                                         weighted={rig.joint_names[j] for w in vertex_weights for j, _ in w})
+                                         weighted={rig.joint_names[j] for w in vertex_weights for j, _ in w},
+                                         end_markers=result.rig.chain_end_markers)
         world = mesh_object.matrix_world.copy()
         mesh_object.parent = armature_object
         mesh_object.matrix_parent_inverse = armature_object.matrix_world.inverted()

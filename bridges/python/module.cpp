@@ -504,6 +504,16 @@ Vertices keep their order and count: weights come back one per vertex, in this o
             return out;
           },
           "(joints, 3) bind positions")
+      .def_property_readonly(
+          "chain_end_markers",
+          [](const PyRig& r) {
+            py::list out;
+            for (const Joint& j : r.rig->skeleton.joints())
+              if (j.chain_end_marker) out.append(j.id);
+            return out;
+          },
+          "the ids of the template chains' end markers (finger_L_end, a leg's toe: where their "
+          "parent's bone stops), in joint order; none in an imported skeleton")
       .def(
           "joint_index",
           [](const PyRig& r, const std::string& id) { return r.rig->skeleton.index(id); },

@@ -75,6 +75,11 @@ std::string read_file(const fs::path& path) {
   return text.str();
 }
 
+void write_file(const fs::path& path, const std::string& bytes) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
 fs::path source_path(const std::string& relative) {
   return fs::path(AUTORIG_SOURCE_DIR) / relative;
 }

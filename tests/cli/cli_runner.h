@@ -24,6 +24,8 @@ CliRun run_cli(const std::vector<std::string>& args, const std::filesystem::path
 std::filesystem::path fresh_test_dir();
 
 std::string read_file(const std::filesystem::path& path);
+// Writes `bytes` to `path` (replacing what was there), making its folder when missing.
+void write_file(const std::filesystem::path& path, const std::string& bytes);
 
 // Paths into the source tree and test data.
 std::filesystem::path source_path(const std::string& relative);

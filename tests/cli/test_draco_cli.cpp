@@ -2,7 +2,6 @@
 // Draco encoder (tests/skinning/draco_test_files.h): they work as on the file uncompressed, and a
 // broken stream is an input error (exit 2) that names the file and the extension, with no output.
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -16,7 +15,7 @@ namespace fs = std::filesystem;
 
 fs::path write_in(const fs::path& dir, const std::string& name, const gltf_test::Builder& b) {
   const fs::path path = dir / name;
-  std::ofstream(path, std::ios::binary) << b.glb();
+  write_file(path, b.glb());
   return path;
 }
 

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -73,10 +72,6 @@ gltf_test::Builder boxes_file(const std::vector<BoxSpec>& boxes,
   return b;
 }
 
-void write_bytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
-
 // Box 0 between j0 and j1, box 1 between j1 and j2.
 const BoxSpec lower{0.05f, 0.8f, 0}, upper{1.05f, 1.8f, 1};
 
@@ -85,12 +80,12 @@ const BoxSpec lower{0.05f, 0.8f, 0}, upper{1.05f, 1.8f, 1};
 fs::path make_corpus(const fs::path& dir) {
   const fs::path corpus = dir / "corpus";
   fs::create_directories(corpus / "sub");
-  write_bytes(corpus / "a_right.glb", boxes_file({lower, upper}).glb());
-  write_bytes(corpus / "c_right.gltf", boxes_file({lower, upper}).gltf_with_data_uri());
-  write_bytes(corpus / "b_upper_on_j2.glb", boxes_file({lower, {1.05f, 1.8f, 2}}).glb());
-  write_bytes(corpus / "broken.glb", "this is not a glTF file");
-  write_bytes(corpus / "notes.txt", "not a model");
-  write_bytes(corpus / "sub" / "deeper.glb", boxes_file({lower}).glb());
+  write_file(corpus / "a_right.glb", boxes_file({lower, upper}).glb());
+  write_file(corpus / "c_right.gltf", boxes_file({lower, upper}).gltf_with_data_uri());
+  write_file(corpus / "b_upper_on_j2.glb", boxes_file({lower, {1.05f, 1.8f, 2}}).glb());
+  write_file(corpus / "broken.glb", "this is not a glTF file");
+  write_file(corpus / "notes.txt", "not a model");
+  write_file(corpus / "sub" / "deeper.glb", boxes_file({lower}).glb());
   return corpus;
 }
 
@@ -253,7 +248,7 @@ std::string nan_boxes_glb() {
 
 TEST(NotFiniteWeights, SkinReplacesThemAndSaysHowManyOnce) {
   const fs::path dir = fresh_test_dir();
-  write_bytes(dir / "nan.glb", nan_boxes_glb());
+  write_file(dir / "nan.glb", nan_boxes_glb());
   CliRun run = run_cli({"skin", (dir / "nan.glb").string(), "-o", (dir / "out.glb").string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.err.find("nan.glb: 2 vertices had weights that are not finite numbers (in "
@@ -267,7 +262,7 @@ TEST(NotFiniteWeights, SkinReplacesThemAndSaysHowManyOnce) {
     ++mentions;
   EXPECT_EQ(mentions, 1u) << run.err;
   // The output has the same weights as the same file without NaN.
-  write_bytes(dir / "clean.glb", boxes_file({lower, upper}).glb());
+  write_file(dir / "clean.glb", boxes_file({lower, upper}).glb());
   CliRun clean =
       run_cli({"skin", (dir / "clean.glb").string(), "-o", (dir / "clean_out.glb").string()}, dir);
   ASSERT_EQ(clean.exit_code, 0) << clean.err;
@@ -276,7 +271,7 @@ TEST(NotFiniteWeights, SkinReplacesThemAndSaysHowManyOnce) {
 
 TEST(NotFiniteWeights, EvalLeavesThoseVerticesOutWithAWarning) {
   const fs::path dir = fresh_test_dir();
-  write_bytes(dir / "nan.glb", nan_boxes_glb());
+  write_file(dir / "nan.glb", nan_boxes_glb());
   CliRun run = run_cli({"eval", (dir / "nan.glb").string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(first_line(run.out),
@@ -299,7 +294,7 @@ TEST(NotFiniteWeights, EvalLeavesThoseVerticesOutWithAWarning) {
 
 TEST(NotFiniteWeights, AShellWithoutAnyFiniteWeightIsNotScored) {
   const fs::path dir = fresh_test_dir();
-  write_bytes(dir / "nan.glb", boxes_file({lower, upper}, {8, 9, 10, 11, 12, 13, 14, 15}).glb());
+  write_file(dir / "nan.glb", boxes_file({lower, upper}, {8, 9, 10, 11, 12, 13, 14, 15}).glb());
   CliRun run = run_cli({"eval", (dir / "nan.glb").string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(first_line(run.out),

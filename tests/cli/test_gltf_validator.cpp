@@ -180,17 +180,24 @@ Counts counts_for(const std::string& report, const std::string& file) {
   return c;
 }
 
+// Why the glTF validator cannot run here (the tests skip, saying so), or empty when it can.
+std::string validator_absent() {
+  const std::string node = AUTORIG_NODE;
+  if (node.empty() || node.find("NOTFOUND") != std::string::npos || !fs::exists(node))
+    return "node (Node.js) was not found when configuring: the glTF validator cannot run";
+  if (fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator"))
+    return "";
+  std::ostringstream why;
+  why << "the glTF validator is not installed in " << fs::path(AUTORIG_VALIDATOR).parent_path()
+      << "/node_modules (tools/setup.sh installs it; or npm ci there)";
+  return why.str();
+}
+
 class GltfValidator : public ::testing::TestWithParam<ValidatorInput> {
  protected:
   void SetUp() override {
-    const std::string node = AUTORIG_NODE;
-    if (node.empty() || node.find("NOTFOUND") != std::string::npos || !fs::exists(node))
-      GTEST_SKIP() << "node (Node.js) was not found when configuring: the glTF validator "
-                      "cannot run";
-    if (!fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator"))
-      GTEST_SKIP() << "the glTF validator is not installed in "
-                   << fs::path(AUTORIG_VALIDATOR).parent_path()
-                   << "/node_modules (tools/setup.sh installs it; or npm ci there)";
+    const std::string absent = validator_absent();
+    if (!absent.empty()) GTEST_SKIP() << absent;
   }
 
   // Validates `outputs` in one run; every one must be there, with 0 errors.
@@ -275,9 +282,8 @@ TEST(GltfValidatorRepairs, SkeletonGlbsWeightErrorsAreOneWarningAndGoneFromTheOu
   const std::string node = AUTORIG_NODE;
   const fs::path model = fs::path(AUTORIG_SHARED_DIR) / "models" / "Skeleton.glb";
   if (!fs::exists(model)) GTEST_SKIP() << model << " is absent";
-  if (node.empty() || node.find("NOTFOUND") != std::string::npos ||
-      !fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator"))
-    GTEST_SKIP() << "node or the glTF validator is absent (tools/setup.sh installs it)";
+  const std::string absent = validator_absent();
+  if (!absent.empty()) GTEST_SKIP() << absent;
   const fs::path dir = fresh_test_dir(), out = dir / "Skeleton.reskinned.glb";
   CliRun run = run_cli({"skin", model.string(), "-o", out.string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -316,15 +322,13 @@ TEST(GltfValidatorRepairs, SkeletonGlbsWeightErrorsAreOneWarningAndGoneFromTheOu
 // it with the Draco encoder), re-skinned under every strategy: each output has no error.
 TEST(GltfValidatorDraco, EveryStrategysReskinOfADracoFileHasNoErrors) {
   const std::string node = AUTORIG_NODE;
-  if (node.empty() || node.find("NOTFOUND") != std::string::npos ||
-      !fs::exists(fs::path(AUTORIG_VALIDATOR).parent_path() / "node_modules" / "gltf-validator"))
-    GTEST_SKIP() << "node or the glTF validator is absent (tools/setup.sh installs it)";
+  const std::string absent = validator_absent();
+  if (!absent.empty()) GTEST_SKIP() << absent;
   const fs::path dir = fresh_test_dir(), in = dir / "grid_draco.glb";
   gltf_test::DracoOptions options;
   options.edgebreaker = true;
   options.position_bits = 11;
-  std::ofstream(in, std::ios::binary)
-      << gltf_test::grid_glb(gltf_test::grid_mesh(), true, options).glb();
+  write_file(in, gltf_test::grid_glb(gltf_test::grid_mesh(), true, options).glb());
   std::string command = quote(node) + " " + quote(AUTORIG_VALIDATOR);
   std::vector<fs::path> outputs;
   for (const std::string& s : strategies(dir)) {

@@ -22,15 +22,19 @@
 #include "../skinning/gltf_test_builder.h"
 #include "cli_runner.h"
 
+// AddressSanitizer: GCC says so with __SANITIZE_ADDRESS__, clang (14) only through __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define AUTORIG_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AUTORIG_TEST_ASAN 1
+#endif
+#endif
+
 namespace autorig::testing {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-void write(const fs::path& path, const std::string& bytes) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 std::string nested(int depth) {
   return std::string(static_cast<std::size_t>(depth), '[') +
@@ -58,11 +62,11 @@ TEST(InputLimitsCli, JsonNestedAHundredThousandDeepInAnyJsonInputIsAnErrorNotACr
   const fs::path root = dir / "root.json", deep_template = dir / "deep_template.json",
                  deep_guides = dir / "deep.guides.json",
                  deep_overrides = dir / "deep.overrides.json";
-  write(root, kRootTemplate);
-  write(deep_template,
-        R"({"modules": [{"type": "root", "name": "root", "guides": {"cog": )" + deep + "}}]}");
-  write(deep_guides, "{\"root_C_cog\": " + deep + "}");
-  write(deep_overrides, "{\"overrides\": " + deep + "}");
+  write_file(root, kRootTemplate);
+  write_file(deep_template,
+             R"({"modules": [{"type": "root", "name": "root", "guides": {"cog": )" + deep + "}}]}");
+  write_file(deep_guides, "{\"root_C_cog\": " + deep + "}");
+  write_file(deep_overrides, "{\"overrides\": " + deep + "}");
   expect_input_error(run_cli({"validate", deep_template.string()}, dir), deep_template.string(),
                      "deeper than 128 levels");
   expect_input_error(run_cli({"validate", root.string(), "--guides", deep_guides.string()}, dir),
@@ -81,7 +85,7 @@ TEST(InputLimitsCli, JsonNestedAHundredThousandDeepInAnyJsonInputIsAnErrorNotACr
   std::string text = b.gltf_with_data_uri();
   text.replace(text.find("\"DEEP\""), 6, deep);
   const fs::path gltf = dir / "deep_extras.gltf";
-  write(gltf, text);
+  write_file(gltf, text);
   expect_input_error(run_cli({"skin", gltf.string(), "-o", (dir / "out" / "x.glb").string()}, dir),
                      gltf.string() + ":", "deeper than 128 levels");
   EXPECT_FALSE(fs::exists(dir / "out" / "x.glb"));
@@ -91,9 +95,9 @@ TEST(InputLimitsCli, AHundredThousandCharacterModuleNameOrNamingPatternIsAnError
   const fs::path dir = fresh_test_dir();
   const std::string long_name(100000, 'a');
   const fs::path name = dir / "long_name.json", pattern = dir / "long_pattern.json";
-  write(name, R"({"modules": [{"type": "root", "name": ")" + long_name + "\"}]}");
-  write(pattern, R"({"naming": {"pattern": "{)" + long_name +
-                     R"(}"}, "modules": [{"type": "root", "name": "root"}]})");
+  write_file(name, R"({"modules": [{"type": "root", "name": ")" + long_name + "\"}]}");
+  write_file(pattern, R"({"naming": {"pattern": "{)" + long_name +
+                          R"(}"}, "modules": [{"type": "root", "name": "root"}]})");
   expect_input_error(run_cli({"validate", name.string()}, dir), name.string(),
                      "at /modules/0/name: the module name is 100000 bytes long");
   expect_input_error(run_cli({"validate", pattern.string()}, dir), pattern.string(),
@@ -116,7 +120,7 @@ TEST(InputLimitsCli, OverLongPathsAreInputErrorsSayingSo) {
   expect_input_error(run, dir.string(), "a name in the path is 304 bytes long");
   // A name too long inside a template ("extends"), which the system refuses.
   const fs::path extends = dir / "extends.json";
-  write(extends, "{\"extends\": \"" + long_component + ".json\", \"modules\": []}");
+  write_file(extends, "{\"extends\": \"" + long_component + ".json\", \"modules\": []}");
   run = run_cli({"validate", extends.string()}, dir);
   expect_input_error(run,
                      extends.string() + ": at /extends: ", "cannot read the extended template");
@@ -129,7 +133,7 @@ TEST(InputLimitsCli, ANumberBeyondADoubleInAGltfIsAnInputError) {
   std::string text = b.gltf_with_data_uri();
   text.replace(text.find("\"HUGE\""), 6, "1e999");
   const fs::path gltf = dir / "huge.gltf";
-  write(gltf, text);
+  write_file(gltf, text);
   expect_input_error(run_cli({"eval", gltf.string()}, dir), gltf.string() + ":",
                      "not a valid glTF file: the number 1e999 is too large");
 }
@@ -142,8 +146,8 @@ fs::path gltf_with_buffer_at(const fs::path& folder, const std::string& name,
   json doc = b.doc;
   doc["buffers"] = json::array({json{{"byteLength", b.bin.size()}, {"uri", uri}}});
   const fs::path path = folder / name;
-  write(path, doc.dump(1));
-  if (!bin.empty()) write(bin, std::string(b.bin.begin(), b.bin.end()));
+  write_file(path, doc.dump(1));
+  if (!bin.empty()) write_file(bin, std::string(b.bin.begin(), b.bin.end()));
   return path;
 }
 
@@ -191,7 +195,7 @@ TEST(InputLimitsCli, BufferUrisLeavingTheAssetsFolderOrNamingNoRegularFileAreRef
     fs::remove(out);
   }
   // A data URI still reads, and a file longer than byteLength gives only byteLength bytes.
-  write(asset / "data.gltf", gltf_test::two_bones().gltf_with_data_uri());
+  write_file(asset / "data.gltf", gltf_test::two_bones().gltf_with_data_uri());
   EXPECT_EQ(skin(asset / "data.gltf").exit_code, 0);
   std::ofstream(ok_bin, std::ios::binary | std::ios::app) << std::string(1 << 16, 'x');
   EXPECT_EQ(skin(asset / "ok.gltf").exit_code, 0);
@@ -204,7 +208,7 @@ TEST(InputLimitsCli, BufferUrisLeavingTheAssetsFolderOrNamingNoRegularFileAreRef
 std::string expect_exit_two_in_little_memory(const std::vector<std::string>& args,
                                              const fs::path& dir) {
   std::string command = "ulimit -v 3000000; '" + std::string(AUTORIG_CLI) + "'";
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(AUTORIG_TEST_ASAN)
   command = "'" + std::string(AUTORIG_CLI) + "'";
 #endif
   for (const std::string& arg : args) command += " '" + arg + "'";
@@ -223,7 +227,8 @@ TEST(InputLimitsCli, ADeclaredCountOfTwoToThe31VerticesIsRefusedBeforeAnythingIs
   for (const char* attribute : {"POSITION", "JOINTS_0", "WEIGHTS_0"})
     b.doc["accessors"][prim["attributes"][attribute].get<int>()]["count"] = 1u << 31;
   b.doc["accessors"][prim["indices"].get<int>()]["count"] = 3u << 29;
-  const std::string glb = b.write_glb("count_2_31.glb");
+  const std::string glb = (dir / "count_2_31.glb").string();
+  write_file(glb, b.glb());
   const fs::path out = dir / "o.glb";
   const std::string message =
       expect_exit_two_in_little_memory({"skin", glb, "-o", out.string()}, dir);
@@ -243,7 +248,7 @@ TEST(InputLimitsCli, ABinaryFbxArrayDeclaringMoreThanItsBytesHoldIsRefusedBefore
   for (const std::uint32_t count : {0xFFFFFFFFu, 1u << 31}) {
     std::memcpy(bytes.data() + at + 9, &count, 4);
     const fs::path fbx = dir / ("count_" + std::to_string(count) + ".fbx");
-    write(fbx, bytes);
+    write_file(fbx, bytes);
     const std::string message = expect_exit_two_in_little_memory({"eval", fbx.string()}, dir);
     EXPECT_NE(message.find(fbx.string() + ": at byte "), std::string::npos) << message;
     EXPECT_NE(message.find("its array 'Vertices' declares " + std::to_string(count) + " elements"),
@@ -257,7 +262,7 @@ TEST(InputLimitsCli, ABoneNameThatIsNotUtf8GivesValidUtf8InEveryOutput) {
   std::string leg = fbx_test::leg_fbx();
   leg.replace(leg.find("Model::hip"), 10, "Model::h\xFF\xFEp");
   const fs::path fbx = dir / "bad_name.fbx";
-  write(fbx, leg);
+  write_file(fbx, leg);
   const std::string weights = (dir / "w.json").string(), report = (dir / "r.json").string(),
                     glb = (dir / "o.glb").string();
   CliRun run = run_cli({"skin", fbx.string(), "-o", weights, "--report", report}, dir);
@@ -286,12 +291,13 @@ TEST(InputLimitsCli, JointNamesLongerThanTheLimitAreInputErrors) {
   std::string leg = fbx_test::leg_fbx();
   leg.replace(leg.find("Model::knee"), 11, "Model::" + long_name);
   const fs::path fbx = dir / "long_bone.fbx";
-  write(fbx, leg);
+  write_file(fbx, leg);
   expect_input_error(run_cli({"eval", fbx.string()}, dir), fbx.string(),
                      "has a name of 300 bytes; a name is at most 255");
   gltf_test::Builder b = gltf_test::two_bones();
   b.doc["nodes"][1]["name"] = long_name;
-  const std::string glb = b.write_glb("long_joint_name.glb");
+  const std::string glb = (dir / "long_joint_name.glb").string();
+  write_file(glb, b.glb());
   expect_input_error(run_cli({"eval", glb}, dir), glb,
                      "at /nodes/1/name: the joint's name is 300 bytes long");
 }

@@ -4,7 +4,6 @@
 // is wrong.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -21,11 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using xml_test::Element;
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 // Two boxes of 8 shared corners, around Brachur's lower spine and left shin, their corners listed
 // in a scrambled order so that "the mesh's order" is not a sorted one.
@@ -89,7 +83,7 @@ std::vector<std::string> files_in(const fs::path& dir) {
 TEST(MayaXmlOutput, SkinWritesTheJsonWeightsAsDeformerWeights) {
   fs::path dir = fresh_test_dir();
   const std::string obj = boxes_obj();
-  write_text(dir / "boxes.obj", obj);
+  write_file(dir / "boxes.obj", obj);
   for (const char* output : {"boxes.xml", "boxes.json"}) {
     CliRun run = run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(),
                           "--mesh", (dir / "boxes.obj").string(), "-o", (dir / output).string()},
@@ -140,7 +134,7 @@ TEST(MayaXmlOutput, SkinWritesTheJsonWeightsAsDeformerWeights) {
 
 TEST(MayaXmlOutput, RigTakesTheShapeAndDeformerNames) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "boxes.obj", boxes_obj());
+  write_file(dir / "boxes.obj", boxes_obj());
   CliRun run = run_cli({"rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
                         (dir / "boxes.obj").string(), "-o", (dir / "boxes.xml").string(),
                         "--maya-shape", "bodyShape", "--maya-deformer", "char:skinCluster3"},
@@ -156,7 +150,7 @@ TEST(MayaXmlOutput, RigTakesTheShapeAndDeformerNames) {
 
 TEST(MayaXmlOutput, ReskinningAGlbWritesItToo) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "boxes.obj", boxes_obj());
+  write_file(dir / "boxes.obj", boxes_obj());
   ASSERT_EQ(run_cli({"rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
                      (dir / "boxes.obj").string(), "-o", (dir / "boxes.glb").string()},
                     dir / "run")
@@ -172,8 +166,8 @@ TEST(MayaXmlOutput, ReskinningAGlbWritesItToo) {
 
 TEST(MayaXmlOutput, AnUnwritableOutputLeavesNoFile) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "boxes.obj", boxes_obj());
-  write_text(dir / "a_file", "not a folder");
+  write_file(dir / "boxes.obj", boxes_obj());
+  write_file(dir / "a_file", "not a folder");
   CliRun run = run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
                         (dir / "boxes.obj").string(), "-o", (dir / "a_file" / "out.xml").string(),
                         "--report", (dir / "report.json").string()},
@@ -185,7 +179,7 @@ TEST(MayaXmlOutput, AnUnwritableOutputLeavesNoFile) {
 
 TEST(MayaXmlOutput, ABadMayaNameIsAUsageErrorAndWritesNothing) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "boxes.obj", boxes_obj());
+  write_file(dir / "boxes.obj", boxes_obj());
   for (const char* option : {"--maya-shape", "--maya-deformer"}) {
     CliRun run =
         run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(), "--mesh",

@@ -5,10 +5,7 @@
 // Z-up.
 #include <algorithm>
 #include <array>
-#include <cstdint>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <string>
@@ -17,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../skinning/gltf_test_builder.h"
 #include "cli_runner.h"
 
 namespace autorig::testing {
@@ -32,14 +30,22 @@ std::string biped_guides() {
   return source_path("configs/biped.guides.json").string();
 }
 
+// The biped's joints, as `autorig build` writes them; built once (into the first caller's `dir`).
+const json& biped_joints(const fs::path& dir) {
+  static const json joints = [&] {
+    fs::path skeleton = dir / "biped.skeleton.json";
+    CliRun build =
+        run_cli({"build", biped(), "--guides", biped_guides(), "-o", skeleton.string()}, dir);
+    EXPECT_EQ(build.exit_code, 0) << build.err;
+    return json::parse(read_file(skeleton)).at("joints");
+  }();
+  return joints;
+}
+
 // A box around every bone (parent joint to joint) of the biped, 2 units thicker than the bone,
 // each box its own 8 vertices and 6 quads; `place` maps a rig-space point to the file's.
 std::string body_obj(const fs::path& dir, const std::function<Point(const Point&)>& place) {
-  fs::path skeleton = dir / "biped.skeleton.json";
-  CliRun build =
-      run_cli({"build", biped(), "--guides", biped_guides(), "-o", skeleton.string()}, dir);
-  EXPECT_EQ(build.exit_code, 0) << build.err;
-  json joints = json::parse(read_file(skeleton)).at("joints");
+  const json& joints = biped_joints(dir);
   std::map<std::string, Point> at;
   for (const json& j : joints) at[j.at("id").get<std::string>()] = j.at("position").get<Point>();
   std::string vertices, faces;
@@ -69,10 +75,6 @@ std::string body_obj(const fs::path& dir, const std::function<Point(const Point&
   return vertices + faces;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 Point as_is(const Point& p) {
   return p;
 }
@@ -92,12 +94,16 @@ CliRun skin(const fs::path& dir, const std::string& mesh, const std::string& out
   return run_cli(args, dir);
 }
 
-// The JSON chunk of a .glb.
-json glb_json(const fs::path& path) {
-  std::string bytes = read_file(path);
-  std::uint32_t length = 0;
-  std::memcpy(&length, bytes.data() + 12, 4);
-  return json::parse(bytes.substr(20, length));
+// The body in centimetres and in metres (body.obj, body_m.obj), skinned to cm.EXTENSION and,
+// with --mesh-scale 100, to m.EXTENSION; both must succeed.
+void skin_both_units(const fs::path& dir, const std::string& extension) {
+  write_file(dir / "body.obj", body_obj(dir, as_is));
+  write_file(dir / "body_m.obj", body_obj(dir, in_metres));
+  ASSERT_EQ(skin(dir, (dir / "body.obj").string(), (dir / ("cm" + extension)).string()).exit_code,
+            0);
+  CliRun run = skin(dir, (dir / "body_m.obj").string(), (dir / ("m" + extension)).string(),
+                    {"--mesh-scale", "100"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
 }
 
 // The min and max of the mesh's POSITION accessor, and the root joint's translation.
@@ -105,7 +111,7 @@ struct GlbPlaces {
   Point min, max, root;
 };
 GlbPlaces places(const fs::path& path) {
-  json gltf = glb_json(path);
+  json gltf = gltf_test::glb_json(path.string());
   const json& accessor =
       gltf.at("accessors")
           .at(gltf.at("meshes")[0].at("primitives")[0].at("attributes").at("POSITION").get<int>());
@@ -138,14 +144,14 @@ void expect_same_weights(const json& a, const json& b, const std::string& where)
 
 TEST(MeshFit, AMeshThatFitsItsRigIsSkinnedAsBefore) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "body.obj", body_obj(dir, as_is));
+  write_file(dir / "body.obj", body_obj(dir, as_is));
   CliRun run = skin(dir, (dir / "body.obj").string(), (dir / "body.json").string());
   EXPECT_EQ(run.exit_code, 0) << run.err;
 }
 
 TEST(MeshFit, AMeshInMetresAgainstARigInCentimetresIsRefusedNamingBothBoxesAndTheFix) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "body_m.obj", body_obj(dir, in_metres));
+  write_file(dir / "body_m.obj", body_obj(dir, in_metres));
   for (const char* command : {"skin", "rig"}) {
     CliRun run = std::string(command) == "skin"
                      ? skin(dir, (dir / "body_m.obj").string(), (dir / "out.glb").string())
@@ -165,12 +171,7 @@ TEST(MeshFit, AMeshInMetresAgainstARigInCentimetresIsRefusedNamingBothBoxesAndTh
 
 TEST(MeshFit, MeshScaleSkinsTheMetreMeshAsTheCentimetreOne) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "body.obj", body_obj(dir, as_is));
-  write_text(dir / "body_m.obj", body_obj(dir, in_metres));
-  ASSERT_EQ(skin(dir, (dir / "body.obj").string(), (dir / "cm.json").string()).exit_code, 0);
-  CliRun run =
-      skin(dir, (dir / "body_m.obj").string(), (dir / "m.json").string(), {"--mesh-scale", "100"});
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_NO_FATAL_FAILURE(skin_both_units(dir, ".json"));
   // The same weights, but for the rounding of the metre file's 6 decimals (smooth shells).
   expect_same_weights(json::parse(read_file(dir / "m.json")),
                       json::parse(read_file(dir / "cm.json")), "");
@@ -178,12 +179,7 @@ TEST(MeshFit, MeshScaleSkinsTheMetreMeshAsTheCentimetreOne) {
 
 TEST(MeshFit, AGlbKeepsTheMeshAsReadWithTheSkeletonInTheMeshsUnits) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "body.obj", body_obj(dir, as_is));
-  write_text(dir / "body_m.obj", body_obj(dir, in_metres));
-  ASSERT_EQ(skin(dir, (dir / "body.obj").string(), (dir / "cm.glb").string()).exit_code, 0);
-  CliRun run =
-      skin(dir, (dir / "body_m.obj").string(), (dir / "m.glb").string(), {"--mesh-scale", "100"});
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_NO_FATAL_FAILURE(skin_both_units(dir, ".glb"));
   GlbPlaces cm = places(dir / "cm.glb"), m = places(dir / "m.glb");
   expect_near(m.min, in_metres(cm.min), 1e-5, "mesh min");
   expect_near(m.max, in_metres(cm.max), 1e-5, "mesh max");
@@ -194,8 +190,8 @@ TEST(MeshFit, AGlbKeepsTheMeshAsReadWithTheSkeletonInTheMeshsUnits) {
 
 TEST(MeshFit, AZUpMeshIsRefusedAndMeshUpZTurnsItUp) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "body.obj", body_obj(dir, as_is));
-  write_text(dir / "body_z.obj", body_obj(dir, z_up));
+  write_file(dir / "body.obj", body_obj(dir, as_is));
+  write_file(dir / "body_z.obj", body_obj(dir, z_up));
   CliRun refused = skin(dir, (dir / "body_z.obj").string(), (dir / "z.json").string());
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
   for (const char* part : {"body_z.obj: ", "lies along other axes than its rig",
@@ -220,7 +216,7 @@ TEST(MeshFit, AZUpMeshIsRefusedAndMeshUpZTurnsItUp) {
 
 TEST(MeshFit, TheOptionsRefuseBadValuesAsUsageErrors) {
   fs::path dir = fresh_test_dir();
-  write_text(dir / "body.obj", body_obj(dir, as_is));
+  write_file(dir / "body.obj", body_obj(dir, as_is));
   for (const std::vector<std::string>& bad :
        std::vector<std::vector<std::string>>{{"--mesh-scale", "0"},
                                              {"--mesh-scale", "-2"},

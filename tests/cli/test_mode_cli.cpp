@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -27,10 +26,6 @@ namespace autorig::testing {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
-}
 
 // An open tube of radius 0.2 around gltf_test::two_bones()'s chain (root at the origin, tip at
 // y = 1), from y = 0 to y = 1.9: 20 rings of 12 vertices, all on root in the file. Both bones bend
@@ -169,8 +164,8 @@ const char* kSmoothLine = "shell smooth (blended over the joints where its skin 
 
 TEST(ModeOption, SkinEvalAndRigTakeEveryMode) {
   const fs::path dir = fresh_test_dir();
-  write_text(dir / "tube.glb", tube_glb());
-  write_text(dir / "box.obj", spine_box_obj());
+  write_file(dir / "tube.glb", tube_glb());
+  write_file(dir / "box.obj", spine_box_obj());
   const std::string glb = (dir / "tube.glb").string(), obj = (dir / "box.obj").string();
   const std::string report = (dir / "report.json").string();
   for (const std::string mode : {"auto", "rigid", "smooth", "SMOOTH"}) {
@@ -203,8 +198,8 @@ TEST(ModeOption, SkinEvalAndRigTakeEveryMode) {
 
 TEST(ModeOption, AnUnknownModeIsAUsageErrorThatWritesNothing) {
   const fs::path dir = fresh_test_dir();
-  write_text(dir / "tube.glb", tube_glb());
-  write_text(dir / "box.obj", spine_box_obj());
+  write_file(dir / "tube.glb", tube_glb());
+  write_file(dir / "box.obj", spine_box_obj());
   const std::string glb = (dir / "tube.glb").string(), out = (dir / "out.glb").string();
   const std::string report = (dir / "out.json").string();
   const std::vector<std::vector<std::string>> commands = {
@@ -227,7 +222,7 @@ TEST(ModeOption, AnUnknownModeIsAUsageErrorThatWritesNothing) {
 
 TEST(ModeOption, SmoothBlendsTheTubeAndRigidPutsItOnOneJoint) {
   const fs::path dir = fresh_test_dir();
-  write_text(dir / "tube.glb", tube_glb());
+  write_file(dir / "tube.glb", tube_glb());
   const Skinned smooth = skin(dir / "tube.glb", dir / "smooth.glb", dir, {"--mode", "smooth"});
   ASSERT_EQ(smooth.run.exit_code, 0) << smooth.run.err;
   EXPECT_EQ(smooth.report.at("shells").at(0).at("treatment"), "smooth");
@@ -298,7 +293,7 @@ TEST(ModeOnTheDeer, AnOverrideMakesTheBodyRigid) {
        {{{"shell", {{"center", body.at("center")}, {"vertices", body.at("welded_vertices")}}},
          {"treatment", "rigid"},
          {"note", "the body, whole"}}}}};
-  write_text(dir / "overrides.json", overrides.dump(1));
+  write_file(dir / "overrides.json", overrides.dump(1));
   const Skinned s =
       skin(deer(), dir / "out.glb", dir, {"--overrides", (dir / "overrides.json").string()});
   expect_all_rigid(s, dir / "out.glb", 4276);
@@ -325,7 +320,7 @@ TEST(ModeOnTheDeer, ABadTreatmentOverrideNamesTheFileAndThePlaceAndWritesNothing
        "a smooth shell is blended over several joints"},
   };
   for (const auto& c : cases) {
-    write_text(dir / "bad.json", json{{"overrides", {c.override_entry}}}.dump());
+    write_file(dir / "bad.json", json{{"overrides", {c.override_entry}}}.dump());
     const CliRun run =
         run_cli({"skin", deer().string(), "-o", (dir / "out.glb").string(), "--report",
                  (dir / "report.json").string(), "--overrides", (dir / "bad.json").string()},

@@ -413,7 +413,7 @@ TEST(TwoRunsAtOnce, LeaveOneRunsOutputsWhole) {
   ASSERT_TRUE(wait_stopped(a, status)) << read_file(dir / "a.stderr");
   Child b = spawn(rig_args(dir, "b.obj"), {}, dir, "b");
   int b_status = 0;
-  const bool b_ended = ended_within(b, 3.0, b_status);  // it waits for A's commit to end
+  const bool b_ended = ended_within(b, 0.3, b_status);  // it waits for A's commit to end
   ::kill(a.pid, SIGCONT);
   status = wait_end(a);
   if (!b_ended) b_status = wait_end(b);

@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -30,11 +29,6 @@ using nlohmann::json;
 
 // ---- fixtures
 // ------------------------------------------------------------------------------------
-
-void write_bytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
 
 struct Box {
   std::array<float, 3> low, high;
@@ -273,7 +267,7 @@ std::string referee_score(const fs::path& original, const fs::path& reskinned,
 std::pair<std::string, std::string> reskin(const fs::path& dir,
                                            const std::vector<VertexWeights>& weights,
                                            const std::vector<std::string>& extra = {}) {
-  write_bytes(dir / "in.glb", two_boxes_glb(weights));
+  write_file(dir / "in.glb", two_boxes_glb(weights));
   std::vector<std::string> args = {"skin",     (dir / "in.glb").string(),
                                    "-o",       (dir / "out.glb").string(),
                                    "--report", (dir / "report.json").string()};
@@ -313,7 +307,7 @@ TEST(SkinGltf, TakesTheBallConventionAndRefusesAnUnknownOne) {
   auto plain = reskin(dir, true_weights());
   EXPECT_EQ(child.second, plain.second) << "child is the default";
   reskin(dir, true_weights(), {"--ball-joints", "parent"});
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   CliRun run = run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(),
                         "--ball-joints", "middle"},
                        dir);
@@ -324,7 +318,7 @@ TEST(SkinGltf, TakesTheBallConventionAndRefusesAnUnknownOne) {
 
 TEST(SkinGltf, PrintsTheShellCountAndWhereTheFilesWent) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   fs::path out = dir / "out.glb", report = dir / "out.report.json";
   CliRun run = run_cli(
       {"skin", (dir / "in.glb").string(), "-o", out.string(), "--report", report.string()}, dir);
@@ -339,7 +333,7 @@ TEST(SkinGltf, PrintsTheShellCountAndWhereTheFilesWent) {
 
 TEST(SkinGltf, WritesTheWeightsAsJsonWhenAskedFor) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(scrambled_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(scrambled_weights()));
   CliRun run =
       run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "weights.json").string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -348,7 +342,7 @@ TEST(SkinGltf, WritesTheWeightsAsJsonWhenAskedFor) {
 
 TEST(SkinGltf, RunningTwiceGivesByteIdenticalFiles) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   for (const char* name : {"1", "2"})
     ASSERT_EQ(run_cli({"skin", (dir / "in.glb").string(), "-o",
                        (dir / (std::string(name) + ".glb")).string(), "--report",
@@ -365,7 +359,7 @@ TEST(SkinGltf, RunningTwiceGivesByteIdenticalFiles) {
 
 TEST(SkinMeshToRig, WritesAGlbOrTheWeightsAsJson) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "boxes.obj", brachur_boxes_obj());
+  write_file(dir / "boxes.obj", brachur_boxes_obj());
   for (const char* output : {"boxes.glb", "boxes.json"}) {
     CliRun run = run_cli({"skin", "--rig", brachur_template(), "--guides", brachur_guides(),
                           "--mesh", (dir / "boxes.obj").string(), "-o", (dir / output).string()},
@@ -379,7 +373,7 @@ TEST(SkinMeshToRig, WritesAGlbOrTheWeightsAsJson) {
 
 TEST(SkinMeshToRig, TakesASkeletonFileInsteadOfATemplate) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "boxes.obj", brachur_boxes_obj());
+  write_file(dir / "boxes.obj", brachur_boxes_obj());
   ASSERT_EQ(run_cli({"build", brachur_template(), "--guides", brachur_guides(), "-o",
                      (dir / "skeleton.json").string()},
                     dir)
@@ -399,7 +393,7 @@ TEST(SkinMeshToRig, TakesASkeletonFileInsteadOfATemplate) {
 
 TEST(SkinMeshToRig, RefusesGuidesWithASkeletonFile) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "boxes.obj", brachur_boxes_obj());
+  write_file(dir / "boxes.obj", brachur_boxes_obj());
   ASSERT_EQ(run_cli({"build", brachur_template(), "--guides", brachur_guides(), "-o",
                      (dir / "skeleton.json").string()},
                     dir)
@@ -416,7 +410,7 @@ TEST(SkinMeshToRig, RefusesGuidesWithASkeletonFile) {
 
 TEST(RigCommand, BuildsSkinsAndWritesTheGlbReportAndSkeleton) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "boxes.obj", brachur_boxes_obj());
+  write_file(dir / "boxes.obj", brachur_boxes_obj());
   CliRun run = run_cli(
       {"rig", brachur_template(), "--guides", brachur_guides(), "--mesh",
        (dir / "boxes.obj").string(), "-o", (dir / "boxes.glb").string(), "--report",
@@ -443,8 +437,8 @@ TEST(RigCommand, BuildsSkinsAndWritesTheGlbReportAndSkeleton) {
 
 TEST(SkinOverrides, AnOverrideThatMatchesNoShellIsReported) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
-  write_bytes(
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(
       dir / "overrides.json",
       R"({"overrides": [{"shell": {"center": [5, 5, 5], "vertices": 8}, "joint": "j2", "note": "nowhere"}]})");
   CliRun run = run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(),
@@ -461,9 +455,9 @@ TEST(SkinOverrides, AnOverrideThatMatchesNoShellIsReported) {
 
 TEST(SkinOverrides, AMatchingOverrideSetsItsShell) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   // Box 0: its 8 welded corners average to (0, 0.425, 0).
-  write_bytes(
+  write_file(
       dir / "overrides.json",
       R"({"overrides": [{"shell": {"center": [0, 0.425, 0], "vertices": 8}, "joint": "j2"}]})");
   CliRun run = run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(),
@@ -480,8 +474,8 @@ TEST(SkinOverrides, AMatchingOverrideSetsItsShell) {
 
 TEST(SkinOverrides, AnOverrideNamingAnUnknownJointIsAnError) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
-  write_bytes(
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(
       dir / "overrides.json",
       R"({"overrides": [{"shell": {"center": [0, 0.425, 0], "vertices": 8}, "joint": "no_such_joint"}]})");
   CliRun run = run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(),
@@ -558,7 +552,7 @@ void expect_refused(const CliRun& run, const BadMesh& bad, const fs::path& dir,
 TEST_P(BadMeshInput, SkinExitsTwoWithOneMessageAndWritesNothing) {
   const BadMesh& bad = GetParam();
   fs::path dir = fresh_test_dir();
-  if (bad.name != "MissingFile") write_bytes(dir / bad.file, bad.bytes);
+  if (bad.name != "MissingFile") write_file(dir / bad.file, bad.bytes);
   std::vector<std::string> before = files_in(dir);
   const bool gltf = bad.file.ends_with(".glb");
   std::vector<std::string> args =
@@ -574,7 +568,7 @@ TEST_P(BadMeshInput, SkinExitsTwoWithOneMessageAndWritesNothing) {
 TEST_P(BadMeshInput, ShellsExitsTwoWithOneMessage) {
   const BadMesh& bad = GetParam();
   fs::path dir = fresh_test_dir();
-  if (bad.name != "MissingFile") write_bytes(dir / bad.file, bad.bytes);
+  if (bad.name != "MissingFile") write_file(dir / bad.file, bad.bytes);
   std::vector<std::string> before = files_in(dir);
   expect_refused(run_cli({"shells", (dir / bad.file).string()}, dir / "run"), bad, dir, before);
 }
@@ -587,8 +581,8 @@ INSTANTIATE_TEST_SUITE_P(Meshes, BadMeshInput, ::testing::ValuesIn(bad_meshes())
 
 TEST(SkinExitCodes, AnUnwritableOutputExitsThreeAndLeavesNothing) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
-  write_bytes(dir / "a_file", "not a folder");
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "a_file", "not a folder");
   // The report could be written, the glb cannot (its folder is a file): neither may appear.
   CliRun run =
       run_cli({"skin", (dir / "in.glb").string(), "-o", (dir / "a_file" / "out.glb").string(),
@@ -602,8 +596,8 @@ TEST(SkinExitCodes, AnUnwritableOutputExitsThreeAndLeavesNothing) {
 
 TEST(SkinExitCodes, CommandLineMistakesExitOne) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
-  write_bytes(dir / "boxes.obj", brachur_boxes_obj());
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "boxes.obj", brachur_boxes_obj());
   const std::string in = (dir / "in.glb").string(), out = (dir / "out.glb").string();
   const std::vector<std::vector<std::string>> mistakes = {
       {"skin", "-o", out},                                        // no input at all
@@ -629,7 +623,7 @@ TEST(SkinExitCodes, CommandLineMistakesExitOne) {
 
 TEST(SkinExitCodes, AnUnknownStrategyListsTheKnownOnes) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   CliRun run = run_cli(
       {"skin", (dir / "in.glb").string(), "-o", (dir / "out.glb").string(), "--strategy", "u_dir"},
       dir);
@@ -639,7 +633,7 @@ TEST(SkinExitCodes, AnUnknownStrategyListsTheKnownOnes) {
 
 TEST(SkinDeformJoints, AnUnknownJointNameIsAUsageErrorNamingTheOptionAndTheClosestJoint) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   const std::string in = (dir / "in.glb").string(), out = (dir / "out.glb").string();
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"skin", in, "-o", out, "--no-deform", "j2,j9"},
@@ -656,7 +650,7 @@ TEST(SkinDeformJoints, AnUnknownJointNameIsAUsageErrorNamingTheOptionAndTheClose
 
 TEST(SkinDeformJoints, TheJointsLeftOutAreInTheSummaryTheReportAndEval) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   const std::string in = (dir / "in.glb").string();
   CliRun skin = run_cli({"skin", in, "-o", (dir / "out.glb").string(), "--report",
                          (dir / "report.json").string(), "--no-deform", "j1"},
@@ -702,7 +696,7 @@ TEST(SkinHelp, EverySkinningCommandListsTheStrategies) {
 
 TEST(EvalCommand, ScoresTheTwoBoxesAgainstTheirOwnWeights) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   CliRun run = run_cli({"eval", (dir / "in.glb").string(), "--strategy", "u_direction"}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("in.glb: correct 2/2  rigid correct 2/2"), std::string::npos) << run.out;
@@ -718,7 +712,7 @@ TEST(EvalCommand, CountsAShellWithBlendedWeightsAsNotRigid) {
   fs::path dir = fresh_test_dir();
   std::vector<VertexWeights> weights = true_weights();
   for (std::size_t v = 24; v < 48; ++v) weights[v] = {{1, 2, 0, 0}, {0.6f, 0.4f, 0, 0}};
-  write_bytes(dir / "in.glb", two_boxes_glb(weights));
+  write_file(dir / "in.glb", two_boxes_glb(weights));
   CliRun run = run_cli({"eval", (dir / "in.glb").string(), "--json"}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   json parsed = json::parse(run.out);
@@ -728,13 +722,13 @@ TEST(EvalCommand, CountsAShellWithBlendedWeightsAsNotRigid) {
 
 TEST(ShellsCommand, CountsShellsWithSeamSplitsWelded) {
   fs::path dir = fresh_test_dir();
-  write_bytes(dir / "boxes.obj", brachur_boxes_obj());
+  write_file(dir / "boxes.obj", brachur_boxes_obj());
   CliRun run = run_cli({"shells", (dir / "boxes.obj").string()}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("2 shells"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("16 after welding"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("min 24, median 24, max 24"), std::string::npos) << run.out;
-  write_bytes(dir / "in.glb", two_boxes_glb(true_weights()));
+  write_file(dir / "in.glb", two_boxes_glb(true_weights()));
   CliRun from_glb = run_cli({"shells", (dir / "in.glb").string(), "--json"}, dir);
   ASSERT_EQ(from_glb.exit_code, 0) << from_glb.err;
   EXPECT_EQ(json::parse(from_glb.out).at("shells"), 2);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -130,8 +131,22 @@ long dead_pid() {
 TEST(OutputCommit, APlantedSymlinkIsNotFollowed) {
   const fs::path dir = fresh_dir("commit_symlink");
   write_text(dir / "victim.txt", "precious");
-  // Where a temporary of out.txt used to go, by a name anyone could guess from the pid.
-  fs::create_symlink(dir / "victim.txt", dir / (".out.txt.autorig-" + std::to_string(::getpid())));
+  // Symlinks planted at the very names a temporary is created at, to a file and to no file yet
+  // (which O_CREAT alone would create through the link): the creation refuses both (StagedFile
+  // then draws another name).
+  const fs::path to_victim = dir / ".out.txt.autorig-1-0123456789abcdef.tmp",
+                 dangling = dir / ".out.txt.autorig-1-fedcba9876543210.tmp";
+  fs::create_symlink(dir / "victim.txt", to_victim);
+  fs::create_symlink(dir / "made_through_the_link.txt", dangling);
+  for (const fs::path& planted : {to_victim, dangling}) {
+    const int fd = file_io_detail::create_new_file(planted.string());
+    const int error = errno;
+    EXPECT_EQ(fd, -1) << planted;
+    EXPECT_EQ(error, EEXIST) << planted;
+    if (fd >= 0) ::close(fd);
+    EXPECT_TRUE(fs::is_symlink(planted)) << planted;
+  }
+  EXPECT_FALSE(fs::exists(dir / "made_through_the_link.txt"));
   const mode_t old_mask = ::umask(022);
   write_file_atomically((dir / "out.txt").string(), "new");
   ::umask(077);

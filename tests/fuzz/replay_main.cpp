@@ -20,7 +20,16 @@
 
 #include "fuzz_readers.h"
 
+// AddressSanitizer: GCC says so with __SANITIZE_ADDRESS__, clang (14) only through __has_feature.
 #if defined(__SANITIZE_ADDRESS__)
+#define AUTORIG_FUZZ_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AUTORIG_FUZZ_ASAN 1
+#endif
+#endif
+
+#if defined(AUTORIG_FUZZ_ASAN)
 // Under AddressSanitizer the address-space limit below cannot be used (the shadow memory needs
 // terabytes of it); the allocator's own ceiling reports an over-sized allocation instead.
 extern "C" const char* __asan_default_options() {
@@ -63,7 +72,9 @@ std::vector<fs::path> inputs_of(const std::vector<std::string>& paths) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: fuzz_replay READER [--seconds N] PATH...\n";
+    std::cerr << "usage: fuzz_replay READER [--seconds N] PATH...\n  READER:";
+    for (const std::string& name : autorig::fuzz::reader_names()) std::cerr << " " << name;
+    std::cerr << "\n";
     return 1;
   }
   const std::string reader = argv[1];
@@ -75,7 +86,7 @@ int main(int argc, char** argv) {
     else
       paths.emplace_back(argv[i]);
   }
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(AUTORIG_FUZZ_ASAN)
   const rlim_t limit = rlim_t{4} << 30;  // 4 GiB of address space
   const rlimit address_space{limit, limit};
   setrlimit(RLIMIT_AS, &address_space);

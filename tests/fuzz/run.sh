@@ -4,14 +4,15 @@
 #
 #   tests/fuzz/run.sh BUILD_DIR CPU_SECONDS [READER...]      (default: every reader)
 #
-# A target whose binary is not there yet is tried again on the next turn. The readers take turns, a chunk of CHUNK seconds of wall time each (environment, default 60), so
-# that all of them have had some time when the run is stopped early; STOP_AT (environment, a Unix
-# time) ends the run after the chunk running at that time. Each target works on its own copy of its
-# corpus (BUILD_DIR/fuzz_corpus/READER, seeded from tests/fuzz/corpus/READER and
-# tests/data/fuzz/READER), keeps going after a finding (-fork=1) and writes every crash, timeout and
-# over-sized allocation to BUILD_DIR/fuzz_findings/READER/. Logs go to BUILD_DIR/fuzz_logs/; after
-# each chunk, BUILD_DIR/fuzz_logs/summary.txt has one line a reader: the CPU seconds it has used
-# (user + system), its executions and its findings.
+# A target whose binary is not there yet is tried again on the next turn; one still missing then is
+# left out, saying so. The readers take turns, a chunk of CHUNK seconds of wall time each
+# (environment, default 60), so that all of them have had some time when the run is stopped early;
+# STOP_AT (environment, a Unix time) ends the run after the chunk running at that time. Each target
+# works on its own copy of its corpus (BUILD_DIR/fuzz_corpus/READER, seeded from
+# tests/fuzz/corpus/READER and tests/data/fuzz/READER), keeps going after a finding (-fork=1) and
+# writes every crash, timeout and over-sized allocation to BUILD_DIR/fuzz_findings/READER/. Logs go
+# to BUILD_DIR/fuzz_logs/; after each chunk, BUILD_DIR/fuzz_logs/summary.txt has one line a reader:
+# the CPU seconds it has used (user + system), its executions and its findings.
 set -u
 build=$(realpath "$1")
 budget=$2
@@ -25,7 +26,7 @@ logs=$build/fuzz_logs
 # Assimp leaks what a failed import had built (tools/lsan.supp says more): not a finding.
 export LSAN_OPTIONS=suppressions=$source_dir/tools/lsan.supp:print_suppressions=0
 mkdir -p "$logs"
-declare -A cpu runs
+declare -A cpu runs missing
 for reader in "${readers[@]}"; do
   corpus=$build/fuzz_corpus/$reader
   mkdir -p "$corpus" "$build/fuzz_findings/$reader"
@@ -48,14 +49,27 @@ summary() {
   echo "total cpu_seconds=$total_cpu executions=$total_runs" >>"$logs/summary.txt"
 }
 
+turn=0
 while :; do
+  turn=$((turn + 1))
   ran=0
   for reader in "${readers[@]}"; do
     awk -v used="${cpu[$reader]}" -v budget="$budget" 'BEGIN { exit !(used >= budget) }' && continue
+    [ -n "${missing[$reader]:-}" ] && continue
     [ "$stop_at" -gt 0 ] && [ "$(date +%s)" -ge "$stop_at" ] && break 2
+    # A target not built (yet) waits for the next turn; still missing then, it is done.
+    if [ ! -x "$build/tests/fuzz/fuzz_$reader" ]; then
+      if [ "$turn" -gt 1 ]; then
+        echo "run.sh: $build/tests/fuzz/fuzz_$reader is still not there after a full turn:" \
+          "leaving $reader out" >&2
+        missing[$reader]=1
+        continue
+      fi
+      ran=1
+      sleep 5
+      continue
+    fi
     ran=1
-    # A target not built (yet) waits for a later turn.
-    [ -x "$build/tests/fuzz/fuzz_$reader" ] || { sleep 5; continue; }
     log=$logs/$reader.$(date +%H%M%S).log
     # -fork=1: one child at a time; /usr/bin/time counts its CPU time once it is waited for.
     /usr/bin/time -f "%U %S" -o "$logs/$reader.time" \

@@ -238,6 +238,8 @@ TEST(Configs, EveryTemplateBuildsUnderAnotherNamingPattern) {
     const Rig rig = build_config(name);
     ASSERT_EQ(renamed.skeleton.size(), rig.skeleton.size()) << name;
     for (std::size_t i = 0; i < rig.skeleton.size(); ++i) {
+      // Renamed: a naming pattern the extending template ignored would leave the IDs as they were.
+      EXPECT_NE(renamed.skeleton[i].id, rig.skeleton[i].id) << name;
       expect_near(renamed.skeleton[i].position, rig.skeleton[i].position, 1e-9);
       EXPECT_EQ(renamed.skeleton[i].parent, rig.skeleton[i].parent)
           << name << " " << rig.skeleton[i].id;

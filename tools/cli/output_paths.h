@@ -17,7 +17,7 @@ struct PathOption {
 
 // Throws UsageError for an output (not empty, not "-") that is a folder or names one (ends in
 // '/'), that is the same file as one of `inputs`, or that is the same file as another output.
-// Then tidies the outputs' folders after runs that died there (recover_interrupted_writes,
+// Then tidies the outputs' folders after runs that died there (tidy_folder_once,
 // framework/file_io.h), before this run reads or writes anything.
 void check_output_paths(const std::vector<PathOption>& inputs,
                         const std::vector<PathOption>& outputs);

@@ -1,11 +1,10 @@
 #include "cli/skin_stage.h"
 
-#include <map>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -34,17 +33,27 @@ std::string strategy_help() {
   return help;
 }
 
+// A validator named `name` that takes a value when `ok` says so, and otherwise says
+// "'VALUE': expected WHAT".
+CLI::Validator expects(std::function<bool(const std::string&)> ok, const std::string& what,
+                       const std::string& name) {
+  return CLI::Validator(
+      [ok = std::move(ok), what](std::string& text) -> std::string {
+        if (ok(text)) return "";
+        return "'" + text + "': expected " + what;
+      },
+      "", name);
+}
+
 }  // namespace
 
 CLI::Validator output_extension(const std::vector<std::string>& extensions) {
-  std::string list = fmt::format("{}", fmt::join(extensions, " or "));
-  return CLI::Validator(
-      [extensions, list](std::string& path) -> std::string {
-        for (const std::string& e : extensions)
-          if (has_extension(path, e)) return "";
-        return "'" + path + "': expected a file name ending in " + list;
+  return expects(
+      [extensions](const std::string& path) {
+        return std::any_of(extensions.begin(), extensions.end(),
+                           [&](const std::string& e) { return has_extension(path, e); });
       },
-      "", "output file");
+      "a file name ending in " + fmt::format("{}", fmt::join(extensions, " or ")), "output file");
 }
 
 void add_maya_options(CLI::App* sub, RigAndMeshArgs& args) {
@@ -72,25 +81,18 @@ void add_mesh_placement_options(CLI::App* sub, RigAndMeshArgs& args) {
                   "a mesh in metres and a rig in centimetres) before skinning; giving it also "
                   "turns off the check that the mesh and rig are about the same size")
       ->type_name("S")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
+      ->check(expects(
+          [](const std::string& text) {
             double value = 0;
-            if (CLI::detail::lexical_cast(text, value) && std::isfinite(value) && value > 0)
-              return "";
-            return "'" + text + "': expected a number greater than 0";
+            return CLI::detail::lexical_cast(text, value) && std::isfinite(value) && value > 0;
           },
-          "", "scale"));
+          "a number greater than 0", "scale"));
   sub->add_option("--mesh-up", args.mesh_up,
                   "The mesh's up axis (x, y, z, -x, -y or -z), turned to the rig's +Y before "
                   "skinning; z for a Z-up tool's mesh: (x, y, z) -> (x, z, -y). Giving it also "
                   "turns off the check that the mesh and rig lie along the same axes")
       ->type_name("AXIS")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            if (is_mesh_up_axis(text)) return "";
-            return "'" + text + "': expected x, y, z, -x, -y or -z";
-          },
-          "", "axis"));
+      ->check(expects(is_mesh_up_axis, "x, y, z, -x, -y or -z", "axis"));
 }
 
 void add_strategy_options(CLI::App* sub, StrategyArgs& args) {

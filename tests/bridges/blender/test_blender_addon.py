@@ -350,10 +350,6 @@ def case_template():
                            joints_with_shells(expected, joints_rig.joint_names, 6))
 
 
-def import_gltf(path):
-    return autorig_blender.import_gltf(path)  # with the numpy patch Debian's Blender 3.4 needs
-
-
 def y_up_to_z_up(points):
     p = numpy.asarray(points, dtype=numpy.float64)
     return numpy.stack([p[:, 0], -p[:, 2], p[:, 1]], axis=1)
@@ -414,7 +410,7 @@ def case_armature_models():
         reset_scene()
         label = "imported " + os.path.basename(model)
         try:
-            objects = import_gltf(model)
+            objects = autorig_blender.import_gltf(model)
         except Exception as e:  # the importer itself
             check(False, f"{label}: Blender's importer failed: {e}")
             continue
@@ -492,7 +488,7 @@ def case_smooth():
         report("no shared organic model: the smooth case is skipped")
         return
     reset_scene()
-    objects = import_gltf(model)
+    objects = autorig_blender.import_gltf(model)
     meshes = [o for o in objects if o.type == 'MESH' and autorig_blender.parent_armature(o) is not None]
     if not check(meshes, "smooth: no mesh parented to an armature"):
         return
@@ -527,7 +523,7 @@ def case_gltf():
     with tempfile.TemporaryDirectory() as tmp:
         glb = os.path.join(tmp, "creature.glb")
         result.write_glb(glb)
-        objects = import_gltf(glb)
+        objects = autorig_blender.import_gltf(glb)
     arms = [o for o in objects if o.type == 'ARMATURE']
     meshes = [o for o in objects if o.type == 'MESH']
     if not check(len(arms) == 1 and meshes, f"import: {len(arms)} armatures, {len(meshes)} meshes"):
@@ -609,9 +605,10 @@ def write_pieces_obj(path, rig):
 def obj_importers():
     """Blender's own OBJ importers in this version: (label, function(path))."""
     out = []
-    if hasattr(bpy.ops.wm, "obj_import"):
+    # dir(), not hasattr(): bpy.ops gives a wrapper for any name, so hasattr() is always true.
+    if "obj_import" in dir(bpy.ops.wm):
         out.append(("wm.obj_import", lambda path: bpy.ops.wm.obj_import(filepath=path)))
-    if hasattr(bpy.ops.import_scene, "obj"):
+    if "obj" in dir(bpy.ops.import_scene):
         out.append(("import_scene.obj", lambda path: bpy.ops.import_scene.obj(filepath=path)))
     return out
 

@@ -94,6 +94,22 @@ class TestRigs(unittest.TestCase):
             assert_close(self, autorig.load_rig(path).skeleton(), skeleton)
         assert_close(self, autorig.rig_from_skeleton(skeleton).skeleton(), skeleton)
 
+    def test_chain_end_markers(self):
+        """A template's chain end markers are leaves a module made (the fingers' and toes' ends),
+        the same when the skeleton is read back; a rig from bare joints has none."""
+        rig = brachur()
+        markers = rig.chain_end_markers
+        skeleton = rig.skeleton()
+        parents = {j["parent"] for j in skeleton["joints"]}
+        modules = {j["id"]: j["module"] for j in skeleton["joints"]}
+        self.assertGreater(len(markers), 4)
+        for m in markers:
+            self.assertNotIn(m, parents, m)
+            self.assertTrue(modules[m], m)
+        self.assertEqual(autorig.rig_from_skeleton(skeleton).chain_end_markers, markers)
+        joints = autorig.rig_from_joints(["root", "tip"], [None, 0], [[0, 0, 0], [0, 1, 0]])
+        self.assertEqual(joints.chain_end_markers, [])
+
     def test_joints_from_python_match_an_imported_skeleton(self):
         models = support.shared_models(".glb")
         if not models:
