@@ -476,18 +476,11 @@ void parse_sparse(const Document& d, const Fields& f, const json& s, const std::
 
 // The elements an accessor declares must lie in the bytes of its bufferView, checked before
 // anything is allocated for them: a count of 2^31 in a small file is an Error here, not a 24 GB
-// allocation later. An accessor without a bufferView (zeros, then sparse values) holds no bytes
-// at all, so its count has a limit of its own.
+// allocation later. An accessor without a bufferView holds no bytes at all: its count is checked
+// once the meshes are read (check_counts_without_data).
 void check_declared_count(const Document& d, const Fields& f, const Accessor& acc,
                           const std::string& where) {
-  if (acc.count == 0) return;
-  if (acc.buffer_view < 0) {
-    if (acc.count > max_elements_without_data)
-      f.fail(where + "/count", "an accessor without a bufferView may have at most " +
-                                   std::to_string(max_elements_without_data) + " elements, not " +
-                                   std::to_string(acc.count));
-    return;
-  }
+  if (acc.count == 0 || acc.buffer_view < 0) return;
   const BufferView& view = d.buffer_views[acc.buffer_view];
   const std::size_t element = acc.components * component_size(acc.component_type);
   const std::size_t stride = std::max(view.byte_stride ? view.byte_stride : element, element);
@@ -582,6 +575,44 @@ std::vector<int> node_list(const Fields& f, const json& parent, const char* key,
   return out;
 }
 
+// An accessor without a bufferView is zeros, then its sparse values, and nothing in the file bounds
+// what its count would cost: at most max_elements_without_data. The accessors of a Draco
+// primitive have no bufferView either, but their elements are the stream's, and decoding checks
+// their counts against it: they have no such limit, so long as nothing else reads them (another
+// primitive or a skin would read the zeros).
+void check_counts_without_data(const Document& d, const Fields& f) {
+  std::vector<char> draco_only(d.accessors.size(), 0);
+  auto each_accessor = [](const Primitive& p, const auto& visit) {
+    for (const auto& [name, index] : p.attributes) visit(index);
+    visit(p.indices);
+  };
+  auto in_range = [&](int index) {
+    return index >= 0 && static_cast<std::size_t>(index) < d.accessors.size();
+  };
+  for (const auto& primitives : d.meshes)
+    for (const Primitive& p : primitives)
+      if (p.compressed)
+        each_accessor(p, [&](int index) {
+          if (in_range(index)) draco_only[index] = 1;
+        });
+  for (const auto& primitives : d.meshes)
+    for (const Primitive& p : primitives)
+      if (!p.compressed)
+        each_accessor(p, [&](int index) {
+          if (in_range(index)) draco_only[index] = 0;
+        });
+  for (const Skin& skin : d.skins)
+    if (in_range(skin.inverse_bind_matrices)) draco_only[skin.inverse_bind_matrices] = 0;
+  for (std::size_t i = 0; i < d.accessors.size(); ++i) {
+    const Accessor& acc = d.accessors[i];
+    if (acc.buffer_view >= 0 || draco_only[i] || acc.count <= max_elements_without_data) continue;
+    f.fail(pointer("accessors", i) + "/count",
+           "an accessor without a bufferView may have at most " +
+               std::to_string(max_elements_without_data) + " elements, not " +
+               std::to_string(acc.count));
+  }
+}
+
 void load_skins(Document& d, const Fields& f, std::size_t node_count) {
   const json& skins = f.array(d.doc, "skins", "");
   for (std::size_t s = 0; s < skins.size(); ++s) {
@@ -640,6 +671,7 @@ std::unique_ptr<Document> load_document(const std::string& path) {
   // The nodes array is checked before the skins, which name nodes, are read.
   const json& nodes = f.array(d.doc, "nodes", "");
   load_skins(d, f, nodes.size());
+  check_counts_without_data(d, f);
   load_nodes(d, f, nodes);
   return owner;
 }

@@ -123,7 +123,8 @@ std::vector<std::vector<char>> skinned_triangle_flags(const Document& doc);
 
 // The most elements an accessor without a bufferView may declare: it holds no bytes (its
 // elements are zeros, then sparse values), so nothing in the file bounds what it would cost
-// (docs/architecture.md, "Input limits").
+// (docs/architecture.md, "Input limits"). Not the accessors only a Draco primitive fills: their
+// counts are checked against its stream.
 constexpr std::size_t max_elements_without_data = std::size_t{1} << 20;
 
 // Reads and checks a .glb or .gltf file: the container, the JSON, and the tables above (indices

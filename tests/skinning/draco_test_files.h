@@ -1,8 +1,9 @@
 // Draco-compressed glTF fixtures (KHR_draco_mesh_compression) for the tests, made here with the
 // Draco encoder library from a small skinned mesh, and the same mesh uncompressed to compare with.
-// The mesh: a 3 x 6 grid of vertices in the x-y plane (10 triangle pairs), skinned to the
-// two_bones() joints "root" (at the origin) and "tip" (at y = 1) of gltf_test_builder.h: the rows
-// below y = 1 on root, the rows above on tip, the row at y = 1 blended half and half.
+// The mesh: a 3 x 6 grid of vertices in the x-y plane (10 triangle pairs; other sizes on request),
+// skinned to the two_bones() joints "root" (at the origin) and "tip" (at y = 1) of
+// gltf_test_builder.h: the rows below y = 1 on root, the rows above on tip, the rows at y = 0.8
+// and 1.2 blended.
 #pragma once
 
 #include <cstdint>
@@ -23,9 +24,8 @@ struct GridMesh {
   std::size_t vertices() const { return positions.size() / 3; }
 };
 
-inline GridMesh grid_mesh() {
+inline GridMesh grid_mesh(int columns = 3, int rows = 6) {
   GridMesh g;
-  const int columns = 3, rows = 6;
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < columns; ++c) {
       const float y = 0.4f * static_cast<float>(r);

@@ -164,6 +164,42 @@ TEST(GltfDraco, AStreamThatDoesNotMatchItsAccessorsIsAnError) {
   EXPECT_NE(std::string(e.what()).find("no attribute 77"), std::string::npos) << e.what();
 }
 
+TEST(GltfDraco, AccessorsTheStreamFillsHaveNoLimitOfAccessorsWithoutData) {
+  // A Draco primitive's accessors have no bufferView (the stream holds their data), so the limit
+  // of accessors that stay zeros (2^20 elements) is not theirs: 600 x 600 vertices make 2,152,806
+  // indices, and they read.
+  const GridMesh g = grid_mesh(600, 600);
+  ASSERT_GT(g.indices.size(), std::size_t{1} << 20);
+  const SkinnedFile draco = read_skinned_gltf(write("big_grid_draco.glb", grid_glb(g, true)));
+  EXPECT_EQ(draco.mesh.positions.size(), g.vertices());
+  EXPECT_EQ(draco.mesh.face_vertices.size(), g.indices.size());
+  EXPECT_EQ(draco.mesh.positions.back(),
+            autorig::Vec3f(g.positions[g.positions.size() - 3], g.positions[g.positions.size() - 2],
+                           g.positions.back()));
+
+  // Their counts are checked against the stream's instead.
+  const GridMesh small = grid_mesh();
+  Builder b = grid_glb(small, true);
+  json& attributes = b.doc["meshes"][0]["primitives"][0]["attributes"];
+  b.doc["accessors"][attributes["NORMAL"].get<int>()]["count"] = (1u << 20) + 1;
+  const Error e = read_error(write("draco_huge_count.glb", b));
+  EXPECT_EQ(e.pointer(), kDracoPlace + "/attributes/NORMAL");
+  EXPECT_NE(std::string(e.what()).find("the Draco stream has 18 vertices, accessor"),
+            std::string::npos)
+      << e.what();
+
+  // An accessor the stream fills that an uncompressed primitive also reads would be zeros there:
+  // it keeps the limit.
+  const int normal = attributes["NORMAL"].get<int>();
+  json plain = b.doc["meshes"][0]["primitives"][0];
+  plain.erase("extensions");
+  b.doc["meshes"][0]["primitives"].push_back(plain);
+  const Error shared = read_error(write("draco_shared_huge_count.glb", b));
+  EXPECT_EQ(shared.pointer(), "/accessors/" + std::to_string(normal) + "/count") << shared.what();
+  EXPECT_NE(std::string(shared.what()).find("may have at most 1048576 elements"), std::string::npos)
+      << shared.what();
+}
+
 TEST(GltfDraco, TheReskinnedFileIsUncompressedAndReadsBackAsTheInput) {
   const GridMesh g = grid_mesh();
   DracoOptions quantised;
