@@ -413,7 +413,9 @@ TEST(TwoRunsAtOnce, LeaveOneRunsOutputsWhole) {
   ASSERT_TRUE(wait_stopped(a, status)) << read_file(dir / "a.stderr");
   Child b = spawn(rig_args(dir, "b.obj"), {}, dir, "b");
   int b_status = 0;
-  const bool b_ended = ended_within(b, 0.3, b_status);  // it waits for A's commit to end
+  // B waits for A's commit to end. The window must be long enough for B to run whole: were the
+  // folder not locked, B would commit inside it, beside A's half, and the check below would fail.
+  const bool b_ended = ended_within(b, 3.0, b_status);
   ::kill(a.pid, SIGCONT);
   status = wait_end(a);
   if (!b_ended) b_status = wait_end(b);
