@@ -581,31 +581,22 @@ std::vector<int> node_list(const Fields& f, const json& parent, const char* key,
 // their counts against it: they have no such limit, so long as nothing else reads them (another
 // primitive or a skin would read the zeros).
 void check_counts_without_data(const Document& d, const Fields& f) {
-  std::vector<char> draco_only(d.accessors.size(), 0);
-  auto each_accessor = [](const Primitive& p, const auto& visit) {
-    for (const auto& [name, index] : p.attributes) visit(index);
-    visit(p.indices);
-  };
-  auto in_range = [&](int index) {
-    return index >= 0 && static_cast<std::size_t>(index) < d.accessors.size();
+  // Per accessor: 1 where a Draco primitive fills it, 2 where something else reads it (it wins).
+  // The indices were checked to exist (check_accessor); -1 is none.
+  std::vector<char> use(d.accessors.size(), 0);
+  auto mark = [&](int index, char how) {
+    if (index >= 0) use[index] = std::max(use[index], how);
   };
   for (const auto& primitives : d.meshes)
-    for (const Primitive& p : primitives)
-      if (p.compressed)
-        each_accessor(p, [&](int index) {
-          if (in_range(index)) draco_only[index] = 1;
-        });
-  for (const auto& primitives : d.meshes)
-    for (const Primitive& p : primitives)
-      if (!p.compressed)
-        each_accessor(p, [&](int index) {
-          if (in_range(index)) draco_only[index] = 0;
-        });
-  for (const Skin& skin : d.skins)
-    if (in_range(skin.inverse_bind_matrices)) draco_only[skin.inverse_bind_matrices] = 0;
+    for (const Primitive& p : primitives) {
+      const char how = p.compressed ? 1 : 2;
+      for (const auto& attribute : p.attributes) mark(attribute.second, how);
+      mark(p.indices, how);
+    }
+  for (const Skin& skin : d.skins) mark(skin.inverse_bind_matrices, 2);
   for (std::size_t i = 0; i < d.accessors.size(); ++i) {
     const Accessor& acc = d.accessors[i];
-    if (acc.buffer_view >= 0 || draco_only[i] || acc.count <= max_elements_without_data) continue;
+    if (acc.buffer_view >= 0 || use[i] == 1 || acc.count <= max_elements_without_data) continue;
     f.fail(pointer("accessors", i) + "/count",
            "an accessor without a bufferView may have at most " +
                std::to_string(max_elements_without_data) + " elements, not " +
