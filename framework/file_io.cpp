@@ -136,7 +136,7 @@ std::vector<std::pair<fs::path, OwnName>> own_files(const fs::path& folder,
 // ---- the temporaries SIGINT, SIGTERM and SIGHUP remove ----------------------------------------
 // A fixed list in static memory, so that the handler needs no allocation and no lock: a slot is
 // claimed (free -> filling), its path copied, then published (ready); the handler only reads ready
-// slots and only calls unlink and raise, which are async-signal-safe.
+// slots and atomics, and only calls unlink, sigaction and raise, which are async-signal-safe.
 
 constexpr int slot_count = 64;
 constexpr std::size_t slot_bytes = 4096;
@@ -148,14 +148,48 @@ struct Slot {
 static_assert(std::atomic<int>::is_always_lock_free);
 Slot slots[slot_count];
 
+// ---- holding SIGINT, SIGTERM and SIGHUP during a commit -----------------------------------------
+// A commit or a roll-back (a few renames) is not cut short by these signals: one that arrives
+// meanwhile waits, and ends the process when the last hold is let go. A signal mask cannot do
+// this: a signal sent to the process goes to any thread that does not block it (OpenBLAS keeps
+// worker threads, say), whose handler would then run beside the commit. So the handler reads one
+// process-wide word instead: how many holds there are, the signal waiting, and whether the process
+// is dying.
+
+constexpr unsigned hold_count_mask = 0xffffu;
+constexpr unsigned waiting_shift = 16;  // the signal waiting, in bits 16-23 (0: none)
+constexpr unsigned dying_bit = 1u << 31;
+std::atomic<unsigned> hold_state{0};
+static_assert(std::atomic<unsigned>::is_always_lock_free);
+
+// Removes the temporaries, then ends the process by `signal` with its default action. In a handler
+// the signal is blocked until the handler returns, and then kills; elsewhere it kills at once.
 void remove_temporaries_and_die(int signal) {
   const int saved = errno;
   for (Slot& slot : slots)
     if (slot.state.load() == slot_ready) ::unlink(slot.path);
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  sigemptyset(&default_action.sa_mask);
+  ::sigaction(signal, &default_action, nullptr);
   errno = saved;
-  // The handler was installed with SA_RESETHAND: the signal, blocked while the handler runs, is
-  // delivered again with its default action once it returns, and the process dies of it.
   ::raise(signal);
+}
+
+void on_signal(int signal) {
+  unsigned state = hold_state.load();
+  for (;;) {
+    if ((state & dying_bit) != 0) return;  // another thread is ending the process
+    if ((state & hold_count_mask) == 0) {
+      if (hold_state.compare_exchange_weak(state, dying_bit))
+        return remove_temporaries_and_die(signal);
+    } else {
+      const bool one_waits = (state >> waiting_shift & 0xffu) != 0;
+      const unsigned next =
+          one_waits ? state : state | static_cast<unsigned>(signal) << waiting_shift;
+      if (hold_state.compare_exchange_weak(state, next)) return;
+    }
+  }
 }
 
 // Installed once, and only for a signal whose action is still the default: a program that handles
@@ -168,13 +202,41 @@ void install_signal_handlers() {
       if (::sigaction(signal, nullptr, &old) != 0) continue;
       if ((old.sa_flags & SA_SIGINFO) != 0 || old.sa_handler != SIG_DFL) continue;
       struct sigaction action {};
-      action.sa_handler = remove_temporaries_and_die;
+      action.sa_handler = on_signal;
       sigemptyset(&action.sa_mask);
-      action.sa_flags = SA_RESETHAND;
+      action.sa_flags = SA_RESTART;  // a held signal returns from the handler: resume what it cut
       ::sigaction(signal, &action, nullptr);
     }
   });
 }
+
+// While one lives, the three signals wait (in every thread); the last one let go delivers the
+// signal that waited, if any.
+class SignalsHeld {
+ public:
+  SignalsHeld() {
+    unsigned state = hold_state.load();
+    for (;;) {
+      if ((state & dying_bit) != 0)
+        for (;;) ::pause();  // a handler on another thread is ending the process
+      if (hold_state.compare_exchange_weak(state, state + 1)) return;
+    }
+  }
+  ~SignalsHeld() {
+    unsigned state = hold_state.load();
+    for (;;) {
+      const int waiting = static_cast<int>(state >> waiting_shift & 0xffu);
+      const bool last = (state & hold_count_mask) == 1;
+      const unsigned next = last && waiting != 0 ? dying_bit : state - 1;
+      if (hold_state.compare_exchange_weak(state, next)) {
+        if (next == dying_bit) remove_temporaries_and_die(waiting);
+        return;
+      }
+    }
+  }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+};
 
 // Returns the slot, or -1 when the list is full (that temporary is then left to the next run).
 int register_temporary(const std::string& path) {
@@ -194,24 +256,6 @@ void unregister_temporary(int& slot) {
   if (slot >= 0) slots[slot].state.store(slot_free);
   slot = -1;
 }
-
-// SIGINT, SIGTERM and SIGHUP wait while a commit or a recovery runs (a few renames): the commit
-// finishes, then the signal ends the process.
-class SignalsHeld {
- public:
-  SignalsHeld() {
-    sigset_t set;
-    sigemptyset(&set);
-    for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, signal);
-    ::pthread_sigmask(SIG_BLOCK, &set, &old_);
-  }
-  ~SignalsHeld() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
-  SignalsHeld(const SignalsHeld&) = delete;
-  SignalsHeld& operator=(const SignalsHeld&) = delete;
-
- private:
-  sigset_t old_;
-};
 
 // ---- folder locks -----------------------------------------------------------------------------
 // A commit holds an exclusive flock on each of its target folders, from its journal to its last
@@ -372,6 +416,7 @@ void roll_back_journal(const fs::path& path) {
   for (const JournalEntry& e : journal.entries) folders.push_back(fs::path(e.target).parent_path());
   FolderLocks locks(folders);
   if (!locks.all_held() || !read_own_file(path, again) || again != text) return;
+  SignalsHeld held;
   roll_back(journal);
 }
 
@@ -603,8 +648,9 @@ class Commit {
     }
     const std::vector<fs::path> folders = target_folders();
     test_hook(-1);
-    SignalsHeld held;
+    // A signal while this waits for another process's commit ends the run at once.
     const std::unique_ptr<FolderLocks> locks = lock_for_commit(folders);
+    SignalsHeld held;
     if (files_.size() > 1) {  // one file needs no journal: its rename is all or nothing
       write_journals(folders);
       keep_backups();
@@ -724,7 +770,6 @@ void commit_together(const std::vector<StagedFile*>& files) {
 void recover_interrupted_writes(const std::string& folder_name) {
   std::error_code ec;
   const fs::path folder = fs::absolute(folder_name.empty() ? "." : folder_name, ec);
-  SignalsHeld held;
   for (const auto& [journal, own] : own_files(folder, {Kind::journal})) roll_back_journal(journal);
   const FolderLocks lock({folder});
   if (!lock.all_held()) return;

@@ -10,7 +10,8 @@
 //   locked (flock) while its process lives;
 // - SIGINT, SIGTERM and SIGHUP remove the temporaries before the process dies of the signal (the
 //   handlers are installed with the first StagedFile, only where the signal has its default
-//   action);
+//   action); one that comes during a commit's renames waits for the commit to finish, whichever
+//   thread takes it;
 // - after a SIGKILL, the next run that writes beside them removes the temporaries of dead
 //   processes;
 // - several outputs of one run are committed as a set (commit_together): a run that fails or is

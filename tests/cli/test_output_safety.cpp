@@ -7,6 +7,7 @@
 // AUTORIG_TEST_STOP_AFTER_RENAMES (framework/file_io.cpp).
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -350,11 +352,32 @@ TEST(KilledMidCommit, ANewRunOfTheSameCommandGivesTheNewSetWhole) {
 
 // ---- signals ----------------------------------------------------------------------------------
 
-class Interrupted : public ::testing::TestWithParam<int> {};
+// A signal sent to the process goes to any of its threads that does not block it (the CLI has more
+// than one where OpenBLAS keeps workers); one sent with tgkill goes to its main thread.
+enum class SentTo { main_thread, process };
+
+void send(const Child& child, int signal, SentTo to) {
+  if (to == SentTo::main_thread)
+    ::syscall(SYS_tgkill, child.pid, child.pid, signal);
+  else
+    ::kill(child.pid, signal);
+}
+
+std::string signal_case_name(const ::testing::TestParamInfo<std::tuple<int, SentTo>>& info) {
+  const int signal = std::get<0>(info.param);
+  const std::string name = signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "SIGHUP";
+  return name +
+         (std::get<1>(info.param) == SentTo::main_thread ? "_ToTheMainThread" : "_ToTheProcess");
+}
+
+class Interrupted : public ::testing::TestWithParam<std::tuple<int, SentTo>> {};
 
 // Stopped once its three outputs are staged (their temporaries written), then sent the signal:
-// it dies of it, leaving the old outputs and no temporary.
+// it dies of it, leaving no temporary and a whole set. Sent to the main thread, which handles it
+// before the commit begins, the set is the old one; sent to the process, another thread may take
+// it while the main thread has begun the commit, which then finishes: the old set or the new one.
 TEST_P(Interrupted, RemovesItsTemporaries) {
+  const auto [signal, to] = GetParam();
   const fs::path dir = fresh_test_dir();
   write_bytes(dir / "mesh.obj", two_cubes_obj(0));
   write_old_outputs(dir);
@@ -364,15 +387,45 @@ TEST_P(Interrupted, RemovesItsTemporaries) {
   int status = 0;
   ASSERT_TRUE(wait_stopped(child, status)) << "did not stop: " << read_file(dir / "rig.stderr");
   EXPECT_EQ(leftovers(dir).size(), 3u) << "three temporaries staged";
-  ::kill(child.pid, GetParam());
+  send(child, signal, to);
   ::kill(child.pid, SIGCONT);
   status = wait_end(child);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == GetParam()) << status;
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal) << status;
   EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir).front();
-  EXPECT_EQ(read_outputs(dir), old);
+  const auto now = read_outputs(dir);
+  if (to == SentTo::main_thread || now == old) {
+    EXPECT_EQ(now, old);
+  } else {
+    for (const auto& [name, bytes] : now) EXPECT_NE(bytes, old.at(name)) << name << ": a mixed set";
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(BySignal, Interrupted, ::testing::Values(SIGINT, SIGTERM, SIGHUP));
+// Stopped in the middle of its commit (one of three outputs renamed into place), then sent the
+// signal: the commit finishes first, whichever thread takes the signal, and the process then dies
+// of it, leaving the new set whole and no temporary, backup or journal.
+TEST_P(Interrupted, DuringTheCommitWaitsForItsEnd) {
+  const auto [signal, to] = GetParam();
+  const fs::path dir = fresh_test_dir();
+  write_bytes(dir / "mesh.obj", two_cubes_obj(0));
+  write_old_outputs(dir);
+  const auto old = read_outputs(dir);
+  Child child =
+      spawn(rig_args(dir, "mesh.obj"), {{"AUTORIG_TEST_STOP_AFTER_RENAMES", "1"}}, dir, "rig");
+  int status = 0;
+  ASSERT_TRUE(wait_stopped(child, status)) << "did not stop: " << read_file(dir / "rig.stderr");
+  send(child, signal, to);
+  ::kill(child.pid, SIGCONT);
+  status = wait_end(child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal) << status;
+  EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir).front();
+  for (const auto& [name, bytes] : read_outputs(dir)) EXPECT_NE(bytes, old.at(name)) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(BySignal, Interrupted,
+                         ::testing::Combine(::testing::Values(SIGINT, SIGTERM, SIGHUP),
+                                            ::testing::Values(SentTo::main_thread,
+                                                              SentTo::process)),
+                         signal_case_name);
 
 TEST(Interrupted, ATemporaryOfADeadRunIsRemovedByTheNextRun) {
   const fs::path dir = fresh_test_dir();
