@@ -3,6 +3,10 @@
 // double is named, and arrays and objects nested deeper than max_json_depth are refused before
 // anything recursive (a copy, a dump, a comparison) could run out of stack on them. Templates,
 // guides, skeleton files, overrides and glTF documents are all read through it.
+//
+// JSON written for a user goes through json_text: a string that is not UTF-8 (a file name of
+// other bytes, an FBX joint name) is written with U+FFFD in place of its bad bytes instead of
+// ending the run.
 #pragma once
 
 #include <string>
@@ -28,5 +32,12 @@ void check_json_depth(std::string_view text, const std::string& file);
 // at the line:column of the literal in `text`; `what` opens the message ("invalid JSON").
 Error number_too_large(const nlohmann::json::out_of_range& e, std::string_view text,
                        const std::string& file, const std::string& what);
+
+// `value` as text, `indent` spaces a level (-1: one line), bytes that are not UTF-8 replaced by
+// U+FFFD. No newline is added.
+template <class Json>
+std::string json_text(const Json& value, int indent) {
+  return value.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
 
 }  // namespace autorig

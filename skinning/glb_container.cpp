@@ -7,6 +7,7 @@
 #include <string>
 
 #include "framework/error.h"
+#include "framework/json_file.h"
 
 namespace autorig::gltf_detail {
 
@@ -31,7 +32,7 @@ void put_u32(unsigned char* out, std::uint32_t v) {
 }  // namespace
 
 void write_glb(StagedFile& file, const json& document, const BinaryChunk& bin) {
-  std::string text = document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string text = json_text(document, -1);
   text.append((4 - text.size() % 4) % 4, ' ');
   const std::uint64_t bin_padded = (static_cast<std::uint64_t>(bin.size()) + 3) & ~std::uint64_t{3};
   const std::uint64_t total = 12 + 8 + text.size() + (bin.size() ? 8 + bin_padded : 0);

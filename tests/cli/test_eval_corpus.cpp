@@ -239,6 +239,45 @@ TEST(EvalCorpus, TakesSeveralFoldersAndRefusesWhatIsNoFolder) {
   EXPECT_EQ(both.exit_code, 1) << both.err;
 }
 
+// The total line names the mode where it is not the default, and the JSON always does.
+TEST(EvalCorpus, TheTotalNamesAModeThatIsNotTheDefault) {
+  const fs::path dir = fresh_test_dir();
+  const fs::path corpus = make_corpus(dir);
+  fs::remove(corpus / "broken.glb");
+  CliRun smooth = run_cli({"eval", "--corpus", corpus.string(), "--mode", "smooth"}, dir);
+  ASSERT_EQ(smooth.exit_code, 0) << smooth.err;
+  EXPECT_NE(smooth.out.find(", mode smooth, 3 files): shells 6 "), std::string::npos) << smooth.out;
+  CliRun plain = run_cli({"eval", "--corpus", corpus.string()}, dir);
+  EXPECT_EQ(plain.out.find(", mode "), std::string::npos) << plain.out;
+  CliRun json_run =
+      run_cli({"eval", "--corpus", corpus.string(), "--mode", "rigid", "--json"}, dir);
+  ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
+  EXPECT_EQ(json::parse(json_run.out).at("total").at("mode"), "rigid");
+}
+
+// A file whose name is not UTF-8 (a byte 0xFF in it) is named in every JSON output with U+FFFD in
+// place of the bad byte, where the run once ended in an internal error.
+TEST(EvalCorpus, AFileNameThatIsNotUtf8IsWrittenWithAReplacementCharacter) {
+  const fs::path dir = fresh_test_dir();
+  const fs::path corpus = dir / "corpus";
+  fs::create_directories(corpus);
+  const fs::path odd = corpus / "odd\xFFname.glb";
+  write_file(odd, boxes_file({lower, upper}).glb());
+  const std::string replaced = "odd\xEF\xBF\xBDname.glb";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"eval", odd.string(), "--json"},
+        std::vector<std::string>{"eval", "--corpus", corpus.string(), "--json"}}) {
+    CliRun run = run_cli(args, dir);
+    ASSERT_EQ(run.exit_code, 0) << args[1] << ": " << run.err;
+    EXPECT_NE(json::parse(run.out).dump().find(replaced), std::string::npos) << run.out;
+  }
+  const fs::path report = dir / "report.json";
+  CliRun skin = run_cli(
+      {"skin", odd.string(), "-o", (dir / "out.glb").string(), "--report", report.string()}, dir);
+  ASSERT_EQ(skin.exit_code, 0) << skin.err;
+  EXPECT_NE(read_file(report).find(replaced), std::string::npos) << read_file(report);
+}
+
 // ---- weights that are not finite numbers
 
 // The two boxes, vertices 9 and 10 of the upper box with NaN weights.

@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "framework/json_file.h"
 #include "skinning/skin_report.h"
 
 namespace autorig::cli {
@@ -171,7 +172,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
   }
   out["wrong_shells"] = std::move(wrong);
   out["flagged_shells"] = std::move(flagged);
-  return out.dump(2) + "\n";
+  return json_text(out, 2) + "\n";
 }
 
 int run_eval(const EvalArgs& args) {

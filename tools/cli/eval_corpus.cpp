@@ -16,6 +16,7 @@
 #include "cli/command.h"
 #include "cli/eval.h"
 #include "framework/error.h"
+#include "framework/json_file.h"
 #include "skinning/pipeline.h"
 
 namespace autorig::cli {
@@ -201,9 +202,14 @@ nlohmann::ordered_json share(std::size_t part, std::size_t whole) {
   return static_cast<double>(part) / static_cast<double>(whole);
 }
 
-nlohmann::ordered_json totals_json(const std::string& strategy, const Totals& t) {
+const char* mode_name(SkinMode mode) {
+  return mode == SkinMode::rigid ? "rigid" : mode == SkinMode::smooth ? "smooth" : "auto";
+}
+
+nlohmann::ordered_json totals_json(const std::string& strategy, SkinMode mode, const Totals& t) {
   nlohmann::ordered_json out;
   out["strategy"] = strategy;
+  out["mode"] = mode_name(mode);
   out["files"] = t.files;
   out["failed"] = t.failed;
   add_summary_json(out, t.sum);
@@ -217,7 +223,8 @@ nlohmann::ordered_json totals_json(const std::string& strategy, const Totals& t)
   return out;
 }
 
-std::string corpus_json(const std::string& strategy, const std::vector<FileScore>& files) {
+std::string corpus_json(const std::string& strategy, SkinMode mode,
+                        const std::vector<FileScore>& files) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const FileScore& f : files) {
     nlohmann::ordered_json j;
@@ -241,9 +248,9 @@ std::string corpus_json(const std::string& strategy, const std::vector<FileScore
                      {"share", share(bin.right, bin.shells)}});
   nlohmann::ordered_json out;
   out["files"] = std::move(list);
-  out["total"] = totals_json(strategy, totals(files));
+  out["total"] = totals_json(strategy, mode, totals(files));
   out["calibration"] = std::move(table);
-  return out.dump(2) + "\n";
+  return json_text(out, 2) + "\n";
 }
 
 }  // namespace
@@ -254,7 +261,10 @@ int run_eval_corpus(const std::vector<std::string>& folders, const StrategyArgs&
   std::vector<FileScore> files;
   for (const fs::path& path : paths) files.push_back(score_one(path, strategy));
   const std::string name = strategy.strategy.empty() ? default_rigid_strategy() : strategy.strategy;
-  print(json ? corpus_json(name, files) : corpus_text(name, files));
+  // The total line names the strategy, and the mode where it is not the default.
+  const std::string label =
+      strategy.mode == SkinMode::automatic ? name : name + ", mode " + mode_name(strategy.mode);
+  print(json ? corpus_json(name, strategy.mode, files) : corpus_text(label, files));
   const Totals t = totals(files);
   if (t.failed == 0) return exit_ok;
   std::cerr << "autorig: error: " << t.failed << " of " << t.files

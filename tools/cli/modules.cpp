@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "framework/json_file.h"
 #include "framework/registry.h"
 
 namespace autorig::cli {
@@ -116,7 +117,7 @@ std::string modules_json(const std::vector<const ModuleType*>& types) {
   }
   nlohmann::ordered_json doc;
   doc["modules"] = std::move(list);
-  return doc.dump(2) + "\n";
+  return json_text(doc, 2) + "\n";
 }
 
 int run_modules(const ModulesArgs& args) {

@@ -5,6 +5,7 @@
 
 #include "cli/command.h"
 #include "cli/output_paths.h"
+#include "framework/json_file.h"
 #include "framework/schema.h"
 
 namespace autorig::cli {
@@ -16,7 +17,7 @@ struct SchemaArgs {
 
 int run_schema(const SchemaArgs& args) {
   check_output_paths({}, {{"--output", args.output_path}});
-  write_output(args.output_path, rig_template_schema().dump(2) + "\n");
+  write_output(args.output_path, json_text(rig_template_schema(), 2) + "\n");
   return exit_ok;
 }
 

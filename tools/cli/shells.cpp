@@ -10,6 +10,7 @@
 
 #include "cli/command.h"
 #include "cli/skin_stage.h"
+#include "framework/json_file.h"
 
 namespace autorig::cli {
 namespace {
@@ -83,7 +84,7 @@ int run_shells(const ShellsArgs& args) {
         list.push_back({{"min", b.low}, {"max", b.high}, {"shells", b.count}});
       out["histogram"] = std::move(list);
     }
-    print(out.dump(2) + "\n");
+    print(json_text(out, 2) + "\n");
     return exit_ok;
   }
 

@@ -19,6 +19,7 @@
 #include "cli/command.h"
 #include "cli/output_paths.h"
 #include "cli/skin_stage.h"
+#include "framework/json_file.h"
 #include "framework/skeleton_json.h"
 #include "skinning/maya_weights.h"
 #include "skinning/mesh_fit.h"
@@ -32,14 +33,15 @@ struct SkinArgs {
   RigAndMeshArgs rig;      // --rig, --mesh, --guides and the outputs
 };
 
-std::string json_text(const nlohmann::ordered_json& json) {
-  return json.dump(2) + "\n";
+// A JSON file: two-space indents, a newline at the end.
+std::string json_file_text(const nlohmann::ordered_json& json) {
+  return json_text(json, 2) + "\n";
 }
 
 std::string report_text(const Mesh& mesh, const Rig& rig, const SkinResult& result) {
   const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
-  return json_text(shell_report_to_json(input, result.assignments, result.strategy,
-                                        result.deform.left_out, result.treatments));
+  return json_file_text(shell_report_to_json(input, result.assignments, result.strategy,
+                                             result.deform.left_out, result.treatments));
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
@@ -69,7 +71,7 @@ bool add_weights_output(OutputSet& outputs,
                         const RigAndMeshArgs& a, const Mesh& mesh, const Skeleton& skeleton,
                         const Weights& weights) {
   if (has_extension(a.output_path, ".json")) {
-    outputs.add_text(a.output_path, json_text(weights_to_json(skeleton, weights)));
+    outputs.add_text(a.output_path, json_file_text(weights_to_json(skeleton, weights)));
     written.emplace_back("weights", a.output_path);
     return true;
   }
