@@ -370,33 +370,50 @@ std::string signal_case_name(const ::testing::TestParamInfo<std::tuple<int, Sent
          (std::get<1>(info.param) == SentTo::main_thread ? "_ToTheMainThread" : "_ToTheProcess");
 }
 
-class Interrupted : public ::testing::TestWithParam<std::tuple<int, SentTo>> {};
+class Interrupted : public ::testing::TestWithParam<std::tuple<int, SentTo>> {
+ protected:
+  // Writes the old outputs and the mesh into `dir_`, starts `rig` stopped by the hook at
+  // `stop_at` renames (-1: all staged, none renamed), calls `while_stopped`, then sends the test's
+  // signal and lets the process go on. Returns its wait status (-1 when it did not stop).
+  template <class WhileStopped>
+  int signalled_at(int stop_at, WhileStopped while_stopped) {
+    write_bytes(dir_ / "mesh.obj", two_cubes_obj(0));
+    write_old_outputs(dir_);
+    old_ = read_outputs(dir_);
+    Child child =
+        spawn(rig_args(dir_, "mesh.obj"),
+              {{"AUTORIG_TEST_STOP_AFTER_RENAMES", std::to_string(stop_at)}}, dir_, "rig");
+    int status = 0;
+    if (!wait_stopped(child, status)) return -1;
+    while_stopped();
+    send(child, std::get<0>(GetParam()), std::get<1>(GetParam()));
+    ::kill(child.pid, SIGCONT);
+    return wait_end(child);
+  }
+  bool died_of_the_signal(int status) const {
+    return status != -1 && WIFSIGNALED(status) && WTERMSIG(status) == std::get<0>(GetParam());
+  }
+
+  const fs::path dir_ = fresh_test_dir();
+  std::map<std::string, std::string> old_;
+};
 
 // Stopped once its three outputs are staged (their temporaries written), then sent the signal:
 // it dies of it, leaving no temporary and a whole set. Sent to the main thread, which handles it
 // before the commit begins, the set is the old one; sent to the process, another thread may take
 // it while the main thread has begun the commit, which then finishes: the old set or the new one.
 TEST_P(Interrupted, RemovesItsTemporaries) {
-  const auto [signal, to] = GetParam();
-  const fs::path dir = fresh_test_dir();
-  write_bytes(dir / "mesh.obj", two_cubes_obj(0));
-  write_old_outputs(dir);
-  const auto old = read_outputs(dir);
-  Child child =
-      spawn(rig_args(dir, "mesh.obj"), {{"AUTORIG_TEST_STOP_AFTER_RENAMES", "-1"}}, dir, "rig");
-  int status = 0;
-  ASSERT_TRUE(wait_stopped(child, status)) << "did not stop: " << read_file(dir / "rig.stderr");
-  EXPECT_EQ(leftovers(dir).size(), 3u) << "three temporaries staged";
-  send(child, signal, to);
-  ::kill(child.pid, SIGCONT);
-  status = wait_end(child);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal) << status;
-  EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir).front();
-  const auto now = read_outputs(dir);
-  if (to == SentTo::main_thread || now == old) {
-    EXPECT_EQ(now, old);
+  const int status = signalled_at(
+      -1, [&] { EXPECT_EQ(leftovers(dir_).size(), 3u) << "three temporaries staged"; });
+  ASSERT_NE(status, -1) << "did not stop: " << read_file(dir_ / "rig.stderr");
+  EXPECT_TRUE(died_of_the_signal(status)) << status;
+  EXPECT_TRUE(leftovers(dir_).empty()) << leftovers(dir_).front();
+  const auto now = read_outputs(dir_);
+  if (std::get<1>(GetParam()) == SentTo::main_thread || now == old_) {
+    EXPECT_EQ(now, old_);
   } else {
-    for (const auto& [name, bytes] : now) EXPECT_NE(bytes, old.at(name)) << name << ": a mixed set";
+    for (const auto& [name, bytes] : now)
+      EXPECT_NE(bytes, old_.at(name)) << name << ": a mixed set";
   }
 }
 
@@ -404,21 +421,11 @@ TEST_P(Interrupted, RemovesItsTemporaries) {
 // signal: the commit finishes first, whichever thread takes the signal, and the process then dies
 // of it, leaving the new set whole and no temporary, backup or journal.
 TEST_P(Interrupted, DuringTheCommitWaitsForItsEnd) {
-  const auto [signal, to] = GetParam();
-  const fs::path dir = fresh_test_dir();
-  write_bytes(dir / "mesh.obj", two_cubes_obj(0));
-  write_old_outputs(dir);
-  const auto old = read_outputs(dir);
-  Child child =
-      spawn(rig_args(dir, "mesh.obj"), {{"AUTORIG_TEST_STOP_AFTER_RENAMES", "1"}}, dir, "rig");
-  int status = 0;
-  ASSERT_TRUE(wait_stopped(child, status)) << "did not stop: " << read_file(dir / "rig.stderr");
-  send(child, signal, to);
-  ::kill(child.pid, SIGCONT);
-  status = wait_end(child);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal) << status;
-  EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir).front();
-  for (const auto& [name, bytes] : read_outputs(dir)) EXPECT_NE(bytes, old.at(name)) << name;
+  const int status = signalled_at(1, [] {});
+  ASSERT_NE(status, -1) << "did not stop: " << read_file(dir_ / "rig.stderr");
+  EXPECT_TRUE(died_of_the_signal(status)) << status;
+  EXPECT_TRUE(leftovers(dir_).empty()) << leftovers(dir_).front();
+  for (const auto& [name, bytes] : read_outputs(dir_)) EXPECT_NE(bytes, old_.at(name)) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(BySignal, Interrupted,
