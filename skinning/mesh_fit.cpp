@@ -47,6 +47,12 @@ std::string both_boxes(const Box& mesh, const Box& joints) {
   return "the mesh's box is " + describe(mesh) + ", its rig's joints span " + describe(joints);
 }
 
+// "--mesh-scale 100" for the CLI's option; "mesh_scale=100" (a string value quoted) for a keyword.
+std::string option_with(const std::string& option, const std::string& value, bool text) {
+  if (!option.ends_with('=')) return option + " " + value;
+  return option + (text ? "\"" + value + "\"" : value);
+}
+
 void check_size(const Mesh& mesh, const Box& m, const Box& s, const MeshFitCheck& check) {
   const double ratio = size(m).norm() / size(s).norm();
   if (ratio < kMeshTooBigFactor && ratio > 1.0 / kMeshTooSmallFactor) return;
@@ -55,10 +61,10 @@ void check_size(const Mesh& mesh, const Box& m, const Box& s, const MeshFitCheck
   throw Error(
       mesh.file, "",
       fmt::format("the mesh is {:.3g} times {} than its rig ({}): a mesh in other units than "
-                  "the rig? Give {} {:g} to scale it into the rig's units, or {} 1 to skin it "
-                  "as it is",
+                  "the rig? Give {} to scale it into the rig's units, or {} to skin it as it is",
                   ratio > 1 ? ratio : 1 / ratio, ratio > 1 ? "bigger" : "smaller", both_boxes(m, s),
-                  check.scale_option, fix, check.scale_option));
+                  option_with(check.scale_option, fmt::format("{:g}", fix), false),
+                  option_with(check.scale_option, "1", false)));
 }
 
 // The share of the mesh's vertices that `turn` takes outside `box`.
@@ -93,9 +99,10 @@ void check_axes(const Mesh& mesh, const Box& m, const Box& s, const MeshFitCheck
       fmt::format("the mesh lies along other axes than its rig: {:.0f}% of its vertices are "
                   "outside the box of the rig's joints (widened by {:g} of its longest side), "
                   "{:.0f}% once its {} axis is turned up ({}): a mesh with another up axis than "
-                  "the rig's +Y? Give {} {} to turn it, or {} y to skin it as it is",
+                  "the rig's +Y? Give {} to turn it, or {} to skin it as it is",
                   100 * as_is, kJointBoxMargin, 100 * best_share, best, both_boxes(m, s),
-                  check.up_option, best, check.up_option));
+                  option_with(check.up_option, best, true),
+                  option_with(check.up_option, "y", true)));
 }
 
 }  // namespace

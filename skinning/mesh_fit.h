@@ -57,6 +57,7 @@ Rig rig_in_mesh_space(const Rig& rig, const MeshPlacement& placement);
 // scale (or the up axis) has said what it is, so that check is left out.
 struct MeshFitCheck {
   bool scale = true, up = true;
+  // The options named in the messages; one ending in = is a keyword (mesh_scale=100, mesh_up="z").
   std::string scale_option = "--mesh-scale", up_option = "--mesh-up";
 };
 

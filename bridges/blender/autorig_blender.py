@@ -377,14 +377,17 @@ def world_positions(mesh_object, positions):
 
 def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None, strategy=None,
                      overrides=None, review_threshold=0.5, y_up=True, module_dir=None, mode="auto",
-                     bone_names="blender"):
+                     bone_names="blender", mesh_scale=None):
     """Skins `mesh_object` to a rig built from `template` (+ `guides`), making an armature (or
     rebuilding the one an earlier run made for this mesh), or to `armature_object`'s rest-pose bones
     (by default the armature the mesh is parented to when no template is given). `mode`: "auto" (each
     piece whole on one bone, except pieces whose skin bends at a joint, which get weights blended over
     several bones), "rigid" or "smooth". `bone_names` (template only): "blender" (.L/.R suffixes) or
-    "autorig" (the template's joint ids). Returns (armature object, autorig.SkinResult); the result's
-    unmatched_overrides lists the overrides that matched no shell."""
+    "autorig" (the template's joint ids). A mesh in other units than the template (a scene in metres,
+    a template in centimetres) is refused with the mesh_scale that fits it (100 there): give it to
+    skin the mesh at that scale, the armature then made in the mesh's units. Returns (armature
+    object, autorig.SkinResult); the result's unmatched_overrides lists the overrides that matched no
+    shell."""
     autorig = import_autorig(module_dir)
     if mesh_object is None or mesh_object.type != 'MESH':
         raise ValueError("select a mesh object")
@@ -405,10 +408,12 @@ def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None
         # The mesh in the armature's space, where the bones' rest heads are.
         to_armature = armature_object.matrix_world.inverted() @ mesh_object.matrix_world
         points = transform_points(to_armature, positions)
+    # A template given in Blender's Z-up (y_up False) is not asked about its up axis.
+    placement = {"mesh_scale": mesh_scale, "mesh_up": None if y_up else "y"} if template else {}
     result = autorig.rigid_skin(points, face_vertices, rig, strategy=strategy or None,
                                 review_threshold=review_threshold,
                                 overrides=bpy.path.abspath(overrides) if overrides else None,
-                                face_sizes=face_sizes, name=mesh_object.name, mode=mode)
+                                face_sizes=face_sizes, name=mesh_object.name, mode=mode, **placement)
     names = {n: n for n in rig.joint_names}
     vertex_weights = result.vertex_weights()
     if template:
@@ -480,6 +485,10 @@ class AutorigSettings(bpy.types.PropertyGroup):
                                 "those get weights blended over several bones"),
                ('RIGID', "Rigid", "Every piece whole on one bone"),
                ('SMOOTH', "Smooth", "Every piece blended over the bones near it")])
+    mesh_scale: FloatProperty(
+        name="Mesh scale", default=0.0, min=0.0,
+        description="The factor that takes the mesh into the template's units (100 for a scene in metres "
+                    "and a template in centimetres); 0 checks that they match")
     up_axis: EnumProperty(name="Template up axis", default='Y',
                           items=[('Y', "Y up", "Template in Y-up (glTF, OBJ): converted to Blender's Z-up"),
                                  ('Z', "Z up", "Template already in Blender's world coordinates")])
@@ -508,7 +517,8 @@ class OBJECT_OT_autorig_skin(bpy.types.Operator):
             arm, result = skin_mesh_object(
                 context.active_object, template=s.template if s.source == 'TEMPLATE' else None, guides=s.guides,
                 strategy=None if s.strategy == "DEFAULT" else s.strategy, overrides=s.overrides or None, review_threshold=s.review_threshold,
-                y_up=s.up_axis == 'Y', mode=s.mode.lower(), bone_names=s.bone_names.lower())
+                y_up=s.up_axis == 'Y', mode=s.mode.lower(), bone_names=s.bone_names.lower(),
+                mesh_scale=s.mesh_scale or None)
         except AutorigMissing as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
@@ -542,6 +552,7 @@ class VIEW3D_PT_autorig(bpy.types.Panel):
             layout.prop(s, "template")
             layout.prop(s, "guides")
             layout.prop(s, "up_axis")
+            layout.prop(s, "mesh_scale")
             layout.prop(s, "bone_names")
         layout.prop(s, "mode")
         layout.prop(s, "strategy")

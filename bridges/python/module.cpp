@@ -9,6 +9,7 @@
 // or a skinned file's meshes) or from positions and faces (lists, n-gons, or any buffer such as a
 // numpy array), always kept in the caller's vertex order and count.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -28,6 +29,7 @@
 #include "framework/skeleton_json.h"
 #include "skinning/gltf_io.h"
 #include "skinning/maya_weights.h"
+#include "skinning/mesh_fit.h"
 #include "skinning/mesh_io.h"
 #include "skinning/overrides.h"
 #include "skinning/pipeline.h"
@@ -263,7 +265,22 @@ struct DeformKeywords {
   std::optional<std::vector<std::string>> only, never;
   std::string ball_joints = "child";
   std::string mode = "auto";
+  // mesh_scale and mesh_up, as --mesh-scale and --mesh-up: None when not given.
+  std::optional<double> mesh_scale;
+  std::optional<std::string> mesh_up;
 };
+
+// mesh_scale and mesh_up as the CLI takes them: the mesh is skinned in the rig's space, and the
+// check that it is in the rig's units and up axis is made for what was not given.
+MeshPlacement placement_of(const DeformKeywords& k) {
+  if (k.mesh_scale && !(std::isfinite(*k.mesh_scale) && *k.mesh_scale > 0.0))
+    throw Error(options_input, "mesh_scale", "expected a number above 0");
+  if (k.mesh_up && !is_mesh_up_axis(*k.mesh_up))
+    throw Error(
+        options_input, "mesh_up",
+        "expected \"x\", \"y\", \"z\", \"-x\", \"-y\" or \"-z\", not \"" + *k.mesh_up + "\"");
+  return MeshPlacement{k.mesh_scale.value_or(1.0), k.mesh_up.value_or("y")};
+}
 
 RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double review_threshold,
                               const DeformKeywords& deform) {
@@ -302,12 +319,24 @@ PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig,
   // As in the CLI: the overrides are read (and checked) before any work.
   const std::optional<OverrideSet> set = overrides_from_python(overrides);
   const RigidSkinOptions options = skin_options(strategy, review_threshold, deform);
+  const MeshPlacement placement = placement_of(deform);
   std::shared_ptr<RigidSkinResult> result;
   {
     py::gil_scoped_release release;
+    const std::shared_ptr<const Mesh> placed =
+        placement.is_identity() ? mesh
+                                : std::make_shared<const Mesh>(mesh_in_rig_space(*mesh, placement));
+    MeshFitCheck fit;
+    fit.scale = !deform.mesh_scale;
+    fit.up = !deform.mesh_up;
+    fit.scale_option = "mesh_scale=";
+    fit.up_option = "mesh_up=";
+    // As the CLI's rig and skin --rig: a template's rig is in the templates' units and +Y up; an
+    // imported one (rig_from_joints) is in its DCC's space, which the check cannot know.
+    if (built_from_template(rig->skeleton)) check_mesh_fits_rig(*placed, rig->skeleton, fit);
     try {
       result = std::make_shared<RigidSkinResult>(
-          rigid_skin(*mesh, *rig, options, set ? &*set : nullptr));
+          rigid_skin(*placed, *rig, options, set ? &*set : nullptr));
     } catch (const Error& e) {
       // A joint name the rig lacks is a wrong keyword, named as the other options' errors are.
       if (e.pointer() != options.deform.only_option && e.pointer() != options.deform.never_option)
@@ -315,6 +344,9 @@ PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig,
       throw Error(options_input, e.pointer(), e.message());
     }
   }
+  // The result is in the mesh's space, as given: the rig comes along, as the CLI's .glb has it.
+  if (!placement.is_identity())
+    rig = std::make_shared<const Rig>(rig_in_mesh_space(*rig, placement));
   return PySkin{std::move(mesh), std::move(rig), std::move(result)};
 }
 
@@ -737,9 +769,10 @@ chains come from the hierarchy, as for an imported glTF.)");
 
   auto rigid_skin_doc =
       R"(rigid_skin(mesh, rig, strategy=None, review_threshold=0.5, overrides=None, deform_joints=None,
-           no_deform=None, ball_joints="child", mode="auto")
+           no_deform=None, ball_joints="child", mode="auto", mesh_scale=None, mesh_up=None)
 rigid_skin(positions, faces, rig, strategy=None, review_threshold=0.5, overrides=None, face_sizes=None, objects=None,
-           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="child", mode="auto")
+           name="<mesh>", deform_joints=None, no_deform=None, ball_joints="child", mode="auto",
+           mesh_scale=None, mesh_up=None)
 
 Finds the shells, runs the strategy (None: the default; see strategies()), applies the overrides
 (a file path, or a dict in the overrides file's format) and gives one joint per shell and per vertex,
@@ -750,22 +783,27 @@ convention for a ball centred on a joint, which the joint and its parent move th
 "child"). mode: "auto" (the default) gives smooth weights, blended over several joints, to each
 shell whose skin bends at a joint inside it and keeps the rest rigid; "rigid" puts every shell whole
 on one joint; "smooth" blends every shell. The result's smooth_shells and the report's "treatment"
-say which shells were blended and why.)";
+say which shells were blended and why. A mesh in other units than the rig, or with another up axis,
+is refused with an error that gives the mesh_scale or mesh_up that fits it, as `autorig rig` does:
+mesh_scale multiplies the positions, mesh_up ("z" from a Z-up tool) names the mesh's up axis, each
+is then not checked, and the result (its skeleton, write_glb) is in the mesh's space as given.)";
   m.def(
       "rigid_skin",
       [](const PyMesh& mesh, const PyRig& rig, const std::optional<std::string>& strategy,
          double review_threshold, py::handle overrides,
          std::optional<std::vector<std::string>> deform_joints,
          std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints,
-         const std::string& mode) {
+         const std::string& mode, std::optional<double> mesh_scale,
+         std::optional<std::string> mesh_up) {
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
-                    {std::move(deform_joints), std::move(no_deform), ball_joints, mode});
+                    {std::move(deform_joints), std::move(no_deform), ball_joints, mode, mesh_scale,
+                     std::move(mesh_up)});
       },
       py::arg("mesh"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("deform_joints") = py::none(),
       py::arg("no_deform") = py::none(), py::arg("ball_joints") = "child", py::arg("mode") = "auto",
-      rigid_skin_doc);
+      py::arg("mesh_scale") = py::none(), py::arg("mesh_up") = py::none(), rigid_skin_doc);
   m.def(
       "rigid_skin",
       [](py::handle positions, py::handle faces, const PyRig& rig,
@@ -773,17 +811,20 @@ say which shells were blended and why.)";
          py::handle face_sizes, py::handle objects, const std::string& name,
          std::optional<std::vector<std::string>> deform_joints,
          std::optional<std::vector<std::string>> no_deform, const std::string& ball_joints,
-         const std::string& mode) {
+         const std::string& mode, std::optional<double> mesh_scale,
+         std::optional<std::string> mesh_up) {
         PyMesh mesh = make_mesh(positions, faces, face_sizes, objects, name);
         return skin(mesh.mesh, rig.rig, strategy, review_threshold, overrides,
-                    {std::move(deform_joints), std::move(no_deform), ball_joints, mode});
+                    {std::move(deform_joints), std::move(no_deform), ball_joints, mode, mesh_scale,
+                     std::move(mesh_up)});
       },
       py::arg("positions"), py::arg("faces"), py::arg("rig"), py::arg("strategy") = py::none(),
       py::arg("review_threshold") = RigidOptions{}.review_threshold,
       py::arg("overrides") = py::none(), py::arg("face_sizes") = py::none(),
       py::arg("objects") = py::none(), py::arg("name") = mesh_input,
       py::arg("deform_joints") = py::none(), py::arg("no_deform") = py::none(),
-      py::arg("ball_joints") = "child", py::arg("mode") = "auto", rigid_skin_doc);
+      py::arg("ball_joints") = "child", py::arg("mode") = "auto",
+      py::arg("mesh_scale") = py::none(), py::arg("mesh_up") = py::none(), rigid_skin_doc);
 
   // ---- skinned glTF, re-skinned against its own skeleton
   py::class_<PyGltf>(

@@ -349,6 +349,32 @@ def case_template():
     check_rigid_under_pose(copy, arm, expected, joints_rig.joint_names, "existing armature (from the template)",
                            joints_with_shells(expected, joints_rig.joint_names, 6))
 
+    # The creature in metres (the template is in centimetres): refused with the Mesh scale that fits,
+    # which then skins it with the armature made in the mesh's units.
+    metres = make_mesh_object("creature_in_metres", [[c / 100 for c in p] for p in z_up], faces)
+    select_only(metres)
+    settings = bpy.context.scene.autorig
+    settings.source = 'TEMPLATE'
+    try:
+        outcome = bpy.ops.object.autorig_skin()
+    except RuntimeError as e:
+        outcome = str(e)
+    check("times smaller than its rig" in str(outcome) and "mesh_scale=100" in str(outcome),
+          f"a mesh in metres: the operator said {outcome!r}")
+    check(metres.parent is None and len(metres.vertex_groups) == 0, "a refused run left something behind")
+    settings.mesh_scale = 100
+    check(bpy.ops.object.autorig_skin() == {'FINISHED'}, "the operator did not finish with Mesh scale 100")
+    settings.mesh_scale = 0
+    scaled = metres.parent
+    if check(scaled is not None and scaled.type == 'ARMATURE', "the mesh in metres got no armature"):
+        knee = next(j for j in skeleton["joints"] if j["id"] == "leg_L_knee")
+        x, y, z = (c / 100 for c in knee["position"])
+        head = scaled.data.bones[expected_blender_names(skeleton)["leg_L_knee"]].head_local
+        check(numpy.allclose(tuple(head), (x, -z, y), atol=1e-5),
+              f"the knee of the armature in metres is at {tuple(head)}, not {(x, -z, y)}")
+        compare_groups(metres, result, bone_names, "template, mesh in metres")
+        report("a mesh in metres: refused with mesh_scale=100, then skinned with Mesh scale 100")
+
 
 def y_up_to_z_up(points):
     p = numpy.asarray(points, dtype=numpy.float64)

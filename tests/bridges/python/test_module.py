@@ -227,6 +227,40 @@ class TestMeshes(unittest.TestCase):
         numpy.testing.assert_array_equal(mesh.positions, numpy.array(positions, dtype=numpy.float32))
         self.assertEqual(list(mesh.objects), objects)
 
+    def test_a_mesh_in_other_units_or_axes_is_refused_with_the_keyword_that_fits(self):
+        rig = brachur()
+        positions, faces = boxes_along(rig, ["spine_C_1", "leg_L_knee", "arm_L_elbow"])
+        # The same boxes in metres (Brachur is in centimetres), then in metres and Z-up.
+        metres = [[x / 100 for x in p] for p in positions]
+        z_up = [[x, -z, y] for x, y, z in metres]
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(metres, faces, rig, name="Cube")
+        self.assertIn("times smaller than its rig", str(caught.exception))
+        self.assertIn("Give mesh_scale=100 to scale it into the rig's units, or mesh_scale=1",
+                      str(caught.exception))
+        self.assertEqual(caught.exception.file, "Cube")
+        with self.assertRaises(autorig.Error) as caught:
+            autorig.rigid_skin(z_up, faces, rig, name="Cube", mesh_scale=100)
+        self.assertIn("the mesh lies along other axes than its rig", str(caught.exception))
+        self.assertIn('Give mesh_up="z" to turn it, or mesh_up="y"', str(caught.exception))
+        as_cm = autorig.rigid_skin(positions, faces, rig)
+        for mesh, keywords in ((metres, {"mesh_scale": 100}),
+                               (z_up, {"mesh_scale": 100, "mesh_up": "z"})):
+            result = autorig.rigid_skin(mesh, faces, rig, **keywords)
+            # The same weights, and the skeleton in the mesh's space, where the boxes are.
+            self.assertEqual(list(result.vertex_joints), list(as_cm.vertex_joints))
+            knee = next(j for j in result.skeleton()["joints"] if j["id"] == "leg_L_knee")
+            rig_knee = next(j for j in rig.skeleton()["joints"] if j["id"] == "leg_L_knee")
+            expected = [x / 100 for x in rig_knee["position"]]
+            if "mesh_up" in keywords:
+                expected = [expected[0], -expected[2], expected[1]]
+            assert_close(self, knee["position"], expected, "knee", 1e-6)
+        for keywords, pointer in (({"mesh_scale": 0}, "mesh_scale"), ({"mesh_scale": math.nan}, "mesh_scale"),
+                                  ({"mesh_up": "w"}, "mesh_up")):
+            with self.assertRaises(autorig.Error) as caught:
+                autorig.rigid_skin(positions, faces, rig, **keywords)
+            self.assertEqual(caught.exception.pointer, pointer, str(caught.exception))
+
     def test_mesh_errors(self):
         square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
         cases = [
@@ -261,7 +295,9 @@ class TestMeshes(unittest.TestCase):
         self.assertEqual(str(caught.exception),
                          "Cube.001: at face 1: vertex index 9 is out of range (the mesh has 4 vertices)")
         self.assertEqual((caught.exception.file, caught.exception.pointer), ("Cube.001", "face 1"))
-        self.assertEqual(autorig.rigid_skin(square, [[0, 1, 2, 3]], rig, name="Cube.001").report()["mesh"], "Cube.001")
+        # A unit square is 178 times smaller than Brachur: mesh_scale=1 skins it as it is.
+        self.assertEqual(autorig.rigid_skin(square, [[0, 1, 2, 3]], rig, name="Cube.001",
+                                            mesh_scale=1).report()["mesh"], "Cube.001")
         with self.assertRaises(autorig.Error) as caught:
             autorig.Mesh(square, [0, 1, 2, 3], face_sizes=[3, 2])
         self.assertEqual(str(caught.exception),
