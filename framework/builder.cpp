@@ -277,9 +277,8 @@ class Builder {
     std::map<std::string, std::string> labels = label_map(parent);
     auto it = labels.find(ref.joint);
     // A number names the same joint whatever the naming's padding: "spine.5" is spine_C_05.
-    bool number = ref.joint.size() <= 6 && std::all_of(ref.joint.begin(), ref.joint.end(),
-                                                       [](char c) { return c >= '0' && c <= '9'; });
-    if (it == labels.end() && number) it = labels.find(t_.naming.number(std::stoi(ref.joint)));
+    for (auto l = labels.begin(); it == labels.end() && l != labels.end(); ++l)
+      if (same_index_label(l->first, ref.joint)) it = l;
     if (it != labels.end()) return it->second;
     std::vector<std::string> known;
     for (const ChainDef& ch : parent.chains)

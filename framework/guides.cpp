@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "framework/error.h"
+#include "framework/naming.h"
 #include "framework/options.h"
 
 namespace autorig {
@@ -159,7 +160,7 @@ void parse_guides(const json& guides, const std::string& file, const std::string
           id = it->second;
         } else {
           for (const auto& [label, full] : label_to_id)
-            if (full == name) id = full;
+            if (full == name || same_index_label(label, name)) id = full;
         }
         if (id.empty()) {
           std::vector<std::string> keys, known;

@@ -1,5 +1,7 @@
 #include "framework/naming.h"
 
+#include <algorithm>
+
 namespace autorig {
 
 const char* side_name(Side side) {
@@ -59,6 +61,14 @@ std::string Naming::format(const std::string& name, Side side, const std::string
   replace_field(out, "{side}", label(side));
   replace_field(out, "{index}", index);
   return out;
+}
+
+bool same_index_label(const std::string& a, const std::string& b) {
+  auto index = [](const std::string& s) {
+    return !s.empty() && s.size() <= 6 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  return index(a) && index(b) && std::stoi(a) == std::stoi(b);
 }
 
 }  // namespace autorig

@@ -27,4 +27,9 @@ struct Naming {
   std::string format(const std::string& name, Side side, const std::string& index) const;
 };
 
+// Whether two joint labels are the same index written with other zero-padding ("5" and "05"): a
+// number names the same joint whatever the naming's padding, in a parent reference and in a
+// guides file's "joints".
+bool same_index_label(const std::string& a, const std::string& b);
+
 }  // namespace autorig

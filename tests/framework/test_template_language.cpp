@@ -185,6 +185,23 @@ const char* kSpider = R"({"modules": [
      {"points": [[1, 10, -1], [3, 12, -2], [6, 13, -3], [9, 8, -4], [11, 0, -4]]},
      {"points": [[1, 10, -3], [3, 12, -5], [6, 13, -7], [9, 8, -9], [11, 0, -10]]}]}]})";
 
+// A guide's joint number matches whatever the naming's padding, as a parent's does: "2" and "02"
+// both place antenna_C_02, and a number the chain lacks is still an error.
+TEST(GuidesByJoint, ANumberPlacesItsJointWhateverThePadding) {
+  for (const char* label : {"2", "02", "antenna_C_02"}) {
+    Rig rig = build(std::string(R"({"naming": {"padding": 2}, "modules": [
+      {"type": "basic_chain", "name": "antenna", "length": 3,
+       "guides": {"start": [0, 1, 0], "end": [0, 4, 0], "joints": {")") +
+                    label + R"(": [5, 5, 5]}}}]})");
+    EXPECT_EQ(rig.skeleton[1].id, "antenna_C_02");
+    EXPECT_TRUE(rig.skeleton[1].position.isApprox(Vec3(5, 5, 5))) << label;
+  }
+  EXPECT_THROW(build(R"({"naming": {"padding": 2}, "modules": [
+      {"type": "basic_chain", "name": "antenna", "length": 3,
+       "guides": {"start": [0, 1, 0], "end": [0, 4, 0], "joints": {"7": [5, 5, 5]}}}]})"),
+               Error);
+}
+
 TEST(NamedJoints, AChainsJointsTakeTheirNames) {
   Rig rig = build(R"({"modules": [
     {"type": "basic_chain", "name": "leg", "side": "left", "joint_names": ["coxa", "femur", "tibia", "tarsus"],
