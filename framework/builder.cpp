@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "framework/error.h"
+#include "framework/input_limits.h"
 #include "framework/registry.h"
 #include "framework/skeleton_json.h"
 
@@ -190,6 +191,14 @@ class Builder {
     inst.chains = inst.module->chains();
     inst.source = source;
     const ModuleSpec& s = inst.module->spec();
+    std::size_t made = 0;
+    for (const ChainDef& ch : inst.chains) made += ch.ids.size();
+    if (joints_.size() + made > max_rig_joints)
+      throw Error(
+          s.file, s.pointer,
+          fmt::format("the rig would have more than {} joints: {} makes {} on top of the {} "
+                      "of the modules before it (a count or a length too large?)",
+                      max_rig_joints, describe(s), made, joints_.size()));
     int index = static_cast<int>(instances_.size());
     for (std::size_t c = 0; c < inst.chains.size(); ++c) {
       const ChainDef& ch = inst.chains[c];

@@ -24,6 +24,11 @@ constexpr std::size_t max_path_component_bytes = 255;
 constexpr std::size_t max_mesh_vertices = std::size_t{1} << 26;
 constexpr std::size_t max_mesh_triangles = std::size_t{1} << 26;
 
+// Joints of a rig built from a template: a hundred times a detailed character's (a face rig has a
+// few hundred), and a bound on what a small template asks for (a count of 64 copies of a chain of
+// 1,000 joints takes 64,000 joints, from a few lines).
+constexpr std::size_t max_rig_joints = 100000;
+
 // Throws an Error naming `path` when it is longer than max_path_bytes or one of its folder or
 // file names is longer than max_path_component_bytes (the system would refuse it with a less
 // clear "File name too long", or a "does not exist").
