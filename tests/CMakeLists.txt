@@ -24,7 +24,9 @@ function(autorig_test_suite area)
     # Leaks inside third-party libraries (Assimp's failed imports) are suppressed; see the file.
     set(environment ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0")
   endif()
-  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${environment})
+  # TIMEOUT: the slowest test (EvalSharedModels, every shared model re-skinned and scored) takes about
+  # 170 s under the sanitizers on a loaded 2-core machine; a hung test still ends.
+  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${environment})
 endfunction()
 
 autorig_test_suite(framework autorig_framework autorig::modules)
