@@ -39,5 +39,10 @@ template <class Json>
 std::string json_text(const Json& value, int indent) {
   return value.dump(indent, ' ', false, Json::error_handler_t::replace);
 }
+// A JSON file autorig writes: two-space indents and a newline at the end.
+template <class Json>
+std::string json_file_text(const Json& value) {
+  return json_text(value, 2) + "\n";
+}
 
 }  // namespace autorig

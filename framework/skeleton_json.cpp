@@ -83,7 +83,7 @@ ordered_json skeleton_to_json(const Rig& rig, const std::vector<std::string>& wa
 }
 
 std::string skeleton_to_text(const Rig& rig, const std::vector<std::string>& warnings) {
-  return json_text(skeleton_to_json(rig, warnings), 2) + "\n";
+  return json_file_text(skeleton_to_json(rig, warnings));
 }
 
 Rig rig_from_skeleton_json(const json& j, const std::string& file) {

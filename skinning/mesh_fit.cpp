@@ -159,4 +159,12 @@ void check_mesh_fits_rig(const Mesh& mesh, const Skeleton& skeleton, const MeshF
   if (check.up) check_axes(mesh, m, s, check);
 }
 
+std::optional<Mesh> placed_and_checked(const Mesh& mesh, const Skeleton& skeleton,
+                                       const MeshPlacement& placement, const MeshFitCheck& check) {
+  std::optional<Mesh> placed;
+  if (!placement.is_identity()) placed = mesh_in_rig_space(mesh, placement);
+  check_mesh_fits_rig(placed ? *placed : mesh, skeleton, check);
+  return placed;
+}
+
 }  // namespace autorig

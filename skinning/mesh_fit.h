@@ -10,6 +10,7 @@
 // may be one part of its character, so the boxes of a mesh that fits differ too, but not by this.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "framework/math.h"
@@ -67,5 +68,11 @@ struct MeshFitCheck {
 // or lies along other axes (kMeshOutsideShare). A skeleton whose joints span no box (one joint)
 // is not compared.
 void check_mesh_fits_rig(const Mesh& mesh, const Skeleton& skeleton, const MeshFitCheck& check);
+
+// The mesh as `rig`, `skin --rig` and the Python module skin it: taken into the rig's space by
+// `placement` (nullopt where that is the identity: skin the mesh itself), then checked against the
+// skeleton by check_mesh_fits_rig.
+std::optional<Mesh> placed_and_checked(const Mesh& mesh, const Skeleton& skeleton,
+                                       const MeshPlacement& placement, const MeshFitCheck& check);
 
 }  // namespace autorig

@@ -694,6 +694,12 @@ void seat_pieces(const RigidInput& input, HeatSetup& heat,
 
 }  // namespace
 
+const char* skin_mode_name(SkinMode mode) {
+  for (const auto& [name, m] : kSkinModeNames)
+    if (m == mode) return name;
+  return "auto";
+}
+
 SkinModes skin_modes(const RigidInput& input, const std::vector<ShellAssignment>& assignments,
                      SkinMode mode, const std::vector<ForcedTreatment>& forced,
                      const SmoothOptions& options) {

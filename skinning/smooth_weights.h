@@ -21,6 +21,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skinning/overrides.h"
@@ -40,6 +41,11 @@ enum class SkinMode {
   rigid,      // every shell whole to one joint
   smooth,     // every shell smooth
 };
+// The modes by the names --mode and the Python keyword mode take: "auto", "rigid", "smooth".
+constexpr std::array<std::pair<const char*, SkinMode>, 3> kSkinModeNames{
+    {{"auto", SkinMode::automatic}, {"rigid", SkinMode::rigid}, {"smooth", SkinMode::smooth}}};
+// Its name in kSkinModeNames.
+const char* skin_mode_name(SkinMode mode);
 
 // How one shell was skinned, and why.
 struct ShellTreatment {

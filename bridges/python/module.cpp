@@ -300,12 +300,12 @@ RigidSkinOptions skin_options(const std::optional<std::string>& strategy, double
     throw Error(options_input, "ball_joints",
                 "expected \"parent\" or \"child\", not \"" + deform.ball_joints + "\"");
   options.ball_side = deform.ball_joints == "child" ? BallSide::child : BallSide::parent;
-  if (deform.mode != "auto" && deform.mode != "rigid" && deform.mode != "smooth")
+  const auto named = std::find_if(kSkinModeNames.begin(), kSkinModeNames.end(),
+                                  [&](const auto& entry) { return deform.mode == entry.first; });
+  if (named == kSkinModeNames.end())
     throw Error(options_input, "mode",
                 "expected \"auto\", \"rigid\" or \"smooth\", not \"" + deform.mode + "\"");
-  options.mode = deform.mode == "auto"    ? SkinMode::automatic
-                 : deform.mode == "rigid" ? SkinMode::rigid
-                                          : SkinMode::smooth;
+  options.mode = named->second;
   options.deform.only = deform.only.value_or(std::vector<std::string>{});
   options.deform.never = deform.never.value_or(std::vector<std::string>{});
   options.deform.only_option = "deform_joints";
@@ -323,17 +323,17 @@ PySkin skin(std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Rig> rig,
   std::shared_ptr<RigidSkinResult> result;
   {
     py::gil_scoped_release release;
-    const std::shared_ptr<const Mesh> placed =
-        placement.is_identity() ? mesh
-                                : std::make_shared<const Mesh>(mesh_in_rig_space(*mesh, placement));
-    MeshFitCheck fit;
-    fit.scale = !deform.mesh_scale;
-    fit.up = !deform.mesh_up;
-    fit.scale_option = "mesh_scale=";
-    fit.up_option = "mesh_up=";
     // As the CLI's rig and skin --rig: a template's rig is in the templates' units and +Y up; an
     // imported one (rig_from_joints) is in its DCC's space, which the check cannot know.
-    if (built_from_template(rig->skeleton)) check_mesh_fits_rig(*placed, rig->skeleton, fit);
+    const bool template_rig = built_from_template(rig->skeleton);
+    MeshFitCheck fit;
+    fit.scale = template_rig && !deform.mesh_scale;
+    fit.up = template_rig && !deform.mesh_up;
+    fit.scale_option = "mesh_scale=";
+    fit.up_option = "mesh_up=";
+    std::optional<Mesh> moved = placed_and_checked(*mesh, rig->skeleton, placement, fit);
+    const std::shared_ptr<const Mesh> placed =
+        moved ? std::make_shared<const Mesh>(std::move(*moved)) : mesh;
     try {
       result = std::make_shared<RigidSkinResult>(
           rigid_skin(*placed, *rig, options, set ? &*set : nullptr));

@@ -172,7 +172,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
   }
   out["wrong_shells"] = std::move(wrong);
   out["flagged_shells"] = std::move(flagged);
-  return json_text(out, 2) + "\n";
+  return json_file_text(out);
 }
 
 int run_eval(const EvalArgs& args) {

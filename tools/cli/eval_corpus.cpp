@@ -202,14 +202,10 @@ nlohmann::ordered_json share(std::size_t part, std::size_t whole) {
   return static_cast<double>(part) / static_cast<double>(whole);
 }
 
-const char* mode_name(SkinMode mode) {
-  return mode == SkinMode::rigid ? "rigid" : mode == SkinMode::smooth ? "smooth" : "auto";
-}
-
 nlohmann::ordered_json totals_json(const std::string& strategy, SkinMode mode, const Totals& t) {
   nlohmann::ordered_json out;
   out["strategy"] = strategy;
-  out["mode"] = mode_name(mode);
+  out["mode"] = skin_mode_name(mode);
   out["files"] = t.files;
   out["failed"] = t.failed;
   add_summary_json(out, t.sum);
@@ -250,7 +246,7 @@ std::string corpus_json(const std::string& strategy, SkinMode mode,
   out["files"] = std::move(list);
   out["total"] = totals_json(strategy, mode, totals(files));
   out["calibration"] = std::move(table);
-  return json_text(out, 2) + "\n";
+  return json_file_text(out);
 }
 
 }  // namespace
@@ -262,8 +258,9 @@ int run_eval_corpus(const std::vector<std::string>& folders, const StrategyArgs&
   for (const fs::path& path : paths) files.push_back(score_one(path, strategy));
   const std::string name = strategy.strategy.empty() ? default_rigid_strategy() : strategy.strategy;
   // The total line names the strategy, and the mode where it is not the default.
-  const std::string label =
-      strategy.mode == SkinMode::automatic ? name : name + ", mode " + mode_name(strategy.mode);
+  const std::string label = strategy.mode == SkinMode::automatic
+                                ? name
+                                : name + ", mode " + skin_mode_name(strategy.mode);
   print(json ? corpus_json(name, strategy.mode, files) : corpus_text(label, files));
   const Totals t = totals(files);
   if (t.failed == 0) return exit_ok;

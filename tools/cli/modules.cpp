@@ -117,7 +117,7 @@ std::string modules_json(const std::vector<const ModuleType*>& types) {
   }
   nlohmann::ordered_json doc;
   doc["modules"] = std::move(list);
-  return json_text(doc, 2) + "\n";
+  return json_file_text(doc);
 }
 
 int run_modules(const ModulesArgs& args) {

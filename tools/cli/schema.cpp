@@ -17,7 +17,7 @@ struct SchemaArgs {
 
 int run_schema(const SchemaArgs& args) {
   check_output_paths({}, {{"--output", args.output_path}});
-  write_output(args.output_path, json_text(rig_template_schema(), 2) + "\n");
+  write_output(args.output_path, json_file_text(rig_template_schema()));
   return exit_ok;
 }
 

@@ -84,7 +84,7 @@ int run_shells(const ShellsArgs& args) {
         list.push_back({{"min", b.low}, {"max", b.high}, {"shells", b.count}});
       out["histogram"] = std::move(list);
     }
-    print(json_text(out, 2) + "\n");
+    print(json_file_text(out));
     return exit_ok;
   }
 

@@ -33,11 +33,6 @@ struct SkinArgs {
   RigAndMeshArgs rig;      // --rig, --mesh, --guides and the outputs
 };
 
-// A JSON file: two-space indents, a newline at the end.
-std::string json_file_text(const nlohmann::ordered_json& json) {
-  return json_text(json, 2) + "\n";
-}
-
 std::string report_text(const Mesh& mesh, const Rig& rig, const SkinResult& result) {
   const RigidInput input{mesh, result.shells, rig.skeleton, rig.chains};
   return json_file_text(shell_report_to_json(input, result.assignments, result.strategy,
@@ -138,13 +133,11 @@ int skin_rig_and_mesh(const RigAndMeshArgs& a) {
   // read, with the skeleton taken into the mesh's space, so that it lines up with the mesh file.
   const MeshPlacement placement{a.mesh_scale > 0 ? a.mesh_scale : 1.0,
                                 a.mesh_up.empty() ? "y" : a.mesh_up};
-  std::optional<Mesh> placed;
-  if (!placement.is_identity()) placed = mesh_in_rig_space(mesh, placement);
-  const Mesh& skinned = placed ? *placed : mesh;
   MeshFitCheck fit;
   fit.scale = a.mesh_scale <= 0;
   fit.up = a.mesh_up.empty();
-  check_mesh_fits_rig(skinned, rig.skeleton, fit);
+  const std::optional<Mesh> placed = placed_and_checked(mesh, rig.skeleton, placement, fit);
+  const Mesh& skinned = placed ? *placed : mesh;
   SkinResult result = skin_mesh(skinned, rig, a.strategy, a.overrides_path);
   print_warnings(result.unmatched_overrides);
 

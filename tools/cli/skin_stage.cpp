@@ -122,8 +122,8 @@ void add_strategy_options(CLI::App* sub, StrategyArgs& args) {
       ->transform(CLI::CheckedTransformer(sides, CLI::ignore_case).description(""))
       ->type_name("{parent,child}")
       ->default_str("child");
-  const std::map<std::string, SkinMode> modes{
-      {"auto", SkinMode::automatic}, {"rigid", SkinMode::rigid}, {"smooth", SkinMode::smooth}};
+  std::map<std::string, SkinMode> modes;
+  for (const auto& [name, mode] : kSkinModeNames) modes.emplace(name, mode);
   sub->add_option("--mode", args.mode,
                   "Per shell, whole to one joint (rigid) or blended over the joints where its "
                   "skin bends (smooth); auto decides shell by shell")
