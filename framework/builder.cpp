@@ -50,6 +50,7 @@ class Builder {
     place();
     orient();
     Rig rig = assemble();
+    add_controls(rig);
     warn_second_roots();
     if (placed_all_) {
       const double size = rig_size();
@@ -625,6 +626,69 @@ class Builder {
       for (std::size_t k = 0; k < ch.ids.size(); ++k) {
         orientations_[ch.ids[k]] = q[k];
         oriented[ch.ids[k]] = true;
+      }
+    }
+  }
+
+  // Every module's controls, in module order, then checked: unique names, and every control and
+  // joint they name present.
+  void add_controls(Rig& rig) const {
+    const Skeleton& s = rig.skeleton;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Joint& j : s.joints()) {
+      lo = lo.cwiseMin(j.position);
+      hi = hi.cwiseMax(j.position);
+    }
+    const double size = s.empty() || !((hi - lo).norm() > 0) ? 1.0 : (hi - lo).norm();
+    for (const Instance& inst : instances_) {
+      int top = s.index(inst.chains.front().ids.front());
+      while (s[static_cast<std::size_t>(top)].parent >= 0)
+        top = s[static_cast<std::size_t>(top)].parent;
+      const ControlContext context{s, inst.chains, s[static_cast<std::size_t>(top)].id, size,
+                                   inst.module->spec().axes.value_or(t_.axes)};
+      const std::size_t first = rig.controls.controls.size(),
+                        first_driver = rig.controls.drivers.size();
+      inst.module->add_controls(context, rig.controls);
+      check_controls(rig, inst, first);
+      for (std::size_t d = first_driver; d < rig.controls.drivers.size(); ++d)
+        for (const std::string* id :
+             {&rig.controls.drivers[d].joint, &rig.controls.drivers[d].source})
+          if (!s.find(*id))
+            throw Error(inst.module->spec().file, inst.module->spec().pointer,
+                        fmt::format("module type '{}' drives a joint the rig has not: '{}'",
+                                    inst.module->type(), *id));
+    }
+  }
+
+  // A module's controls name only what exists (a fault of the module's code otherwise).
+  void check_controls(const Rig& rig, const Instance& inst, std::size_t first) const {
+    const ModuleSpec& spec = inst.module->spec();
+    auto fail = [&](const std::string& what) {
+      throw Error(spec.file, spec.pointer,
+                  fmt::format("module type '{}' made a control that {}", spec.type, what));
+    };
+    auto joint = [&](const std::string& id) {
+      if (!id.empty() && !rig.skeleton.find(id)) fail("names no joint of the rig: '" + id + "'");
+    };
+    auto control = [&](const std::string& name) {
+      if (!name.empty() && !rig.controls.find(name)) fail("names no control: '" + name + "'");
+    };
+    const std::vector<Control>& all = rig.controls.controls;
+    for (std::size_t k = first; k < all.size(); ++k) {
+      const Control& c = all[k];
+      for (std::size_t i = 0; i < k; ++i)
+        if (all[i].name == c.name)
+          fail("has the name of another: '" + c.name + "' (rename one of the modules)");
+      joint(c.joint);
+      joint(c.parent.joint);
+      control(c.parent.control);
+      for (const Constraint& x : c.constraints) {
+        for (const std::string& j : x.joints) joint(j);
+        joint(x.tip);
+        joint(x.target.joint);
+        control(x.target.control);
+        control(x.pole);
+        if (x.weight) control(x.weight->control);
       }
     }
   }

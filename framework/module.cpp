@@ -78,9 +78,13 @@ std::vector<OptionSpec> ModuleBasic::basic_options(const nlohmann::json& default
           (default_length.is_null() ? "; required unless joint_names names them" : ""),
       1, 1000);
   if (default_length.is_null()) length.unless = "joint_names";
-  return {length, string_list_option("joint_names", nlohmann::json::array(),
-                                     "labels of the joints in chain order instead of numbers "
-                                     "(coxa, femur, tibia, tarsus); their count is the length")};
+  return {length,
+          string_list_option("joint_names", nlohmann::json::array(),
+                             "labels of the joints in chain order instead of numbers "
+                             "(coxa, femur, tibia, tarsus); their count is the length"),
+          boolean_option("ik", false,
+                         "an IK control at the tip of each chain of two bones or more, with an "
+                         "IK/FK switch (a tail, a spine, a claw's finger)")};
 }
 
 ModuleBasic::ModuleBasic(ModuleSpec spec, const Naming& naming)

@@ -16,11 +16,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framework/controls.h"
 #include "framework/guides.h"
 #include "framework/math.h"
 #include "framework/naming.h"
 #include "framework/options.h"
 #include "framework/orientation.h"
+#include "framework/skeleton.h"
 
 namespace autorig {
 
@@ -70,6 +72,15 @@ struct ChainDef {
   std::optional<Side> side;
 };
 
+// What a module's controls see of the built rig (ModuleBase::add_controls).
+struct ControlContext {
+  const Skeleton& skeleton;      // the whole rig, placed and oriented
+  std::vector<ChainDef> chains;  // this module's chains, as chains() gave them
+  std::string top_joint;         // the root of the rig's tree this module hangs in
+  double rig_size = 1;           // the diagonal of the box around all joints (1 if it is empty)
+  AxisConvention axes;           // the axes the joints are oriented by
+};
+
 class ModuleBase {
  public:
   ModuleBase(ModuleSpec spec, const Naming& naming);
@@ -98,6 +109,14 @@ class ModuleBase {
     (void)label;
     return true;
   }
+  // The controls and drivers this module contributes. The default is an FK control per joint of
+  // every chain (not the end markers, not control joints), each in its parent joint's control's
+  // space, when the option "fk" is on (it is by default).
+  virtual void add_controls(const ControlContext& context, ControlRig& out) const;
+
+  // The control options every module type takes ("fk", "control_scale"); the registry adds them
+  // to each type's own declaration, so they are declared once.
+  static std::vector<OptionSpec> control_options();
 
  protected:
   // A joint ID of this module: the naming pattern filled with (name, side, label).
@@ -128,6 +147,31 @@ class ModuleBase {
                                              const std::string& joint_id,
                                              const std::vector<GuideSource>& sources);
 
+  // Control helpers (module_controls.cpp).
+  // A control named `name` of this module: kind, shape, colour by the joint's side, size from
+  // `length` (model units) times the option "control_scale", on `joint` (its rest transform) or at
+  // the origin when `joint` is empty.
+  Control make_control(const ControlContext& context, ControlKind kind, const std::string& name,
+                       const std::string& joint, ControlShape shape, double length) const;
+  // The name of a control of this module: the naming pattern with `label`, then "_ctrl".
+  std::string control_name(const std::string& label) const;
+  // FK controls along `chain` (skipping end markers and joints that do not deform), each driving
+  // its joint, each in the space of the control of its parent joint if this module made one, else
+  // of the parent joint itself.
+  void add_fk_chain(const ControlContext& context, const ChainDef& chain, ControlRig& out) const;
+  // IK over the bones `bones` to `tip`: an IK control on the tip (in the rig's top joint's space),
+  // a pole control where `pole_joint` names the joint the chain bends at (the option
+  // "pole_distance" chain lengths out from it, away from the line from the first joint to the tip,
+  // so that joint lies in the plane of the first joint, the tip and the pole), and, where FK
+  // controls already drive these joints, a settings control with an "ik_fk" switch (0 FK, 1 IK;
+  // `ik_default` at rest) that weights both.
+  void add_ik(const ControlContext& context, const std::string& key,
+              const std::vector<std::string>& bones, const std::string& tip,
+              const std::string& pole_joint, double ik_default, ControlRig& out) const;
+  // The length of a joint's bone: to the next joint of its chain, else from the one before.
+  static double bone_length(const ControlContext& context, const ChainDef& chain,
+                            std::size_t position);
+
  private:
   ModuleSpec spec_;
   Naming naming_;
@@ -144,6 +188,10 @@ class ModuleBasic : public ModuleBase {
   // (required when `default_length` is null).
   static std::vector<OptionSpec> basic_options(const nlohmann::json& default_length,
                                                const std::string& what);
+
+  // FK on every chain, and with the option "ik" an IK control at the tip of every chain of two
+  // bones or more (a tail, a spine, a claw's finger).
+  void add_controls(const ControlContext& context, ControlRig& out) const override;
 
   // The number of joints before the end joint: the count of joint names, else `length`.
   int length() const;

@@ -47,6 +47,7 @@ std::unique_ptr<ModuleBase> create_module(const std::string& type, const std::st
 template <class T>
 struct ModuleRegistrar {
   ModuleRegistrar(const char* type_name, const char* help, std::vector<OptionSpec> options) {
+    for (OptionSpec& o : ModuleBase::control_options()) options.push_back(std::move(o));
     ModuleRegistry::instance().add(
         {type_name, help, std::move(options),
          [](ModuleSpec spec, const Naming& naming) -> std::unique_ptr<ModuleBase> {

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "framework/controls_json.h"
 #include "framework/error.h"
 #include "framework/json_file.h"
 
@@ -12,22 +13,29 @@ namespace autorig {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-namespace {
-
-// Rounded to 1e-9 so that tiny floating-point noise never changes the text; -0 prints as 0.
-double clean(double v) {
+double clean_number(double v) {
   double r = std::round(v * 1e9) / 1e9;
   return r == 0.0 ? 0.0 : r;
 }
 
-ordered_json vec(const Vec3& v) {
-  return ordered_json::array({clean(v.x()), clean(v.y()), clean(v.z())});
+ordered_json vec_json(const Vec3& v) {
+  return ordered_json::array({clean_number(v.x()), clean_number(v.y()), clean_number(v.z())});
 }
 
-ordered_json quat(Quat q) {
+ordered_json quat_json(Quat q) {
   q.normalize();
   if (q.w() < 0) q.coeffs() *= -1.0;  // one of the two equal quaternions, always the same one
-  return ordered_json::array({clean(q.x()), clean(q.y()), clean(q.z()), clean(q.w())});
+  return ordered_json::array(
+      {clean_number(q.x()), clean_number(q.y()), clean_number(q.z()), clean_number(q.w())});
+}
+
+namespace {
+
+ordered_json vec(const Vec3& v) {
+  return vec_json(v);
+}
+ordered_json quat(const Quat& q) {
+  return quat_json(q);
 }
 
 ordered_json id_or_null(const Skeleton& s, int index) {
@@ -77,6 +85,9 @@ ordered_json skeleton_to_json(const Rig& rig, const std::vector<std::string>& wa
     chains.push_back(std::move(o));
   }
   out["chains"] = std::move(chains);
+  // Only when there are some: an imported skeleton has no controls.
+  if (!rig.controls.controls.empty()) out["controls"] = controls_to_json(rig.controls.controls);
+  if (!rig.controls.drivers.empty()) out["drivers"] = drivers_to_json(rig.controls.drivers);
   // Only when there are some, so a clean template's file is as it always was.
   if (!warnings.empty()) out["warnings"] = warnings;
   return out;
@@ -175,6 +186,7 @@ Rig rig_from_skeleton_json(const json& j, const std::string& file) {
     fail("/chains", e.message());
   }
   mark_chain_end_markers(rig.skeleton, rig.chains);
+  rig.controls = controls_from_json(j, file, rig.skeleton);
   return rig;
 }
 

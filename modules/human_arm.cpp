@@ -30,6 +30,13 @@ class HumanArm : public ModuleLimb {
     return out;
   }
 
+  // The limb's controls; the corrective joints take half the shoulder's turn.
+  void add_controls(const ControlContext& context, ControlRig& out) const override {
+    ModuleLimb::add_controls(context, out);
+    for (const std::string& label : corrective_labels())
+      out.drivers.push_back({DriverKind::orient, id(label), id("shoulder"), 0.5});
+  }
+
   std::map<std::string, Vec3> place(const ModuleGuides& guides) const override {
     std::map<std::string, Vec3> out = ModuleLimb::place(guides);
     if (!options().boolean("corrective_shoulder")) return out;
@@ -56,6 +63,7 @@ class HumanArm : public ModuleLimb {
     return {{"upperarm", "shoulder", "elbow"}, {"forearm", "elbow", "wrist"}};
   }
   std::vector<std::string> bend_plane() const override { return {"shoulder", "elbow", "wrist"}; }
+  double ik_default() const override { return 0.0; }
 
  private:
   std::vector<std::string> corrective_labels() const {
@@ -65,11 +73,11 @@ class HumanArm : public ModuleLimb {
 };
 
 std::vector<OptionSpec> human_arm_options() {
-  return {boolean_option(
-              "corrective_shoulder", false,
-              "add shoulder_fwd, shoulder_back and shoulder_up joints on the clavicle to keep the "
-              "shoulder's volume"),
-          ModuleLimb::twist_option("upper arm and forearm")};
+  return ModuleLimb::with_ik_options(
+      {boolean_option("corrective_shoulder", false,
+                      "add shoulder_fwd, shoulder_back and shoulder_up joints on the clavicle to "
+                      "keep the shoulder's volume"),
+       ModuleLimb::twist_option("upper arm and forearm")});
 }
 
 }  // namespace

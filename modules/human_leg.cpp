@@ -24,6 +24,6 @@ class HumanLeg : public ModuleLimb {
 
 AUTORIG_REGISTER_MODULE(HumanLeg, "human_leg",
                         "a human leg: hip, knee, ankle, ball and toe, with optional twist joints",
-                        {ModuleLimb::twist_option("thigh and shin")});
+                        ModuleLimb::with_ik_options({ModuleLimb::twist_option("thigh and shin")}));
 
 }  // namespace autorig

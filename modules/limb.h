@@ -19,6 +19,14 @@ class ModuleLimb : public ModuleBase {
 
   // The declaration of the twist option, for a limb type that has one.
   static OptionSpec twist_option(const std::string& segments);
+  // The IK options every limb type takes ("ik", "pole_distance").
+  static std::vector<OptionSpec> ik_options();
+  // The options of a limb type: its own, then the IK options.
+  static std::vector<OptionSpec> with_ik_options(std::vector<OptionSpec> own);
+
+  // FK along the main chain; IK from the bend plane's first joint to ik_tip() with a pole in that
+  // plane and an IK/FK switch; the twist joints driven by the end of their segment.
+  void add_controls(const ControlContext& context, ControlRig& out) const override;
 
   // The main chain (bending in the plane of bend_plane()), then the twist chains.
   std::vector<ChainDef> chains() const override;
@@ -39,6 +47,11 @@ class ModuleLimb : public ModuleBase {
   // Three main-chain labels whose triangle is the plane the limb bends in (so the elbow or knee
   // bends in it); empty: the plane of all the chain's bends.
   virtual std::vector<std::string> bend_plane() const { return {}; }
+  // The main-chain label the IK control sits on: the bend plane's last joint by default (a
+  // wrist, an ankle); a quadruped's leg reaches its paw, three bones from the hip.
+  virtual std::string ik_tip() const { return bend_plane().empty() ? "" : bend_plane().back(); }
+  // The switch's value at rest: 1, IK (legs stand on the ground); an arm starts in FK.
+  virtual double ik_default() const { return 1.0; }
   // Twist joints per segment: the "twist_joints" option, 0 for a type without it.
   int twist_count() const;
 

@@ -20,6 +20,8 @@ class QuadrupedLeg : public ModuleLimb {
     if (options().boolean("front")) return {"shoulder", "elbow", "wrist"};
     return {"hip", "knee", "hock"};
   }
+  // Three bones to the paw (mGear's leg_3jnt): hip, knee and hock, or shoulder, elbow and wrist.
+  std::string ik_tip() const override { return "paw"; }
 };
 
 }  // namespace
@@ -28,8 +30,8 @@ AUTORIG_REGISTER_MODULE(
     QuadrupedLeg, "quadruped_leg",
     "a four-legged animal's leg: hip, knee, hock, paw, toe (hind) or scapula, shoulder, "
     "elbow, wrist, paw, toe (front)",
-    {boolean_option(
+    ModuleLimb::with_ik_options({boolean_option(
         "front", false,
-        "a front leg (scapula, shoulder, elbow, wrist, paw, toe) instead of a hind leg")});
+        "a front leg (scapula, shoulder, elbow, wrist, paw, toe) instead of a hind leg")}));
 
 }  // namespace autorig

@@ -17,6 +17,12 @@ replaces what the last run made (the armature, its Armature modifier and vertex 
 the custom property "autorig"). Bones are named for Blender by default (arm_L_elbow -> arm_elbow.L,
 so that X-mirror and Paste Flipped work), and a chain's end joint (finger_L_end) is the tail of its
 parent's bone, not a bone of its own. Scripts can call skin_mesh_object() and import_gltf() directly.
+
+build_rig() (and the panel's "Build Control Rig") makes autorig's control rig: the deform bones plus
+one bone per control of the skeleton's "controls" section (custom shapes in the hidden collection
+"autorig_shapes", bone groups for the colours, attributes as custom properties), with Copy Transforms
+(FK), IK (with a pole angle that keeps the rest pose), Copy Rotation (orient, a head's follow) and the
+IK/FK switches as drivers on the constraints' influence; the "drivers" section (twist, orient) too.
 """
 
 bl_info = {
@@ -30,8 +36,10 @@ bl_info = {
 }
 
 import json
+import math
 import os
 import sys
+import zlib
 
 import bpy
 import numpy
@@ -247,10 +255,12 @@ def own_armature(mesh_object):
     return None
 
 
-def new_armature(name, mesh_object):
+def new_armature(name, mesh_object=None):
+    """A new armature object, in the mesh's collections (the scene's without a mesh)."""
     data = bpy.data.armatures.new(name)
     arm = bpy.data.objects.new(name, data)
-    for collection in mesh_object.users_collection or [bpy.context.scene.collection]:
+    collections = mesh_object.users_collection if mesh_object is not None else ()
+    for collection in collections or [bpy.context.scene.collection]:
         collection.objects.link(arm)
     return arm
 
@@ -269,6 +279,34 @@ def mirror_right_rolls(edit_bones, right, size):
             bone.roll = -twin.roll
 
 
+def _axis_vector(text):
+    """An axis name of the skeleton's "axes" ("x", "-y", ...) as a unit vector."""
+    v = Vector((0.0, 0.0, 0.0))
+    v["xyz".index(text[-1])] = -1.0 if text.startswith("-") else 1.0
+    return v
+
+
+class SkeletonSpace:
+    """autorig's world (Y-up when y_up) -> an armature's own space: points, and the axes of a joint's
+    or control's orientation (quaternion [x, y, z, w]); aim_local / up_local are the skeleton's
+    "axes" (which local axis aims at the next joint, which one is up)."""
+
+    def __init__(self, arm, skeleton, y_up):
+        self.to_local = arm.matrix_world.inverted()
+        self.turn = self.to_local.to_3x3() @ (Y_UP_TO_Z_UP if y_up else Matrix.Identity(3))
+        self.convert = from_y_up if y_up else (lambda p: Vector(p))
+        axes = skeleton.get("axes", {})
+        self.aim_local = _axis_vector(axes.get("aim", "x"))
+        self.up_local = _axis_vector(axes.get("up", "y"))
+
+    def point(self, p):
+        return self.to_local @ self.convert(p)
+
+    def axis(self, q, local):
+        """The local axis `local` of orientation q, in armature space."""
+        return self.turn @ (Quaternion((q[3], q[0], q[1], q[2])) @ local)
+
+
 def build_armature(skeleton, mesh_object, y_up, bone_names=None, reuse=None, template="", mirror_rolls=False,
                    weighted=(), end_markers=()):
     """The armature of an autorig skeleton dict, its joints placed in world space (Z-up when y_up):
@@ -282,20 +320,13 @@ def build_armature(skeleton, mesh_object, y_up, bone_names=None, reuse=None, tem
     bone_names = bone_names or {j["id"]: j["id"] for j in joints}
     markers = set(end_markers) - set(weighted)
     check_names(bone_names[j["id"]] for j in joints)
-    name = (skeleton.get("name") or mesh_object.name) + "_rig"
+    name = (skeleton.get("name") or (mesh_object.name if mesh_object is not None else "autorig")) + "_rig"
     arm = reuse or new_armature(name, mesh_object)
     arm[MARK] = template or skeleton.get("name") or "autorig"
     data = arm.data
-    to_local = arm.matrix_world.inverted()
-    turn = to_local.to_3x3() @ (Y_UP_TO_Z_UP if y_up else Matrix.Identity(3))
-
-    convert = from_y_up if y_up else (lambda p: Vector(p))
-    heads = {j["id"]: to_local @ convert(j["position"]) for j in joints}
+    space = SkeletonSpace(arm, skeleton, y_up)
+    heads = {j["id"]: space.point(j["position"]) for j in joints}
     size = max((max(h) - min(h) for h in zip(*[tuple(v) for v in heads.values()])), default=1.0) or 1.0
-    axis_index = {"x": 0, "y": 1, "z": 2}
-    up_text = skeleton.get("axes", {}).get("up", "y")
-    up_local = Vector((0.0, 0.0, 0.0))
-    up_local[axis_index[up_text[-1]]] = -1.0 if up_text.startswith("-") else 1.0
 
     view_layer = bpy.context.view_layer
     previous_active = view_layer.objects.active
@@ -320,8 +351,7 @@ def build_armature(skeleton, mesh_object, y_up, bone_names=None, reuse=None, tem
             else:
                 tail = head + Vector((0.0, 0.0, 0.05 * size))
             bone.tail = tail
-            q = j["orientation"]
-            up = turn @ (Quaternion((q[3], q[0], q[1], q[2])) @ up_local)
+            up = space.axis(j["orientation"], space.up_local)
             if up.cross(bone.tail - bone.head).length > 1e-6:
                 bone.align_roll(up)
             bone.use_deform = bool(j.get("deform", True))
@@ -439,6 +469,387 @@ def skin_mesh_object(mesh_object, template=None, guides="", armature_object=None
     return armature_object, result
 
 
+# ---- control rig: the "controls" and "drivers" sections of a skeleton, as bones and constraints
+
+SHAPES_COLLECTION = "autorig_shapes"
+CONTROL_LAYER, DEFORM_LAYER, HELPER_LAYER = 0, 1, 31  # armature layers of the three kinds of bones
+
+
+def _circle(n, radius=1.0, height=0.0, plane="xz"):
+    """n points on a circle about the bone's Y axis (plane "xz"), or in another plane."""
+    out = []
+    for i in range(n):
+        a = 2.0 * math.pi * i / n
+        u, v = radius * math.cos(a), radius * math.sin(a)
+        out.append({"xz": (u, height, v), "xy": (u, v, height), "yz": (height, u, v)}[plane])
+    return out
+
+
+def _loop(start, count):
+    return [(start + i, start + (i + 1) % count) for i in range(count)]
+
+
+def shape_lines(kind):
+    """A wire shape of radius about 1 in bone space (Y along the bone): (points, edges)."""
+    if kind == "circle":
+        return _circle(32), _loop(0, 32)
+    if kind == "square":
+        return [(-1, 0, -1), (1, 0, -1), (1, 0, 1), (-1, 0, 1)], _loop(0, 4)
+    if kind == "box":
+        points = [(x, y, z) for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]
+        edges = [(a, b) for a in range(8) for b in range(a + 1, 8)
+                 if sum(p != q for p, q in zip(points[a], points[b])) == 1]
+        return [tuple(0.7 * c for c in p) for p in points], edges
+    if kind == "sphere":
+        points, edges = [], []
+        for plane in ("xz", "xy", "yz"):
+            edges += _loop(len(points), 24)
+            points += _circle(24, plane=plane)
+        return points, edges
+    if kind == "diamond":
+        points = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+        edges = [(a, b) for a in range(6) for b in range(a + 1, 6) if a // 2 != b // 2]
+        return [tuple(0.6 * c for c in p) for p in points], edges
+    if kind == "arrows":
+        # Four arrows in the XZ plane, out from the centre.
+        points, edges = [], []
+        for dx, dz in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            px, pz = -dz, dx  # across the arrow
+            base = len(points)
+            points += [(0.2 * dx, 0, 0.2 * dz), (dx, 0, dz),
+                       (0.75 * dx + 0.15 * px, 0, 0.75 * dz + 0.15 * pz),
+                       (0.75 * dx - 0.15 * px, 0, 0.75 * dz - 0.15 * pz)]
+            edges += [(base, base + 1), (base + 1, base + 2), (base + 1, base + 3)]
+        return points, edges
+    if kind == "gear":
+        # A toothed ring: 8 teeth, 4 points each.
+        points = []
+        for i in range(32):
+            a = 2.0 * math.pi * (i - 0.5) / 32
+            r = 1.0 if (i // 2) % 2 == 0 else 0.75
+            points.append((r * math.cos(a), 0, r * math.sin(a)))
+        return points, _loop(0, 32)
+    raise ValueError(f"unknown control shape '{kind}'")
+
+
+def shape_object(kind):
+    """The wire object for a shape kind, made once in the hidden collection "autorig_shapes"."""
+    name = "autorig_shape_" + kind
+    obj = bpy.data.objects.get(name)
+    if obj is not None and obj.type == 'MESH':
+        return obj
+    collection = bpy.data.collections.get(SHAPES_COLLECTION)
+    if collection is None:
+        collection = bpy.data.collections.new(SHAPES_COLLECTION)
+        collection.hide_viewport = True
+        collection.hide_render = True
+    if collection.name not in bpy.context.scene.collection.children:
+        bpy.context.scene.collection.children.link(collection)
+    points, edges = shape_lines(kind)
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata(points, edges, [])
+    obj = bpy.data.objects.new(name, mesh)
+    collection.objects.link(obj)
+    return obj
+
+
+def load_skeleton(path, guides_path=None, module_dir=None):
+    """A skeleton dict: a skeleton file as it is, a template (+ guides) built by the autorig module."""
+    path = bpy.path.abspath(path)
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    if isinstance(data, dict) and data.get("format") == "autorig-skeleton":
+        return data
+    autorig = import_autorig(module_dir)
+    rig = autorig.load_rig(path, bpy.path.abspath(guides_path) if guides_path else "")
+    return rig.skeleton()
+
+
+def _same_frame(a, b, size, rotation=True, location=True):
+    """Whether two edit bones have the same rest frame (head, and axes)."""
+    if location and (a.head - b.head).length > 1e-6 * size:
+        return False
+    if rotation:
+        qa, qb = a.matrix.to_quaternion(), b.matrix.to_quaternion()
+        return abs(qa.dot(qb)) > 1.0 - 1e-9
+    return True
+
+
+def _short_name(name):
+    """A bone name within Blender's limit (a hash keeps long names apart)."""
+    if len(name.encode("utf-8")) <= MAX_NAME_BYTES:
+        return name
+    return name[:MAX_NAME_BYTES - 9] + "~" + format(zlib.crc32(name.encode("utf-8")), "08x")
+
+
+def _layers(index):
+    return [i == index for i in range(32)]
+
+
+class _RigBuilder:
+    """Edit-mode part of build_rig: control bones, helper bones, and the list of constraints to add."""
+
+    def __init__(self, arm, skeleton, space, names, size):
+        self.arm, self.skeleton, self.space, self.names, self.size = arm, skeleton, space, names, size
+        self.edit = arm.data.edit_bones
+        self.joints = {j["id"]: j for j in skeleton["joints"]}
+        self.controls = {c["name"]: c for c in skeleton.get("controls", [])}
+        self.helpers = set()
+        self.jobs = []  # (owner bone, constraint kind, settings) for pose mode
+
+    def bone_of(self, ref):
+        """The bone of {"control": C} or {"joint": J}."""
+        if "control" in ref:
+            return self.edit[ref["control"]]
+        return self.edit[self.names[ref["joint"]]]
+
+    def frame_joint(self, c):
+        """A joint whose rest frame the control shares (its own joint, else one it moves)."""
+        candidates = [c.get("joint")] + [j for k in c.get("constraints", []) if k["kind"] in ("fk", "orient")
+                                         for j in k["joints"]]
+        q = Quaternion([c["orientation"][3]] + list(c["orientation"][:3]))
+        for joint in candidates:
+            if joint is None or self.names.get(joint) not in self.edit:
+                continue
+            j = self.joints[joint]
+            qj = Quaternion([j["orientation"][3]] + list(j["orientation"][:3]))
+            close = (Vector(j["position"]) - Vector(c["position"])).length < 1e-6 * self.size
+            if close and abs(q.dot(qj)) > 1.0 - 1e-6:
+                return self.edit[self.names[joint]]
+        return None
+
+    def add_control(self, c):
+        check_names([c["name"]])
+        if c["name"] in self.edit:
+            raise ValueError(f"control '{c['name']}' has the name of a bone already in the rig")
+        bone = self.edit.new(c["name"])
+        length = max(float(c.get("size") or 0.0), 1e-3 * self.size)
+        bone.head = self.space.point(c["position"])
+        twin = self.frame_joint(c)
+        if twin is not None:
+            # On a joint: the deform bone's own frame (direction and roll), so that copying it is exact.
+            bone.tail = bone.head + (twin.tail - twin.head).normalized() * length
+            bone.roll = twin.roll
+        else:
+            # As build_armature orients a joint: Y along the aim axis, Z toward the up axis.
+            bone.tail = bone.head + self.space.axis(c["orientation"], self.space.aim_local).normalized() * length
+            up = self.space.axis(c["orientation"], self.space.up_local)
+            if up.cross(bone.tail - bone.head).length > 1e-6:
+                bone.align_roll(up)
+        bone.use_deform = False
+        bone.layers = _layers(CONTROL_LAYER)
+        return bone
+
+    def helper(self, name, frame, parent):
+        """A hidden bone with `frame`'s rest frame, parented to `parent`: a constraint target that
+        moves with `parent` but sits where the owner does, so that nothing jumps at rest."""
+        bone = self.edit.new(_short_name(name))
+        bone.head, bone.tail, bone.roll = frame.head.copy(), frame.tail.copy(), frame.roll
+        bone.parent = parent
+        bone.use_deform = False
+        bone.hide = True
+        bone.layers = _layers(HELPER_LAYER)
+        self.helpers.add(bone.name)
+        return bone
+
+    def target_for(self, owner, target, rotation=True, location=True):
+        """`target` itself when its rest frame is the owner's, else a helper under it."""
+        if _same_frame(owner, target, self.size, rotation, location):
+            return target.name
+        return self.helper(f"{target.name}>{owner.name}", owner, target).name
+
+    def build(self):
+        controls = self.skeleton.get("controls", [])
+        for c in controls:
+            self.add_control(c)
+        for c in controls:
+            bone = self.edit[c["name"]]
+            if c.get("parent"):
+                bone.parent = self.bone_of(c["parent"])
+            for k in c.get("constraints", []):
+                self.plan_constraint(c, bone, k)
+        for d in self.skeleton.get("drivers", []) or []:
+            owner, source = self.edit[self.names[d["joint"]]], self.edit[self.names[d["source"]]]
+            self.jobs.append((owner.name, d["kind"], {"target": source.name, "influence": float(d["weight"])}))
+
+    def plan_constraint(self, c, bone, k):
+        weight = k.get("weight")
+        kind = k["kind"]
+        if kind == "fk":
+            for joint in k["joints"]:
+                owner = self.edit[self.names[joint]]
+                self.jobs.append((owner.name, "fk", {"target": self.target_for(owner, bone), "weight": weight}))
+        elif kind == "orient" and k["joints"]:
+            for joint in k["joints"]:
+                owner = self.edit[self.names[joint]]
+                target = self.target_for(owner, bone, location=False)
+                self.jobs.append((owner.name, "orient", {"target": target, "weight": weight}))
+        elif kind == "orient":
+            # The control itself follows the target's turn: through a parent-space bone between the
+            # control and its parent, so that the control's own rotation still adds on top.
+            space = self.helper(c["name"] + ".space", bone, bone.parent)
+            bone.parent = space
+            target = self.target_for(space, self.bone_of(k["target"]), location=False)
+            self.jobs.append((space.name, "orient", {"target": target, "weight": weight}))
+        elif kind == "ik":
+            chain = [self.edit[self.names[j]] for j in k["joints"]]
+            tip = self.joints[k["tip"]]
+            tip_point = self.space.point(tip["position"])
+            last = chain[-1]
+            # The IK target sits on the tip at rest (a helper under the control when the control does not).
+            target = bone.name
+            if (bone.head - tip_point).length > 1e-6 * self.size:
+                target = self.helper(f"{bone.name}>{k['tip']}", self.edit[self.names[k["tip"]]], bone).name
+            settings = {"target": target, "weight": weight, "chain_count": len(chain), "pole": None}
+            if k.get("pole"):
+                pole = self.edit[k["pole"]]
+                settings["pole"] = pole.name
+                settings["pole_angle"] = pole_angle(chain[0], last.tail, pole.head)
+            self.jobs.append((last.name, "ik", settings))
+        else:
+            raise ValueError(f"control '{c['name']}': unknown constraint kind '{kind}'")
+
+
+def pole_angle(base, tip_point, pole_point):
+    """The IK pole angle that leaves a chain at rest where it is. Blender's solver turns the chain
+    about the axis base head -> target so that the first bone's X axis turned by the pole angle
+    toward its Z axis (x cos a + z sin a), seen square to that axis, points to the pole. So a is the
+    angle for which that direction already points to the pole at rest."""
+    axis = (tip_point - base.head).normalized()
+
+    def across(v):  # v square to the axis
+        return v - axis * v.dot(axis)
+
+    to_pole = across(pole_point - base.head)
+    if to_pole.length < 1e-12:
+        return 0.0
+    e1 = to_pole.normalized()
+    e2 = axis.cross(e1)
+    x, z = across(base.x_axis), across(base.z_axis)
+    # (x cos a + z sin a) . e2 = 0, with a positive part along e1
+    a = math.atan2(-x.dot(e2), z.dot(e2))
+    if (x * math.cos(a) + z * math.sin(a)).dot(e1) < 0:
+        a += math.pi
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def _drive_influence(constraint, arm, weight):
+    """The constraint's influence from a custom property: value (on=1) or 1 - value (on=0)."""
+    fcurve = constraint.driver_add("influence")
+    driver = fcurve.driver
+    driver.type = 'SCRIPTED'
+    var = driver.variables.new()
+    var.name = "switch"
+    var.type = 'SINGLE_PROP'
+    var.targets[0].id_type = 'OBJECT'
+    var.targets[0].id = arm
+    var.targets[0].data_path = f'pose.bones["{weight["control"]}"]["{weight["attribute"]}"]'
+    driver.expression = "switch" if int(weight.get("on", 1)) else "1 - switch"
+    for modifier in list(fcurve.modifiers):  # driver_add gives a Generator modifier: keep the raw value
+        fcurve.modifiers.remove(modifier)
+
+
+def _add_constraint(arm, owner, kind, settings):
+    pose_bone = arm.pose.bones[owner]
+    if kind == "fk":
+        con = pose_bone.constraints.new('COPY_TRANSFORMS')
+    elif kind in ("orient", "twist") and "weight" in settings:
+        con = pose_bone.constraints.new('COPY_ROTATION')  # world space: takes the target's turn
+    elif kind in ("twist", "orient"):
+        # A driver joint: a share of the source's local turn (about its bone's axis for a twist).
+        con = pose_bone.constraints.new('COPY_ROTATION')
+        con.owner_space = con.target_space = 'LOCAL'
+        con.mix_mode = 'ADD'
+        if kind == "twist":
+            con.use_x = con.use_z = False
+        con.influence = settings["influence"]
+    elif kind == "ik":
+        con = pose_bone.constraints.new('IK')
+        con.chain_count = settings["chain_count"]
+        if settings["pole"]:
+            con.pole_target = arm
+            con.pole_subtarget = settings["pole"]
+            con.pole_angle = settings["pole_angle"]
+    else:
+        raise ValueError(kind)
+    con.name = "autorig " + kind
+    con.target = arm
+    con.subtarget = settings["target"]
+    if settings.get("weight"):
+        _drive_influence(con, arm, settings["weight"])
+    return con
+
+
+def _bone_group(arm, colour):
+    """The bone group of one colour (made once per colour)."""
+    rgb = [min(max(float(x), 0.0), 1.0) for x in colour]
+    name = "autorig_" + "".join(format(round(x * 255), "02x") for x in rgb)
+    group = arm.pose.bone_groups.get(name)
+    if group is None:
+        group = arm.pose.bone_groups.new(name=name)
+        group.color_set = 'CUSTOM'
+        group.colors.normal = rgb
+        group.colors.select = [x + (1.0 - x) * 0.5 for x in rgb]
+        group.colors.active = [x + (1.0 - x) * 0.8 for x in rgb]
+    return group
+
+
+def build_rig(skeleton_or_template_path, guides_path=None, y_up=True, module_dir=None, bone_names="autorig"):
+    """A new armature object with autorig's control rig: the deform bones (as build_armature makes
+    them) and one bone per control (named after it, its custom shape and colour, its attributes as
+    custom properties), the controls' constraints (fk: Copy Transforms; ik: an IK constraint with a
+    pole; orient: Copy Rotation; an IK/FK switch drives their influence) and the skeleton's drivers
+    (twist / orient: a share of a joint's local turn). The input is a skeleton file, or a template
+    (+ guides) the autorig module builds. `bone_names`: "autorig" (joint ids) or "blender" (.L/.R)
+    for the deform bones; the controls keep their names. Nothing moves at rest."""
+    if bone_names not in ("blender", "autorig"):
+        raise ValueError(f"bone_names is '{bone_names}': expected 'blender' or 'autorig'")
+    skeleton = load_skeleton(skeleton_or_template_path, guides_path, module_dir)
+    return build_rig_from_skeleton(skeleton, y_up=y_up, bone_names=bone_names,
+                                   template=bpy.path.abspath(skeleton_or_template_path))
+
+
+def build_rig_from_skeleton(skeleton, y_up=True, bone_names="autorig", template=""):
+    """build_rig for a skeleton dict already loaded."""
+    names = blender_bone_names(skeleton) if bone_names == "blender" else {j["id"]: j["id"] for j in skeleton["joints"]}
+    arm = build_armature(skeleton, None, y_up, names, template=template, mirror_rolls=bone_names == "blender")
+    space = SkeletonSpace(arm, skeleton, y_up)
+    heads = [space.point(j["position"]) for j in skeleton["joints"]]
+    size = max((max(h) - min(h) for h in zip(*[tuple(v) for v in heads])), default=1.0) or 1.0
+
+    view_layer = bpy.context.view_layer
+    previous_active = view_layer.objects.active
+    view_layer.objects.active = arm
+    bpy.ops.object.mode_set(mode='EDIT')
+    try:
+        for bone in arm.data.edit_bones:
+            bone.layers = _layers(DEFORM_LAYER)
+        builder = _RigBuilder(arm, skeleton, space, names, size)
+        builder.build()
+    finally:
+        bpy.ops.object.mode_set(mode='OBJECT')
+        view_layer.objects.active = previous_active
+    arm.data.layers = [i in (CONTROL_LAYER, DEFORM_LAYER) for i in range(32)]
+
+    # Pose mode data: shapes, colours, attributes, then the constraints (their drivers read the attributes).
+    for c in skeleton.get("controls", []):
+        pose_bone = arm.pose.bones[c["name"]]
+        pose_bone.custom_shape = shape_object(c.get("shape", "circle"))
+        pose_bone.bone_group = _bone_group(arm, c.get("colour", (1.0, 1.0, 0.0)))
+        for a in c.get("attributes", []):
+            pose_bone[a["name"]] = float(a["value"])
+            ui = pose_bone.id_properties_ui(a["name"])
+            ui.update(min=float(a.get("min", 0.0)), max=float(a.get("max", 1.0)), soft_min=float(a.get("min", 0.0)),
+                      soft_max=float(a.get("max", 1.0)), default=float(a["value"]), description=a.get("help", ""))
+            pose_bone.property_overridable_library_set(f'["{a["name"]}"]', True)
+    for owner, kind, settings in builder.jobs:
+        _add_constraint(arm, owner, kind, settings)
+    arm.data.display_type = 'WIRE'
+    arm.update_tag()
+    view_layer.update()
+    return arm
+
+
 # ---- glTF: Debian's Blender 3.4 importer and Debian's numpy
 
 def patch_numpy_for_gltf():
@@ -538,6 +949,37 @@ class OBJECT_OT_autorig_skin(bpy.types.Operator):
         return {'FINISHED'}
 
 
+class OBJECT_OT_autorig_build_rig(bpy.types.Operator):
+    """Build autorig's control rig (deform bones, controls, IK/FK switches) from the template and
+    guides set in the panel (or from a skeleton file)"""
+    bl_idname = "object.autorig_build_rig"
+    bl_label = "autorig: Build Control Rig"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return context.mode == 'OBJECT' and bool(context.scene.autorig.template)
+
+    def execute(self, context):
+        s = context.scene.autorig
+        try:
+            arm = build_rig(s.template, s.guides or None, y_up=s.up_axis == 'Y', bone_names=s.bone_names.lower())
+        except AutorigMissing as e:
+            self.report({'ERROR'}, str(e))
+            return {'CANCELLED'}
+        except Exception as e:  # autorig.Error carries the CLI's message
+            if type(e).__module__ == "autorig" or isinstance(e, (ValueError, OSError, KeyError)):
+                self.report({'ERROR'}, str(e))
+                return {'CANCELLED'}
+            raise
+        for o in context.view_layer.objects:
+            o.select_set(False)
+        arm.select_set(True)
+        context.view_layer.objects.active = arm
+        self.report({'INFO'}, f"autorig: control rig '{arm.name}' with {len(arm.data.bones)} bones")
+        return {'FINISHED'}
+
+
 class VIEW3D_PT_autorig(bpy.types.Panel):
     bl_label = "autorig"
     bl_space_type = 'VIEW_3D'
@@ -559,6 +1001,8 @@ class VIEW3D_PT_autorig(bpy.types.Panel):
         layout.prop(s, "review_threshold")
         layout.prop(s, "overrides")
         layout.operator(OBJECT_OT_autorig_skin.bl_idname)
+        if s.source == 'TEMPLATE':
+            layout.operator(OBJECT_OT_autorig_build_rig.bl_idname)
 
 
 class AutorigPreferences(bpy.types.AddonPreferences):
@@ -574,7 +1018,8 @@ def menu_entry(self, context):
     self.layout.operator(OBJECT_OT_autorig_skin.bl_idname)
 
 
-classes = (AutorigSettings, OBJECT_OT_autorig_skin, VIEW3D_PT_autorig, AutorigPreferences)
+classes = (AutorigSettings, OBJECT_OT_autorig_skin, OBJECT_OT_autorig_build_rig, VIEW3D_PT_autorig,
+           AutorigPreferences)
 
 
 def register():

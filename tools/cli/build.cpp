@@ -31,8 +31,9 @@ int run_build(const BuildArgs& args) {
   std::string text = skeleton_to_text(rig, warnings);
   write_output(args.output_path, text);
   std::string summary =
-      fmt::format("built {}: {} joints, {} chains -> {}\n", rig.name, rig.skeleton.size(),
-                  rig.chains.size(), args.output_path == "-" ? "stdout" : args.output_path);
+      fmt::format("built {}: {} joints, {} chains, {} controls -> {}\n", rig.name,
+                  rig.skeleton.size(), rig.chains.size(), rig.controls.controls.size(),
+                  args.output_path == "-" ? "stdout" : args.output_path);
   // With the skeleton itself on stdout, the summary goes to stderr so a pipe gets pure JSON.
   if (args.output_path == "-") {
     std::cerr << summary;

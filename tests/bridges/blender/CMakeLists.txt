@@ -24,3 +24,20 @@ foreach(case template armature smooth gltf obj_import rerun overrides mirror glt
     set_tests_properties(blender.${case} PROPERTIES SKIP_REGULAR_EXPRESSION "is skipped")
   endif()
 endforeach()
+
+# The control rig (autorig_blender.build_rig): biped, brachur and quadruped built from configs/ through
+# the autorig module; rest pose kept, IK reach and pole plane, FK branches, IK/FK switch without a jump.
+if(AUTORIG_BLENDER)
+  add_test(NAME blender.build_rig
+    COMMAND ${AUTORIG_BLENDER} -b --factory-startup --python-exit-code 1
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/test_build_rig.py --
+            --addon-dir ${PROJECT_SOURCE_DIR}/bridges/blender
+            --module-dir ${AUTORIG_PYTHON_MODULE_DIR}
+            --source-dir ${PROJECT_SOURCE_DIR}
+            --templates biped brachur quadruped)
+  set_tests_properties(blender.build_rig PROPERTIES TIMEOUT 600)
+else()
+  add_test(NAME blender.build_rig
+    COMMAND ${CMAKE_COMMAND} -E echo "blender is not installed: the Blender control rig test is skipped")
+  set_tests_properties(blender.build_rig PROPERTIES SKIP_REGULAR_EXPRESSION "is skipped")
+endif()
