@@ -3,6 +3,7 @@
 # missing ones), configures with CMake and Ninja, builds, and runs one job:
 #
 #   tools/setup.sh example    build, make the example creature and rig it: out/brachur.glb, its report, skeleton
+#                             (and out/brachur.blend, its control rig in Blender, where blender is installed)
 #   tools/setup.sh test       build, then run the whole test suite (ctest) in build/
 #   tools/setup.sh sanitize   build with AddressSanitizer + UBSan in build-asan/, then run the tests
 #
@@ -99,6 +100,20 @@ configure_and_build() {
   cmake --build "$dir" -j "$JOBS"
 }
 
+# The Brachur's control rig in Blender, the example mesh skinned to its deform bones: out/brachur.blend
+# (bridges/blender/make_blend.py, which writes a temporary file and renames it). Without blender the
+# job goes on, saying so.
+make_blend() {
+  if ! command -v blender >/dev/null; then
+    say "out/brachur.blend was not made: Blender is not installed"
+    return 0
+  fi
+  (cd "$ROOT" && blender -b --factory-startup --python-exit-code 1 --python bridges/blender/make_blend.py -- \
+    --module-dir build/bridges/python --template configs/brachur.json --guides configs/brachur.guides.json \
+    --mesh out/brachur_mesh.obj -o out/brachur.blend)
+  say "the Brachur's control rig, its mesh skinned to it, is in $ROOT/out/brachur.blend"
+}
+
 run_tests() {
   ctest --test-dir "$1" --output-on-failure -j "$JOBS"
 }
@@ -121,6 +136,7 @@ main() {
         "skeleton: out/brachur.skeleton.json)"
       say "the true weights are in out/brachur_truth.glb; score the rig against them with" \
         "/usr/bin/python3 ../shared/referee/referee.py score out/brachur_truth.glb out/brachur.glb"
+      make_blend
       ;;
     test)
       install_packages

@@ -26,7 +26,8 @@ foreach(case template armature smooth gltf obj_import rerun overrides mirror glt
 endforeach()
 
 # The control rig (autorig_blender.build_rig): biped, brachur and quadruped built from configs/ through
-# the autorig module; rest pose kept, IK reach and pole plane, FK branches, IK/FK switch without a jump.
+# the autorig module; rest pose kept, IK reach and pole plane, FK branches, IK/FK switch without a jump;
+# the example creature skinned to the Brachur's deform bones moves with the controls, its shells rigid.
 if(AUTORIG_BLENDER)
   add_test(NAME blender.build_rig
     COMMAND ${AUTORIG_BLENDER} -b --factory-startup --python-exit-code 1
@@ -34,8 +35,11 @@ if(AUTORIG_BLENDER)
             --addon-dir ${PROJECT_SOURCE_DIR}/bridges/blender
             --module-dir ${AUTORIG_PYTHON_MODULE_DIR}
             --source-dir ${PROJECT_SOURCE_DIR}
+            --example-dir ${AUTORIG_BRIDGES_EXAMPLE_DIR}
             --templates biped brachur quadruped)
-  set_tests_properties(blender.build_rig PROPERTIES TIMEOUT 600)
+  set_tests_properties(blender.build_rig PROPERTIES
+    FIXTURES_REQUIRED autorig_example_creature
+    TIMEOUT 600)
 else()
   add_test(NAME blender.build_rig
     COMMAND ${CMAKE_COMMAND} -E echo "blender is not installed: the Blender control rig test is skipped")

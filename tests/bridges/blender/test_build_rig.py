@@ -2,7 +2,7 @@
 
     blender -b --factory-startup --python-exit-code 1 --python test_build_rig.py -- \
         --addon-dir bridges/blender --module-dir build/bridges/python --source-dir . \
-        [--templates biped brachur quadruped] [--skeleton-dir DIR]
+        [--templates biped brachur quadruped] [--skeleton-dir DIR] [--example-dir DIR]
 
 Each template is built from configs/NAME.json + configs/NAME.guides.json through the autorig module
 (or, with --skeleton-dir, from the skeleton file DIR/NAME.json). Checks, per template:
@@ -14,6 +14,14 @@ Each template is built from configs/NAME.json + configs/NAME.guides.json through
   switch   at rest, the switch from 0 to 1 does not move the tip;
   controls every control is a non-deform bone with a custom shape, a bone group and its attributes;
   operator the panel's operator builds the rig from the scene settings.
+With --example-dir (make_example's folder), the Brachur's example mesh is skinned to the control rig's
+deform bones (skin_mesh_object with armature_object) and posed through the controls, once with every
+IK control moved (switches at IK) and FK controls of the body turned, once with the limbs' FK controls
+turned (switches at FK):
+  skin groups  the vertex groups are deform bones' names, every vertex in one;
+  skin moves   the evaluated mesh (Armature modifier) moves more than 1% of the rig size;
+  skin rigid   every rigid shell (autorig.find_shells) keeps its inner distances to 1e-5 of the rig size;
+  skin rest    back at rest, the mesh is where it was.
 Prints one line per check and a summary; exits 1 when a check fails."""
 
 import argparse
@@ -22,6 +30,7 @@ import os
 import sys
 
 import bpy
+import numpy
 from mathutils import Quaternion, Vector
 
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -31,6 +40,7 @@ parser.add_argument("--module-dir", required=True)
 parser.add_argument("--source-dir", required=True)
 parser.add_argument("--templates", nargs="+", default=["biped", "brachur", "quadruped"])
 parser.add_argument("--skeleton-dir", default="", help="use DIR/NAME.json skeleton files instead of the module")
+parser.add_argument("--example-dir", default="", help="make_example's folder (brachur_mesh.obj): the skin checks")
 ARGS = parser.parse_args(argv)
 sys.dont_write_bytecode = True
 
@@ -358,6 +368,148 @@ def check_controls(t, rig):
           + ("" if not problems else f"; {len(problems)} problems"))
 
 
+# ---- the example creature skinned to the control rig
+
+def read_obj(path):
+    """Positions and faces (0-based, n-gons) of an OBJ file."""
+    positions, faces = [], []
+    with open(path, encoding="utf-8") as f:
+        for raw in f:
+            line = raw.split("#", 1)[0].split()
+            if not line:
+                continue
+            if line[0] == "v":
+                positions.append([float(x) for x in line[1:4]])
+            elif line[0] == "f":
+                index = [int(t.split("/")[0]) for t in line[1:]]
+                faces.append([i - 1 if i > 0 else len(positions) + i for i in index])
+    return positions, faces
+
+
+def evaluated_positions(mesh_object):
+    """The mesh's vertices after its modifiers (the Armature modifier), in world space."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    depsgraph.update()
+    evaluated = mesh_object.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    co = numpy.empty(len(mesh.vertices) * 3, dtype=numpy.float64)
+    mesh.vertices.foreach_get("co", co)
+    evaluated.to_mesh_clear()
+    return autorig_blender.transform_points(mesh_object.matrix_world, co.reshape(-1, 3))
+
+
+def sample_pairs(members, rng, limit=300):
+    """Vertex pairs inside a shell: all of them for a small shell, else a random sample."""
+    k = len(members)
+    if k * (k - 1) // 2 <= limit:
+        i, j = numpy.triu_indices(k, 1)
+    else:
+        i, j = rng.integers(0, k, limit), rng.integers(0, k, limit)
+    return members[i], members[j]
+
+
+def pose_ik(rig):
+    """Switches at IK, every IK control moved 20% of its chain toward the chain's first joint, and
+    every third unswitched FK control of the body (spine, neck, head, tail, claws, fingers) turned."""
+    rig.reset()
+    moved = 0
+    for c, k in rig.ik_chains():
+        w = k.get("weight")
+        if w:
+            rig.pose[w["control"]][w["attribute"]] = 1.0 if w.get("on", 1) else 0.0
+        first, tip = rig.rest_head(k["joints"][0]), rig.rest_head(k["tip"])
+        pb = rig.pose[c["name"]]
+        m = pb.matrix.copy()
+        m.translation = m.translation + (first - tip).normalized() * 0.2 * rig.chain_length(k)
+        pb.matrix = m
+        moved += 1
+    rig.arm.update_tag()
+    update()
+    free = [c["name"] for c in rig.skeleton["controls"]
+            if any(k["kind"] == "fk" and not k.get("weight") for k in c["constraints"])
+            and c.get("joint") not in ("root_C", "root_C_cog")]
+    turned = free[1::3]
+    axis = Vector((0.3, 1.0, 0.5)).normalized()
+    for name in turned:
+        rig.pose[name].rotation_quaternion = Quaternion(axis, math.radians(25))
+    update()
+    return f"{moved} IK controls moved, {len(turned)} FK controls turned"
+
+
+def pose_fk(rig):
+    """Switches at FK, every other switched FK control (shoulders, elbows, hips ...) turned."""
+    rig.reset()
+    switched = []
+    for c in rig.skeleton["controls"]:
+        for k in c["constraints"]:
+            if k["kind"] == "fk" and k.get("weight"):
+                w = k["weight"]
+                rig.pose[w["control"]][w["attribute"]] = 0.0 if w.get("on", 1) == 0 else 1.0
+                switched.append(c["name"])
+    rig.arm.update_tag()
+    update()
+    turned = sorted(set(switched))[::2]
+    axis = Vector((1.0, 0.2, 0.6)).normalized()
+    for name in turned:
+        rig.pose[name].rotation_quaternion = Quaternion(axis, math.radians(30))
+    update()
+    return f"{len(turned)} FK controls turned"
+
+
+def check_skin(rig, mesh_path):
+    """The Brachur's example mesh skinned to the built rig's deform bones deforms under the controls."""
+    t = "brachur"
+    autorig = autorig_blender.import_autorig(ARGS.module_dir)
+    positions, faces = read_obj(mesh_path)
+    # The OBJ is Y-up like the template; build_rig turned the template to Blender's Z-up the same way.
+    z_up = [(x, -z, y) for x, y, z in positions]
+    mesh = bpy.data.meshes.new("brachur")
+    mesh.from_pydata(z_up, [], faces)
+    obj = bpy.data.objects.new("brachur", mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    rig.reset()
+    _, result = autorig_blender.skin_mesh_object(obj, armature_object=rig.arm, module_dir=ARGS.module_dir)
+
+    deform = set(rig.deform)
+    groups = {g.index: g.name for g in obj.vertex_groups}
+    strays = sorted(set(groups.values()) - deform)
+    ungrouped = sum(1 for v in obj.data.vertices if not any(g.weight > 0 for g in v.groups))
+    named = (f"{len(groups)} vertex groups, all deform bones" if not strays
+             else f"groups of non-deform bones: {strays[:5]}")
+    check(t, "skin groups", groups and not strays and ungrouped == 0,
+          f"{named}; {ungrouped} of {len(obj.data.vertices)} vertices in no group")
+
+    # The shells from the mesh itself, in Blender's vertex order; those autorig blended (smooth) are not rigid.
+    points, face_vertices, face_sizes = autorig_blender.mesh_arrays(obj.data)
+    shells = autorig.find_shells(points, face_vertices, face_sizes)
+    smooth = set(int(s) for s in result.smooth_shells)
+    rng = numpy.random.default_rng(11)
+    pairs = [sample_pairs(numpy.asarray(shells.members(s), dtype=numpy.int64), rng)
+             for s in range(len(shells)) if s not in smooth]
+    rest = evaluated_positions(obj)
+    limit = 1e-5 * rig.size
+
+    for label, pose in (("ik pose", pose_ik), ("fk pose", pose_fk)):
+        what = pose(rig)
+        posed = evaluated_positions(obj)
+        moved = numpy.linalg.norm(posed - rest, axis=1)
+        far = int((moved > 0.01 * rig.size).sum())
+        check(t, f"skin moves ({label})", far > 0,
+              f"{what}: {far} of {len(moved)} vertices moved more than 1% of the rig size "
+              f"(most {moved.max() / rig.size:.1%})")
+        worst = max((float(numpy.abs(numpy.linalg.norm(posed[a] - posed[b], axis=1) -
+                                     numpy.linalg.norm(rest[a] - rest[b], axis=1)).max())
+                     for a, b in pairs if len(a)), default=0.0)
+        check(t, f"skin rigid ({label})", worst <= limit,
+              f"{len(pairs)} rigid shells ({len(smooth)} smooth left out), worst change of an inner distance "
+              f"{worst:.2e} (limit {limit:.2e})")
+
+    rig.reset()
+    back = float(numpy.abs(evaluated_positions(obj) - rest).max())
+    check(t, "skin rest", back <= limit,
+          f"back at rest the mesh is within {back:.2e} of where it was (limit {limit:.2e})")
+
+
 def sources(name):
     config = os.path.join(ARGS.source_dir, "configs", name + ".json")
     guides = os.path.join(ARGS.source_dir, "configs", name + ".guides.json")
@@ -393,6 +545,14 @@ def main():
         check_follow(t, rig)
         rig.reset()
         check_rest(t, rig)  # the checks leave the rig as they found it
+        if t == "brachur" and not ARGS.example_dir:
+            print("SKIP brachur skin: no --example-dir (make_example's folder)")
+        elif t == "brachur":
+            mesh_path = os.path.join(ARGS.example_dir, "brachur_mesh.obj")
+            if not os.path.isfile(mesh_path):
+                check(t, "skin", False, f"the example creature is missing (run make_example): {mesh_path}")
+            else:
+                check_skin(rig, mesh_path)
 
     # The panel's operator, from the scene settings.
     reset_scene()

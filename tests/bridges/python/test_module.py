@@ -82,6 +82,10 @@ class TestRigs(unittest.TestCase):
         skeleton = rig.skeleton()
         self.assertEqual(skeleton["format"], "autorig-skeleton")
         self.assertEqual([j["id"] for j in skeleton["joints"]], rig.joint_names)
+        # The controls come with it (docs/templates.md, "Controls"): a leg's IK reaches its ankle.
+        controls = {c["name"]: c for c in skeleton["controls"]}
+        ik = controls["leg_L_ik_ctrl"]["constraints"][0]
+        self.assertEqual((ik["kind"], ik["tip"], ik["pole"]), ("ik", "leg_L_ankle", "leg_L_pole_ctrl"))
         # The skeleton file the CLI builds is the same document, and loads back to the same rig.
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "s.json")
