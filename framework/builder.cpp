@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -640,6 +641,7 @@ class Builder {
       hi = hi.cwiseMax(j.position);
     }
     const double size = s.empty() || !((hi - lo).norm() > 0) ? 1.0 : (hi - lo).norm();
+    std::unordered_set<std::string> names;
     for (const Instance& inst : instances_) {
       int top = s.index(inst.chains.front().ids.front());
       while (s[static_cast<std::size_t>(top)].parent >= 0)
@@ -649,7 +651,7 @@ class Builder {
       const std::size_t first = rig.controls.controls.size(),
                         first_driver = rig.controls.drivers.size();
       inst.module->add_controls(context, rig.controls);
-      check_controls(rig, inst, first);
+      check_controls(rig, inst, first, names);
       for (std::size_t d = first_driver; d < rig.controls.drivers.size(); ++d)
         for (const std::string* id :
              {&rig.controls.drivers[d].joint, &rig.controls.drivers[d].source})
@@ -660,8 +662,10 @@ class Builder {
     }
   }
 
-  // A module's controls name only what exists (a fault of the module's code otherwise).
-  void check_controls(const Rig& rig, const Instance& inst, std::size_t first) const {
+  // A module's controls name only what exists (a fault of the module's code otherwise); `names`
+  // holds every control name so far and takes this module's.
+  void check_controls(const Rig& rig, const Instance& inst, std::size_t first,
+                      std::unordered_set<std::string>& names) const {
     const ModuleSpec& spec = inst.module->spec();
     auto fail = [&](const std::string& what) {
       throw Error(spec.file, spec.pointer,
@@ -671,14 +675,14 @@ class Builder {
       if (!id.empty() && !rig.skeleton.find(id)) fail("names no joint of the rig: '" + id + "'");
     };
     auto control = [&](const std::string& name) {
-      if (!name.empty() && !rig.controls.find(name)) fail("names no control: '" + name + "'");
+      if (!name.empty() && !names.count(name)) fail("names no control: '" + name + "'");
     };
     const std::vector<Control>& all = rig.controls.controls;
+    for (std::size_t k = first; k < all.size(); ++k)
+      if (!names.insert(all[k].name).second)
+        fail("has the name of another: '" + all[k].name + "' (rename one of the modules)");
     for (std::size_t k = first; k < all.size(); ++k) {
       const Control& c = all[k];
-      for (std::size_t i = 0; i < k; ++i)
-        if (all[i].name == c.name)
-          fail("has the name of another: '" + c.name + "' (rename one of the modules)");
       joint(c.joint);
       joint(c.parent.joint);
       control(c.parent.control);

@@ -1,6 +1,7 @@
 #include "framework/controls_json.h"
 
 #include <cmath>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -230,14 +231,16 @@ class Reader {
 
   // Every control a control names is in the rig, and every switch names an attribute it has.
   void check_references(const ControlRig& rig) const {
+    std::unordered_map<std::string, const Control*> by_name;
+    for (std::size_t k = 0; k < rig.controls.size(); ++k)
+      if (!by_name.emplace(rig.controls[k].name, &rig.controls[k]).second)
+        fail(fmt::format("/controls/{}/name", k),
+             "a second control named '" + rig.controls[k].name + "'");
     for (std::size_t k = 0; k < rig.controls.size(); ++k) {
       const Control& c = rig.controls[k];
       const std::string at = fmt::format("/controls/{}", k);
-      for (std::size_t i = 0; i < k; ++i)
-        if (rig.controls[i].name == c.name)
-          fail(at + "/name", "a second control named '" + c.name + "'");
       auto known = [&](const std::string& name, const std::string& where) {
-        if (!name.empty() && !rig.find(name)) fail(where, "unknown control '" + name + "'");
+        if (!name.empty() && !by_name.count(name)) fail(where, "unknown control '" + name + "'");
       };
       known(c.parent.control, at + "/parent");
       for (std::size_t i = 0; i < c.constraints.size(); ++i) {
@@ -247,7 +250,7 @@ class Reader {
         known(x.target.control, here + "/target");
         if (!x.weight) continue;
         known(x.weight->control, here + "/weight");
-        const Control* owner = rig.find(x.weight->control);
+        const Control* owner = by_name.at(x.weight->control);
         bool has = false;
         for (const ControlAttribute& a : owner->attributes)
           has = has || a.name == x.weight->attribute;

@@ -12,11 +12,13 @@ bool has_option(const Options& options, const std::string& name) {
   return options.values().count(name) > 0;
 }
 
+// The FK control this module made for `joint`. A module's controls are the last ones added, so
+// the search walks back from the end and stops at another module's.
 Control* fk_control_of(ControlRig& rig, const std::string& module, const std::string& joint) {
-  for (Control& c : rig.controls)
-    if (c.module == module && c.joint == joint && !c.constraints.empty() &&
-        c.constraints.front().kind == ConstraintKind::fk)
-      return &c;
+  for (auto it = rig.controls.rbegin(); it != rig.controls.rend() && it->module == module; ++it)
+    if (it->joint == joint && !it->constraints.empty() &&
+        it->constraints.front().kind == ConstraintKind::fk)
+      return &*it;
   return nullptr;
 }
 

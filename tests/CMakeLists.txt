@@ -118,7 +118,7 @@ else()
   endif()
 endif()
 if(AUTORIG_MAYA_TEST_PYTHON)
-  foreach(suite pure deformer_weights_xml end_to_end module)
+  foreach(suite pure deformer_weights_xml end_to_end module controls)
     add_test(NAME maya_bridge.${suite}
              COMMAND ${AUTORIG_MAYA_TEST_PYTHON} -m unittest -v test_${suite}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/bridges/maya)
