@@ -755,13 +755,25 @@ def _add_constraint(arm, owner, kind, settings):
         con = pose_bone.constraints.new('COPY_TRANSFORMS')
     elif kind in ("orient", "twist") and "weight" in settings:
         con = pose_bone.constraints.new('COPY_ROTATION')  # world space: takes the target's turn
-    elif kind in ("twist", "orient"):
-        # A driver joint: a share of the source's local turn (about its bone's axis for a twist).
+    elif kind == "twist":
+        # A twist joint: its share of the source's roll about its bone (Y), the twist of a
+        # swing-twist split of the source's local turn, mapped at full influence. (A Copy Rotation
+        # at partial influence blends rotations only approximately and scales the bone a little,
+        # which a rigid piece on it would show.)
+        con = pose_bone.constraints.new('TRANSFORM')
+        con.owner_space = con.target_space = 'LOCAL'
+        con.map_from = con.map_to = 'ROTATION'
+        con.from_rotation_mode = 'SWING_TWIST_Y'
+        con.map_to_x_from, con.map_to_y_from, con.map_to_z_from = 'X', 'Y', 'Z'
+        con.from_min_y_rot, con.from_max_y_rot = -math.pi, math.pi
+        w = settings["influence"]
+        con.to_min_y_rot, con.to_max_y_rot = -w * math.pi, w * math.pi
+        con.mix_mode_rot = 'ADD'
+    elif kind == "orient":
+        # A driver joint: a share of the source's local turn.
         con = pose_bone.constraints.new('COPY_ROTATION')
         con.owner_space = con.target_space = 'LOCAL'
         con.mix_mode = 'ADD'
-        if kind == "twist":
-            con.use_x = con.use_z = False
         con.influence = settings["influence"]
     elif kind == "ik":
         con = pose_bone.constraints.new('IK')
