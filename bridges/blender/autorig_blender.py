@@ -23,6 +23,9 @@ one bone per control of the skeleton's "controls" section (custom shapes in the 
 "autorig_shapes", bone groups for the colours, attributes as custom properties), with Copy Transforms
 (FK), IK (with a pole angle that keeps the rest pose), Copy Rotation (orient, a head's follow) and the
 IK/FK switches as drivers on the constraints' influence; the "drivers" section (twist, orient) too.
+It keeps the skeleton's controls on the armature (custom property "autorig_controls"), for
+switch_ik_fk() (and the pose-mode operator "autorig: Switch IK/FK"): a switch that first matches the
+IK or FK controls onto the current pose, so that the limb does not jump.
 """
 
 bl_info = {
@@ -35,6 +38,7 @@ bl_info = {
     "category": "Rigging",
 }
 
+import functools
 import json
 import math
 import os
@@ -857,9 +861,154 @@ def build_rig_from_skeleton(skeleton, y_up=True, bone_names="autorig", template=
     for owner, kind, settings in builder.jobs:
         _add_constraint(arm, owner, kind, settings)
     arm.data.display_type = 'WIRE'
+    # The description stays with the rig, for switch_ik_fk (constraints name joints by id).
+    arm[CONTROLS_PROPERTY] = json.dumps(skeleton.get("controls", []))
+    arm[BONE_NAMES_PROPERTY] = json.dumps(names)
     arm.update_tag()
     view_layer.update()
     return arm
+
+
+# ---- IK/FK switch that matches the side switched to onto the current pose
+
+CONTROLS_PROPERTY = "autorig_controls"  # on a control rig: the skeleton's "controls" section (JSON)
+BONE_NAMES_PROPERTY = "autorig_bone_names"  # on a control rig: joint id -> deform bone name (JSON)
+
+
+@functools.lru_cache(maxsize=8)
+def _parsed_controls(controls_text, names_text):
+    """The stored description, and control name -> the settings control and attribute that switch
+    its limb (for the settings control itself, the limb's FK and IK controls and its pole)."""
+    controls = json.loads(controls_text)
+    switch_of = {}
+    for c in controls:
+        for k in c.get("constraints", []):
+            w = k.get("weight")
+            if k["kind"] in ("fk", "ik") and w:
+                pair = (w["control"], w["attribute"])
+                for name in (c["name"], w["control"], k.get("pole")):
+                    if name:
+                        switch_of.setdefault(name, pair)
+    return controls, json.loads(names_text), switch_of
+
+
+def rig_description(armature_object):
+    """What build_rig stored on a control rig: (controls, joint id -> bone name, control -> its
+    limb's (settings control, attribute)). Raises ValueError on an armature build_rig did not make."""
+    text = armature_object.get(CONTROLS_PROPERTY) if armature_object is not None else None
+    if not isinstance(text, str):
+        raise ValueError(f"'{getattr(armature_object, 'name', None)}' is not an autorig control rig "
+                         "(build it with build_rig)")
+    return _parsed_controls(text, armature_object.get(BONE_NAMES_PROPERTY, "{}"))
+
+
+def _update(arm):
+    arm.update_tag()  # a custom property set from Python does not tag the depsgraph itself
+    bpy.context.view_layer.update()
+
+
+def _across(v, axis):
+    """The part of v square to axis."""
+    a = axis.normalized()
+    return v - a * v.dot(a)
+
+
+def switch_ik_fk(armature_object, settings_control_name, value):
+    """Set a limb's IK/FK switch to `value` (0 FK, 1 IK) without a jump: the controls of the side
+    switched to are first matched onto the deform chain's current pose. To IK, the IK control takes
+    the tip joint's current frame (the tip takes its rotation) and the pole goes into the plane of the
+    chain (first joint, bend joint, tip), out from the bend joint on the side the chain bends to, as
+    far from it as at rest. To FK, each FK control, from the top of the chain down, turns so that its
+    joint keeps its current rotation (its location and scale are kept). Works in armature space on
+    the evaluated pose. Returns the names of the controls it moved."""
+    arm = armature_object
+    controls, names, _ = rig_description(arm)
+    value = float(value)
+    if value not in (0.0, 1.0):
+        raise ValueError(f"switch_ik_fk: value {value}, expected 0 (FK) or 1 (IK)")
+
+    def switched(k):
+        return k["kind"] in ("fk", "ik") and (k.get("weight") or {}).get("control") == settings_control_name
+
+    iks = [(c, k) for c in controls for k in c.get("constraints", []) if switched(k) and k["kind"] == "ik"]
+    fks = [(c, j) for c in controls for k in c.get("constraints", []) if switched(k) and k["kind"] == "fk"
+           for j in k["joints"]]
+    if not iks and not fks:
+        raise ValueError(f"'{settings_control_name}' switches no IK/FK limb of '{arm.name}'")
+    attribute = next(k["weight"]["attribute"] for c in controls for k in c.get("constraints", []) if switched(k))
+    pose, rest = arm.pose.bones, arm.data.bones
+
+    def bone(joint):
+        return names.get(joint, joint)
+
+    # What is kept: the deform bones as they are now, read before any control moves (at a blend
+    # between IK and FK, moving a control would move them).
+    _update(arm)
+    joints = {bone(j) for c, k in iks for j in k["joints"] + [k["tip"]]} | {bone(j) for c, j in fks}
+    kept = {j: pose[j].matrix.copy() for j in joints}
+    moved = []
+
+    if value == 1.0:
+        for c, k in iks:
+            # The IK target and the tip's orient target sit at the tip's rest frame under the control.
+            tip = bone(k["tip"])
+            pose[c["name"]].matrix = kept[tip] @ rest[tip].matrix_local.inverted() @ rest[c["name"]].matrix_local
+            moved.append(c["name"])
+            if k.get("pole") and len(k["joints"]) >= 2:
+                first, bend = bone(k["joints"][0]), bone(k["joints"][1])
+                pole_rest = rest[k["pole"]].head_local
+                a, b, t = (kept[n].translation for n in (first, bend, tip))
+                out = _across(b - a, t - a)
+                if out.length < 1e-6 * (t - a).length:  # a straight chain: the rest side, turned with the first joint
+                    turn = (kept[first] @ rest[first].matrix_local.inverted()).to_3x3()
+                    out = turn @ (pole_rest - rest[bend].head_local)
+                m = pose[k["pole"]].matrix.copy()
+                m.translation = b + out.normalized() * (pole_rest - rest[bend].head_local).length
+                pose[k["pole"]].matrix = m
+                moved.append(k["pole"])
+            _update(arm)
+    else:
+        # From the top of the chain down: a control's new matrix needs its parent's, updated.
+        for c, joint in sorted(fks, key=lambda cj: len(pose[cj[0]["name"]].parent_recursive)):
+            pb, j = pose[c["name"]], bone(joint)
+            location, scale = pb.location.copy(), pb.scale.copy()
+            pb.matrix = kept[j] @ rest[j].matrix_local.inverted() @ rest[c["name"]].matrix_local
+            pb.location, pb.scale = location, scale  # a turn only
+            moved.append(c["name"])
+            _update(arm)
+
+    pose[settings_control_name][attribute] = value
+    _update(arm)
+    if value == 1.0:
+        for c, k in iks:
+            if k.get("pole") and len(k["joints"]) > 2:
+                _settle_pole(arm, k, kept, bone)
+                moved.append(k["pole"])
+    return list(dict.fromkeys(moved))
+
+
+def _settle_pole(arm, k, kept, bone, steps=8):
+    """A chain of three bones or more has many solutions and the IK solver finds its own, from the
+    rest pose: the pole placed from the kept pose's plane can leave the bend joint turned about the
+    line first joint -> tip. Turn the pole about that line until the bend joint is back on its side.
+    A pose the solver can make (one it made before) then comes back; an FK pose out of its reach
+    (a chain bent out of one plane) keeps only its tip."""
+    pose = arm.pose.bones
+    first, bend, tip = bone(k["joints"][0]), bone(k["joints"][1]), bone(k["tip"])
+    a = kept[first].translation
+    axis = (kept[tip].translation - a).normalized()
+    want = _across(kept[bend].translation - a, axis)
+    for _ in range(steps):
+        got = _across(pose[bend].matrix.translation - a, axis)
+        if want.length < 1e-9 or got.length < 1e-9:
+            return
+        angle = math.atan2(axis.dot(got.cross(want)), got.dot(want))  # signed, about the axis
+        if abs(angle) < 1e-6:
+            return
+        m = pose[k["pole"]].matrix.copy()
+        m.translation = a + Quaternion(axis, angle) @ (m.translation - a)
+        pose[k["pole"]].matrix = m
+        _update(arm)
 
 
 # ---- glTF: Debian's Blender 3.4 importer and Debian's numpy
@@ -992,6 +1141,38 @@ class OBJECT_OT_autorig_build_rig(bpy.types.Operator):
         return {'FINISHED'}
 
 
+def active_switch(context):
+    """(armature, settings control, attribute) of the limb the active pose bone belongs to (its
+    settings, FK, IK or pole control), else None."""
+    arm = context.active_object
+    if context.mode != 'POSE' or arm is None or arm.type != 'ARMATURE' or CONTROLS_PROPERTY not in arm:
+        return None
+    bone = arm.data.bones.active
+    if bone is None:
+        return None
+    pair = rig_description(arm)[2].get(bone.name)
+    return (arm,) + pair if pair else None
+
+
+class POSE_OT_autorig_switch_ik_fk(bpy.types.Operator):
+    """Switch the active control's limb between IK and FK, matching the side switched to onto the
+    current pose so that the limb does not jump"""
+    bl_idname = "pose.autorig_switch_ik_fk"
+    bl_label = "autorig: Switch IK/FK"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return active_switch(context) is not None
+
+    def execute(self, context):
+        arm, settings, attribute = active_switch(context)
+        value = 0 if arm.pose.bones[settings].get(attribute, 0.0) >= 0.5 else 1
+        switch_ik_fk(arm, settings, value)
+        self.report({'INFO'}, f"autorig: {settings} switched to {'IK' if value else 'FK'}")
+        return {'FINISHED'}
+
+
 class VIEW3D_PT_autorig(bpy.types.Panel):
     bl_label = "autorig"
     bl_space_type = 'VIEW_3D'
@@ -1015,6 +1196,9 @@ class VIEW3D_PT_autorig(bpy.types.Panel):
         layout.operator(OBJECT_OT_autorig_skin.bl_idname)
         if s.source == 'TEMPLATE':
             layout.operator(OBJECT_OT_autorig_build_rig.bl_idname)
+        if context.mode == 'POSE':
+            layout.separator()
+            layout.operator(POSE_OT_autorig_switch_ik_fk.bl_idname)
 
 
 class AutorigPreferences(bpy.types.AddonPreferences):
@@ -1030,8 +1214,8 @@ def menu_entry(self, context):
     self.layout.operator(OBJECT_OT_autorig_skin.bl_idname)
 
 
-classes = (AutorigSettings, OBJECT_OT_autorig_skin, OBJECT_OT_autorig_build_rig, VIEW3D_PT_autorig,
-           AutorigPreferences)
+classes = (AutorigSettings, OBJECT_OT_autorig_skin, OBJECT_OT_autorig_build_rig, POSE_OT_autorig_switch_ik_fk,
+           VIEW3D_PT_autorig, AutorigPreferences)
 
 
 def register():

@@ -27,7 +27,8 @@ endforeach()
 
 # The control rig (autorig_blender.build_rig): biped, brachur and quadruped built from configs/ through
 # the autorig module; rest pose kept, IK reach and pole plane, FK branches, IK/FK switch without a jump;
-# the example creature skinned to the Brachur's deform bones moves with the controls, its shells rigid.
+# the example creature skinned to the Brachur's deform bones moves with the controls, its shells rigid;
+# switch_ik_fk matches the side it switches to onto the current pose (FK -> IK -> FK -> IK, no jump).
 if(AUTORIG_BLENDER)
   add_test(NAME blender.build_rig
     COMMAND ${AUTORIG_BLENDER} -b --factory-startup --python-exit-code 1

@@ -12,6 +12,9 @@ Each template is built from configs/NAME.json + configs/NAME.guides.json through
   fk       rotating an FK control (switch at 0) moves only its joint, the joints below it and the
            joints the skeleton's drivers tie to those; its own joint turns;
   switch   at rest, the switch from 0 to 1 does not move the tip;
+  switch match  switch_ik_fk at a pose where IK and FK disagree (FK controls turned, to IK; the IK
+           control moved, to FK; back to IK) keeps the chain's joints and the tip's rotation;
+  switch operator  the pose-mode operator "autorig: Switch IK/FK" toggles a limb the same way;
   controls every control is a non-deform bone with a custom shape, a bone group and its attributes;
   operator the panel's operator builds the rig from the scene settings.
 With --example-dir (make_example's folder), the Brachur's example mesh is skinned to the control rig's
@@ -271,6 +274,112 @@ def check_switch(t, rig):
         count += 1
     check(t, "switch no jump", worst <= 1e-4,
           f"{count} IK/FK switches 0 -> 1 at rest, worst chain move {worst:.2e} of the chain length (limit 1e-4)", count)
+
+
+def switched_limbs(rig):
+    """(settings control, its IK control, the IK constraint, FK controls in chain order) per switched limb."""
+    out = []
+    for c, k in rig.ik_chains():
+        w = k.get("weight")
+        if not w:
+            continue
+        fks = {kk["joints"][0]: n["name"] for n in rig.skeleton["controls"] for kk in n["constraints"]
+               if kk["kind"] == "fk" and (kk.get("weight") or {}).get("control") == w["control"]}
+        chain = [fks[j] for j in k["joints"] + [k["tip"]] if j in fks]
+        out.append((w["control"], c, k, chain))
+    return out
+
+
+def turn_between(a, b):
+    """The angle between the rotations of two matrices, in degrees."""
+    q = a.to_quaternion().rotation_difference(b.to_quaternion())
+    return math.degrees(2.0 * math.acos(min(1.0, abs(q.w))))
+
+
+def chain_jump(rig, k, before):
+    """How far the chain's joints moved (of the chain length) and the tip turned (degrees) since `before`."""
+    length = rig.chain_length(k)
+    moved = max((rig.pose[j].matrix.translation - before[j].translation).length / length for j in before)
+    return moved, turn_between(before[k["tip"]], rig.pose[k["tip"]].matrix)
+
+
+FK_TURNS = [((1.0, 0.2, 0.3), 30), ((0.2, 0.3, 1.0), 35), ((0.4, 1.0, 0.2), 25), ((0.7, 0.1, 0.7), 20)]
+
+
+def check_switch_match(t, rig):
+    """switch_ik_fk where FK and IK disagree, per switched limb: FK controls turned 20-40 degrees about
+    different axes, switched to IK; the IK control moved and turned, switched to FK; then back to IK
+    (a pose the IK made). Each time the chain's joints keep their places (1e-3 of the chain length)
+    and the tip its rotation (0.5 degree). A chain of three bones (a quadruped's leg) cannot take an
+    FK pose bent out of one plane: from that pose only its tip is checked, its other joints printed."""
+    steps = (("fk -> ik", 1), ("ik -> fk", 0), ("fk -> ik round trip", 1))
+    worst = {label: [0.0, 0.0, 0] for label, _ in steps}
+    free = 0.0  # the middle joints of 3-bone chains from the FK pose, not checked
+    for settings, c, k, chain in switched_limbs(rig):
+        rig.reset()
+        rig.set_attribute(settings, "ik_fk", 0.0)
+        for name, (axis, degrees) in zip(chain, FK_TURNS):
+            rig.pose[name].rotation_quaternion = Quaternion(Vector(axis).normalized(), math.radians(degrees))
+        update()
+        lines = []
+        for label, value in steps:
+            if label == "ik -> fk":  # somewhere reachable: 15% of the chain toward its first joint, turned 30 degrees
+                pb = rig.pose[c["name"]]
+                turn = Quaternion(Vector((0.3, 0.5, 1.0)).normalized(), math.radians(30)).to_matrix().to_4x4()
+                m = pb.matrix @ turn
+                toward = (rig.head(k["joints"][0]) - rig.head(k["tip"])).normalized()
+                m.translation = pb.matrix.translation + toward * 0.15 * rig.chain_length(k)
+                pb.matrix = m
+                update()
+            before = {j: rig.pose[j].matrix.copy() for j in k["joints"] + [k["tip"]]}
+            autorig_blender.switch_ik_fk(rig.arm, settings, value)
+            if label == "fk -> ik" and len(k["joints"]) > 2:
+                free = max(free, chain_jump(rig, k, before)[0])
+                before = {k["tip"]: before[k["tip"]]}
+            moved, turned = chain_jump(rig, k, before)
+            if rig.pose[settings]["ik_fk"] != value:
+                moved = float("inf")
+            w = worst[label]
+            worst[label] = [max(w[0], moved), max(w[1], turned), w[2] + 1]
+            tip_only = " (tip)" if len(before) == 1 else ""
+            lines.append(f"{label}{tip_only} {moved:.1e} / {turned:.2f} deg")
+        print(f"  {settings}: " + ", ".join(lines))
+    if free:
+        print(f"  chains of 3 bones from the FK pose: their joints moved up to {free:.1e} of the chain "
+              "length (an IK solution is not any FK pose; the tip is checked)")
+    for label, _ in steps:
+        moved, turned, count = worst[label]
+        tip_note = ("; of a 3-bone chain only the tip" if free and label == "fk -> ik" else "")
+        check(t, f"switch match {label}", moved <= 1e-3 and turned <= 0.5,
+              f"{count} limbs, worst joint move {moved:.2e} of the chain length (limit 1e-3{tip_note}), "
+              f"worst tip turn {turned:.2f} degrees (limit 0.5)", count)
+
+
+def check_switch_operator(t, rig):
+    """The pose-mode operator toggles the active control's limb (here from its FK control)."""
+    limbs = switched_limbs(rig)
+    if not limbs:
+        return check(t, "switch operator", True, "", 0)
+    settings, c, k, chain = limbs[0]
+    rig.reset()
+    rig.set_attribute(settings, "ik_fk", 0.0)
+    rig.pose[chain[0]].rotation_quaternion = Quaternion(Vector((1.0, 0.2, 0.3)).normalized(), math.radians(30))
+    update()
+    bpy.context.view_layer.objects.active = rig.arm
+    bpy.ops.object.mode_set(mode='POSE')
+    rig.arm.data.bones.active = rig.arm.data.bones[chain[0]]
+    before = {j: rig.pose[j].matrix.copy() for j in k["joints"] + [k["tip"]]}
+    results = [bpy.ops.pose.autorig_switch_ik_fk()]
+    to_ik = rig.pose[settings]["ik_fk"]
+    rig.arm.data.bones.active = rig.arm.data.bones[settings]
+    results.append(bpy.ops.pose.autorig_switch_ik_fk())
+    moved, turned = chain_jump(rig, k, before)
+    to_fk = rig.pose[settings]["ik_fk"]
+    bpy.ops.object.mode_set(mode='OBJECT')
+    check(t, "switch operator", results == [{'FINISHED'}] * 2 and (to_ik, to_fk) == (1.0, 0.0)
+          and moved <= 1e-3 and turned <= 0.5,
+          f"pose.autorig_switch_ik_fk twice on {settings}'s limb: {results}, ik_fk {to_ik:g} then {to_fk:g}, "
+          f"chain moved {moved:.1e} of its length, tip turned {turned:.2f} degrees")
 
 
 def turn_from_rest(rig, name):
@@ -541,6 +650,8 @@ def main():
         check_ik(t, rig)
         check_fk(t, rig)
         check_switch(t, rig)
+        check_switch_match(t, rig)
+        check_switch_operator(t, rig)
         check_drivers(t, rig)
         check_follow(t, rig)
         rig.reset()
