@@ -25,7 +25,8 @@ one bone per control of the skeleton's "controls" section (custom shapes in the 
 IK/FK switches as drivers on the constraints' influence; the "drivers" section (twist, orient) too.
 It keeps the skeleton's controls on the armature (custom property "autorig_controls"), for
 switch_ik_fk() (and the pose-mode operator "autorig: Switch IK/FK"): a switch that first matches the
-IK or FK controls onto the current pose, so that the limb does not jump.
+IK or FK controls onto the current pose (to IK also the chain's own channels, the IK solver's start),
+so that the limb does not jump.
 """
 
 bl_info = {
@@ -914,13 +915,17 @@ def _across(v, axis):
 
 
 def switch_ik_fk(armature_object, settings_control_name, value):
-    """Set a limb's IK/FK switch to `value` (0 FK, 1 IK) without a jump: the controls of the side
-    switched to are first matched onto the deform chain's current pose. To IK, the IK control takes
-    the tip joint's current frame (the tip takes its rotation) and the pole goes into the plane of the
-    chain (first joint, bend joint, tip), out from the bend joint on the side the chain bends to, as
-    far from it as at rest. To FK, each FK control, from the top of the chain down, turns so that its
-    joint keeps its current rotation (its location and scale are kept). Works in armature space on
-    the evaluated pose. Returns the names of the controls it moved."""
+    """Set a limb's IK/FK switch to `value` (0 FK, 1 IK) without a jump: the side switched to is
+    first matched onto the deform chain's current pose. To IK: Blender's IK solver starts from the
+    chain bones' own channels (their pose before constraints), so these are set to the current pose,
+    which already reaches the target; the IK control takes the tip joint's current frame (the tip
+    takes its rotation); the pole goes where the solver's pole direction (the first bone's X axis
+    turned by the pole angle toward its Z axis) already points, seen along the line first joint ->
+    tip, so that the solver turns nothing. Each bone of the chain then keeps its frame, also a chain
+    of three bones bent out of one plane. To FK, each FK control, from the top of the chain down,
+    turns so that its joint keeps its current rotation (its location and scale are kept); the FK
+    Copy Transforms override the chain's channels. Works in armature space on the evaluated pose.
+    Returns the names of the controls it moved (the chain's deform bones are not listed)."""
     arm = armature_object
     controls, names, _ = rig_description(arm)
     value = float(value)
@@ -950,21 +955,18 @@ def switch_ik_fk(armature_object, settings_control_name, value):
 
     if value == 1.0:
         for c, k in iks:
+            # The solver's start: the chain's channels at the kept pose (all read before any is set).
+            chain = [bone(j) for j in k["joints"]]
+            basis = {j: arm.convert_space(pose_bone=pose[j], matrix=kept[j], from_space='POSE', to_space='LOCAL')
+                     for j in chain}
+            for j in chain:
+                pose[j].matrix_basis = basis[j]
             # The IK target and the tip's orient target sit at the tip's rest frame under the control.
             tip = bone(k["tip"])
             pose[c["name"]].matrix = kept[tip] @ rest[tip].matrix_local.inverted() @ rest[c["name"]].matrix_local
             moved.append(c["name"])
             if k.get("pole") and len(k["joints"]) >= 2:
-                first, bend = bone(k["joints"][0]), bone(k["joints"][1])
-                pole_rest = rest[k["pole"]].head_local
-                a, b, t = (kept[n].translation for n in (first, bend, tip))
-                out = _across(b - a, t - a)
-                if out.length < 1e-6 * (t - a).length:  # a straight chain: the rest side, turned with the first joint
-                    turn = (kept[first] @ rest[first].matrix_local.inverted()).to_3x3()
-                    out = turn @ (pole_rest - rest[bend].head_local)
-                m = pose[k["pole"]].matrix.copy()
-                m.translation = b + out.normalized() * (pole_rest - rest[bend].head_local).length
-                pose[k["pole"]].matrix = m
+                _place_pole(arm, k, kept, bone)
                 moved.append(k["pole"])
             _update(arm)
     else:
@@ -979,36 +981,38 @@ def switch_ik_fk(armature_object, settings_control_name, value):
 
     pose[settings_control_name][attribute] = value
     _update(arm)
-    if value == 1.0:
-        for c, k in iks:
-            if k.get("pole") and len(k["joints"]) > 2:
-                _settle_pole(arm, k, kept, bone)
-                moved.append(k["pole"])
     return list(dict.fromkeys(moved))
 
 
-def _settle_pole(arm, k, kept, bone, steps=8):
-    """A chain of three bones or more has many solutions and the IK solver finds its own, from the
-    rest pose: the pole placed from the kept pose's plane can leave the bend joint turned about the
-    line first joint -> tip. Turn the pole about that line until the bend joint is back on its side.
-    A pose the solver can make (one it made before) then comes back; an FK pose out of its reach
-    (a chain bent out of one plane) keeps only its tip."""
-    pose = arm.pose.bones
+def _place_pole(arm, k, kept, bone):
+    """Put the pole where the IK solver, started from the kept pose, turns the chain nothing. Before
+    solving, the solver turns the chain about the line first joint -> target until the first bone's
+    X axis turned by the pole angle toward its Z axis (x cos a + z sin a), seen square to that line,
+    points to the pole. The pole goes that way from the line, by the bend joint's distance from it
+    plus the pole's rest distance from the bend joint."""
+    pose, rest = arm.pose.bones, arm.data.bones
     first, bend, tip = bone(k["joints"][0]), bone(k["joints"][1]), bone(k["tip"])
-    a = kept[first].translation
-    axis = (kept[tip].translation - a).normalized()
-    want = _across(kept[bend].translation - a, axis)
-    for _ in range(steps):
-        got = _across(pose[bend].matrix.translation - a, axis)
-        if want.length < 1e-9 or got.length < 1e-9:
-            return
-        angle = math.atan2(axis.dot(got.cross(want)), got.dot(want))  # signed, about the axis
-        if abs(angle) < 1e-6:
-            return
-        m = pose[k["pole"]].matrix.copy()
-        m.translation = a + Quaternion(axis, angle) @ (m.translation - a)
-        pose[k["pole"]].matrix = m
-        _update(arm)
+    a, b, t = (kept[n].translation for n in (first, bend, tip))
+    pole_rest = rest[k["pole"]].head_local
+    gap = (pole_rest - rest[bend].head_local).length
+    bend_out = _across(b - a, t - a)
+    con = next((x for x in pose[bone(k["joints"][-1])].constraints
+                if x.type == 'IK' and x.pole_subtarget == k["pole"]), None)
+    out = Vector()
+    if con is not None:
+        x, z = kept[first].col[0].xyz, kept[first].col[2].xyz
+        out = _across(x * math.cos(con.pole_angle) + z * math.sin(con.pole_angle), t - a)
+    if out.length > 1e-6:
+        point = b - bend_out + out.normalized() * (bend_out.length + gap)
+    else:  # that direction along the line (or no pole constraint): the side the chain bends to
+        out = bend_out
+        if out.length < 1e-6 * (t - a).length:  # a straight chain: the rest side, turned with the first joint
+            turn = (kept[first] @ rest[first].matrix_local.inverted()).to_3x3()
+            out = turn @ (pole_rest - rest[bend].head_local)
+        point = b + out.normalized() * gap
+    m = pose[k["pole"]].matrix.copy()
+    m.translation = point
+    pose[k["pole"]].matrix = m
 
 
 # ---- glTF: Debian's Blender 3.4 importer and Debian's numpy

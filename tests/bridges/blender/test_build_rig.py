@@ -13,7 +13,8 @@ Each template is built from configs/NAME.json + configs/NAME.guides.json through
            joints the skeleton's drivers tie to those; its own joint turns;
   switch   at rest, the switch from 0 to 1 does not move the tip;
   switch match  switch_ik_fk at a pose where IK and FK disagree (FK controls turned, to IK; the IK
-           control moved, to FK; back to IK) keeps the chain's joints and the tip's rotation;
+           control moved, to FK; back to IK) keeps every joint of the chain in place and every
+           bone of the chain (tip included) turned as it was;
   switch operator  the pose-mode operator "autorig: Switch IK/FK" toggles a limb the same way;
   controls every control is a non-deform bone with a custom shape, a bone group and its attributes;
   operator the panel's operator builds the rig from the scene settings.
@@ -297,10 +298,11 @@ def turn_between(a, b):
 
 
 def chain_jump(rig, k, before):
-    """How far the chain's joints moved (of the chain length) and the tip turned (degrees) since `before`."""
+    """How far the chain's joints moved (of the chain length) and its bones turned (degrees, the
+    worst of them, tip included) since `before`."""
     length = rig.chain_length(k)
     moved = max((rig.pose[j].matrix.translation - before[j].translation).length / length for j in before)
-    return moved, turn_between(before[k["tip"]], rig.pose[k["tip"]].matrix)
+    return moved, max(turn_between(before[j], rig.pose[j].matrix) for j in before)
 
 
 FK_TURNS = [((1.0, 0.2, 0.3), 30), ((0.2, 0.3, 1.0), 35), ((0.4, 1.0, 0.2), 25), ((0.7, 0.1, 0.7), 20)]
@@ -309,12 +311,12 @@ FK_TURNS = [((1.0, 0.2, 0.3), 30), ((0.2, 0.3, 1.0), 35), ((0.4, 1.0, 0.2), 25),
 def check_switch_match(t, rig):
     """switch_ik_fk where FK and IK disagree, per switched limb: FK controls turned 20-40 degrees about
     different axes, switched to IK; the IK control moved and turned, switched to FK; then back to IK
-    (a pose the IK made). Each time the chain's joints keep their places (1e-3 of the chain length)
-    and the tip its rotation (0.5 degree). A chain of three bones (a quadruped's leg) cannot take an
-    FK pose bent out of one plane: from that pose only its tip is checked, its other joints printed."""
+    (a pose the IK made). Each time every joint of the chain keeps its place (1e-3 of the chain
+    length) and every bone of the chain, tip included, its rotation (0.5 degree): also a chain of
+    three bones (a quadruped's leg) from an FK pose bent out of one plane, as the IK solver starts
+    from the chain's channels, which switch_ik_fk sets to that pose."""
     steps = (("fk -> ik", 1), ("ik -> fk", 0), ("fk -> ik round trip", 1))
     worst = {label: [0.0, 0.0, 0] for label, _ in steps}
-    free = 0.0  # the middle joints of 3-bone chains from the FK pose, not checked
     for settings, c, k, chain in switched_limbs(rig):
         rig.reset()
         rig.set_attribute(settings, "ik_fk", 0.0)
@@ -333,26 +335,18 @@ def check_switch_match(t, rig):
                 update()
             before = {j: rig.pose[j].matrix.copy() for j in k["joints"] + [k["tip"]]}
             autorig_blender.switch_ik_fk(rig.arm, settings, value)
-            if label == "fk -> ik" and len(k["joints"]) > 2:
-                free = max(free, chain_jump(rig, k, before)[0])
-                before = {k["tip"]: before[k["tip"]]}
             moved, turned = chain_jump(rig, k, before)
             if rig.pose[settings]["ik_fk"] != value:
                 moved = float("inf")
             w = worst[label]
             worst[label] = [max(w[0], moved), max(w[1], turned), w[2] + 1]
-            tip_only = " (tip)" if len(before) == 1 else ""
-            lines.append(f"{label}{tip_only} {moved:.1e} / {turned:.2f} deg")
-        print(f"  {settings}: " + ", ".join(lines))
-    if free:
-        print(f"  chains of 3 bones from the FK pose: their joints moved up to {free:.1e} of the chain "
-              "length (an IK solution is not any FK pose; the tip is checked)")
+            lines.append(f"{label} {moved:.1e} / {turned:.2f} deg")
+        print(f"  {settings} ({len(k['joints'])} bones): " + ", ".join(lines))
     for label, _ in steps:
         moved, turned, count = worst[label]
-        tip_note = ("; of a 3-bone chain only the tip" if free and label == "fk -> ik" else "")
         check(t, f"switch match {label}", moved <= 1e-3 and turned <= 0.5,
-              f"{count} limbs, worst joint move {moved:.2e} of the chain length (limit 1e-3{tip_note}), "
-              f"worst tip turn {turned:.2f} degrees (limit 0.5)", count)
+              f"{count} limbs, worst joint move {moved:.2e} of the chain length (limit 1e-3), "
+              f"worst bone turn {turned:.2f} degrees (limit 0.5)", count)
 
 
 def check_switch_operator(t, rig):
@@ -379,7 +373,7 @@ def check_switch_operator(t, rig):
     check(t, "switch operator", results == [{'FINISHED'}] * 2 and (to_ik, to_fk) == (1.0, 0.0)
           and moved <= 1e-3 and turned <= 0.5,
           f"pose.autorig_switch_ik_fk twice on {settings}'s limb: {results}, ik_fk {to_ik:g} then {to_fk:g}, "
-          f"chain moved {moved:.1e} of its length, tip turned {turned:.2f} degrees")
+          f"chain moved {moved:.1e} of its length, its bones turned up to {turned:.2f} degrees")
 
 
 def turn_from_rest(rig, name):
