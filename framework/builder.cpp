@@ -635,12 +635,7 @@ class Builder {
   // joint they name present.
   void add_controls(Rig& rig) const {
     const Skeleton& s = rig.skeleton;
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Joint& j : s.joints()) {
-      lo = lo.cwiseMin(j.position);
-      hi = hi.cwiseMax(j.position);
-    }
-    const double size = s.empty() || !((hi - lo).norm() > 0) ? 1.0 : (hi - lo).norm();
+    const double placed = rig_size(), size = placed > 0 ? placed : 1.0;
     std::unordered_set<std::string> names;
     for (const Instance& inst : instances_) {
       int top = s.index(inst.chains.front().ids.front());

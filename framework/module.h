@@ -161,10 +161,10 @@ class ModuleBase {
   void add_fk_chain(const ControlContext& context, const ChainDef& chain, ControlRig& out) const;
   // IK over the bones `bones` to `tip`: an IK control on the tip (in the rig's top joint's space),
   // a pole control where `pole_joint` names the joint the chain bends at (the option
-  // "pole_distance" chain lengths out from it, away from the line from the first joint to the tip,
-  // so that joint lies in the plane of the first joint, the tip and the pole), and, where FK
-  // controls already drive these joints, a settings control with an "ik_fk" switch (0 FK, 1 IK;
-  // `ik_default` at rest) that weights both.
+  // "pole_distance", which a type with a pole declares, chain lengths out from it, away from the
+  // line from the first joint to the tip, so that joint lies in the plane of the first joint, the
+  // tip and the pole), and, where FK controls already drive these joints, a settings control with
+  // an "ik_fk" switch (0 FK, 1 IK; `ik_default` at rest) that weights both.
   void add_ik(const ControlContext& context, const std::string& key,
               const std::vector<std::string>& bones, const std::string& tip,
               const std::string& pole_joint, double ik_default, ControlRig& out) const;

@@ -8,10 +8,6 @@
 namespace autorig {
 namespace {
 
-bool has_option(const Options& options, const std::string& name) {
-  return options.values().count(name) > 0;
-}
-
 // The FK control this module made for `joint`. A module's controls are the last ones added, so
 // the search walks back from the end and stops at another module's.
 Control* fk_control_of(ControlRig& rig, const std::string& module, const std::string& joint) {
@@ -24,6 +20,17 @@ Control* fk_control_of(ControlRig& rig, const std::string& module, const std::st
 
 Vec3 position_of(const ControlContext& context, const std::string& joint) {
   return context.skeleton[static_cast<std::size_t>(context.skeleton.index(joint))].position;
+}
+
+// The length of the bones `bones` and the tip they end at, joint to joint.
+double chain_length(const ControlContext& context, const std::vector<std::string>& bones,
+                    const std::string& tip) {
+  double length = 0;
+  for (std::size_t i = 0; i < bones.size(); ++i)
+    length += (position_of(context, i + 1 < bones.size() ? bones[i + 1] : tip) -
+               position_of(context, bones[i]))
+                  .norm();
+  return length;
 }
 
 }  // namespace
@@ -67,10 +74,9 @@ Control ModuleBase::make_control(const ControlContext& context, ControlKind kind
   }
   c.shape = shape;
   c.colour = control_colour(c.side, kind);
-  const double scale =
-      has_option(options(), "control_scale") ? options().number("control_scale") : 1.0;
   // Half the bone, kept between 2% and 25% of the rig so that no shape vanishes or swallows it.
-  c.size = scale * std::clamp(0.5 * length, 0.02 * context.rig_size, 0.25 * context.rig_size);
+  c.size = options().number("control_scale") *
+           std::clamp(0.5 * length, 0.02 * context.rig_size, 0.25 * context.rig_size);
   return c;
 }
 
@@ -96,24 +102,19 @@ void ModuleBase::add_fk_chain(const ControlContext& context, const ChainDef& cha
 }
 
 void ModuleBase::add_controls(const ControlContext& context, ControlRig& out) const {
-  if (has_option(options(), "fk") && !options().boolean("fk")) return;
+  if (!options().boolean("fk")) return;
   for (const ChainDef& chain : context.chains) add_fk_chain(context, chain, out);
 }
 
 namespace {
 
 // Where a pole goes: out from the joint the chain bends at (`bend`: an elbow, a knee), away from
-// the line from the chain's first joint to its tip, `distance` chain lengths away. A straight
-// chain bends toward that joint's up axis (the axis convention's up, which orient_chain points
-// along the bend).
-Vec3 pole_position(const ControlContext& context, const std::vector<std::string>& bones,
-                   const std::string& tip, const std::string& bend, double distance) {
-  std::vector<Vec3> p;
-  for (const std::string& b : bones) p.push_back(position_of(context, b));
-  p.push_back(position_of(context, tip));
-  double length = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) length += (p[i] - p[i - 1]).norm();
-  const Vec3 a = p.front(), c = p.back(), line = c - a;
+// the line from the chain's first joint to its tip, `distance` times the chain's `length` away. A
+// straight chain bends toward that joint's up axis (the axis convention's up, which orient_chain
+// points along the bend).
+Vec3 pole_position(const ControlContext& context, const std::string& first, const std::string& tip,
+                   const std::string& bend, double length, double distance) {
+  const Vec3 a = position_of(context, first), line = position_of(context, tip) - a;
   const Vec3 mid = position_of(context, bend);
   const double t = line.squaredNorm() > 0 ? (mid - a).dot(line) / line.squaredNorm() : 0;
   Vec3 out = mid - (a + t * line);
@@ -132,11 +133,7 @@ Vec3 pole_position(const ControlContext& context, const std::vector<std::string>
 void ModuleBase::add_ik(const ControlContext& context, const std::string& key,
                         const std::vector<std::string>& bones, const std::string& tip,
                         const std::string& pole_joint, double ik_default, ControlRig& out) const {
-  double length = 0;
-  for (std::size_t i = 0; i < bones.size(); ++i)
-    length += (position_of(context, i + 1 < bones.size() ? bones[i + 1] : tip) -
-               position_of(context, bones[i]))
-                  .norm();
+  const double length = chain_length(context, bones, tip);
   const std::string module = instance_name();
   std::vector<Control*> fk;
   for (const std::string& b : bones) fk.push_back(fk_control_of(out, module, b));
@@ -166,9 +163,8 @@ void ModuleBase::add_ik(const ControlContext& context, const std::string& key,
   if (!pole_joint.empty()) {
     Control p = make_control(context, ControlKind::pole, control_name(key + "pole"), "",
                              ControlShape::diamond, 0.1 * length);
-    const double distance =
-        has_option(options(), "pole_distance") ? options().number("pole_distance") : 0.5;
-    p.position = pole_position(context, bones, tip, pole_joint, distance);
+    p.position = pole_position(context, bones.front(), tip, pole_joint, length,
+                               options().number("pole_distance"));
     p.parent.joint = context.top_joint;
     pole = p.name;
     out.controls.push_back(std::move(p));

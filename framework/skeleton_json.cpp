@@ -31,13 +31,6 @@ ordered_json quat_json(Quat q) {
 
 namespace {
 
-ordered_json vec(const Vec3& v) {
-  return vec_json(v);
-}
-ordered_json quat(const Quat& q) {
-  return quat_json(q);
-}
-
 ordered_json id_or_null(const Skeleton& s, int index) {
   if (index < 0) return nullptr;
   return s[index].id;
@@ -67,9 +60,10 @@ ordered_json skeleton_to_json(const Rig& rig, const std::vector<std::string>& wa
     o["chain"] = rig.chains.chains()[rig.chains.chain_of(index)].name;
     o["previous"] = s[rig.chains.previous(index)].id;
     o["next"] = s[rig.chains.next(index)].id;
-    o["position"] = vec(j.position);
-    o["orientation"] = quat(j.orientation);
-    o["local"] = {{"translation", vec(local.translation)}, {"rotation", quat(local.rotation)}};
+    o["position"] = vec_json(j.position);
+    o["orientation"] = quat_json(j.orientation);
+    o["local"] = {{"translation", vec_json(local.translation)},
+                  {"rotation", quat_json(local.rotation)}};
     joints.push_back(std::move(o));
   }
   out["joints"] = std::move(joints);

@@ -23,28 +23,27 @@ class Head : public ModuleBase {
   }
 
   // FK on the head, jaw and eyes; the head's control has a "follow" attribute: 1 turns with the
-  // neck, 0 keeps the rig's orientation (it takes the top joint's rotation instead).
+  // neck, 0 keeps the rig's orientation (it takes the top joint's rotation instead). The head's
+  // chain goes first, so the jaw's and eyes' controls hang from its control by its own name.
   void add_controls(const ControlContext& context, ControlRig& out) const override {
+    if (!options().boolean("fk")) return;
     const std::size_t first = out.controls.size();
-    ModuleBase::add_controls(context, out);
-    for (std::size_t k = first; k < out.controls.size(); ++k) {
-      Control& c = out.controls[k];
-      if (c.joint != id("")) continue;
-      c.kind = ControlKind::head;
-      c.name = control_name("");
-      c.attributes.push_back({"follow", 1, 0, 1,
-                              "1: the head turns with the neck; 0: it keeps "
-                              "the rig's orientation"});
-      Constraint follow;
-      follow.kind = ConstraintKind::orient;
-      follow.target.joint = context.top_joint;
-      follow.weight = Switch{c.name, "follow", 0};
-      c.constraints.push_back(follow);
-    }
-    // The jaw's and eyes' controls hang from the head's, renamed above.
+    add_fk_chain(context, context.chains.front(), out);
     for (std::size_t k = first; k < out.controls.size(); ++k)
-      if (out.controls[k].parent.control == id("") + "_fk_ctrl")
-        out.controls[k].parent.control = control_name("");
+      if (Control& c = out.controls[k]; c.joint == id("")) {
+        c.kind = ControlKind::head;
+        c.name = control_name("");
+        c.attributes.push_back({"follow", 1, 0, 1,
+                                "1: the head turns with the neck; 0: it keeps "
+                                "the rig's orientation"});
+        Constraint follow;
+        follow.kind = ConstraintKind::orient;
+        follow.target.joint = context.top_joint;
+        follow.weight = Switch{c.name, "follow", 0};
+        c.constraints.push_back(follow);
+      }
+    for (std::size_t k = 1; k < context.chains.size(); ++k)
+      add_fk_chain(context, context.chains[k], out);
   }
 
   std::vector<std::string> extra_guide_keys() const override {

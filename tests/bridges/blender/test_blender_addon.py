@@ -52,7 +52,9 @@ NUMPY_HAS_BOOL = "bool" in numpy.__dict__
 
 # The add-on as a user installs it: enabled through addon_utils, the module found through its preference.
 sys.path.insert(0, ARGS.addon_dir)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import addon_utils  # noqa: E402
+from blender_test_support import evaluated_world_positions, make_mesh_object, read_obj  # noqa: E402
 
 addon_utils.enable("autorig_blender", default_set=True, handle_error=None)
 import autorig_blender  # noqa: E402
@@ -83,35 +85,11 @@ def reset_scene():
     bpy.context.preferences.addons["autorig_blender"].preferences.module_dir = ARGS.module_dir
 
 
-def read_obj(path):
-    positions, faces = [], []
-    for raw in open(path):
-        line = raw.split("#", 1)[0].split()
-        if not line:
-            continue
-        if line[0] == "v":
-            positions.append([float(x) for x in line[1:4]])
-        elif line[0] == "f":
-            faces.append([int(t.split("/")[0]) - 1 if int(t.split("/")[0]) > 0 else len(positions) + int(t.split("/")[0])
-                          for t in line[1:]])
-    return positions, faces
-
-
 def example_mesh():
     path = os.path.join(ARGS.example_dir, "brachur_mesh.obj") if ARGS.example_dir else ""
     if not os.path.isfile(path):
         raise SystemExit("the example creature is missing (run make_example): " + path)
     return path, *read_obj(path)
-
-
-def make_mesh_object(name, positions, faces):
-    """A mesh object from positions and faces, in this vertex order (from_pydata keeps it)."""
-    mesh = bpy.data.meshes.new(name)
-    mesh.from_pydata([tuple(p) for p in positions], [], [tuple(f) for f in faces])
-    mesh.validate(verbose=False, clean_customdata=False)
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    return obj
 
 
 def select_only(obj):
@@ -149,19 +127,6 @@ def compare_groups(mesh_object, result, joint_names, label):
     check(bad == 0, f"{label}: {bad} vertices whose groups differ from autorig's weights")
     report(f"{label}: {len(actual)} vertices, every vertex's groups equal autorig's weights" if bad == 0 else
            f"{label}: {bad} vertices differ")
-
-
-def evaluated_world_positions(mesh_object):
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    depsgraph.update()
-    evaluated = mesh_object.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    co = numpy.empty(len(mesh.vertices) * 3, dtype=numpy.float64)
-    mesh.vertices.foreach_get("co", co)
-    evaluated.to_mesh_clear()
-    co = co.reshape(-1, 3)
-    m = numpy.array(mesh_object.matrix_world, dtype=numpy.float64)
-    return co @ m[:3, :3].T + m[:3, 3]
 
 
 def shell_pairs(members, rng, limit=400):

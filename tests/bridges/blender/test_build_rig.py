@@ -49,7 +49,9 @@ ARGS = parser.parse_args(argv)
 sys.dont_write_bytecode = True
 
 sys.path.insert(0, ARGS.addon_dir)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import addon_utils  # noqa: E402
+from blender_test_support import evaluated_world_positions, make_mesh_object, read_obj  # noqa: E402
 
 addon_utils.enable("autorig_blender", default_set=True, handle_error=None)
 import autorig_blender  # noqa: E402
@@ -473,34 +475,6 @@ def check_controls(t, rig):
 
 # ---- the example creature skinned to the control rig
 
-def read_obj(path):
-    """Positions and faces (0-based, n-gons) of an OBJ file."""
-    positions, faces = [], []
-    with open(path, encoding="utf-8") as f:
-        for raw in f:
-            line = raw.split("#", 1)[0].split()
-            if not line:
-                continue
-            if line[0] == "v":
-                positions.append([float(x) for x in line[1:4]])
-            elif line[0] == "f":
-                index = [int(t.split("/")[0]) for t in line[1:]]
-                faces.append([i - 1 if i > 0 else len(positions) + i for i in index])
-    return positions, faces
-
-
-def evaluated_positions(mesh_object):
-    """The mesh's vertices after its modifiers (the Armature modifier), in world space."""
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    depsgraph.update()
-    evaluated = mesh_object.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    co = numpy.empty(len(mesh.vertices) * 3, dtype=numpy.float64)
-    mesh.vertices.foreach_get("co", co)
-    evaluated.to_mesh_clear()
-    return autorig_blender.transform_points(mesh_object.matrix_world, co.reshape(-1, 3))
-
-
 def sample_pairs(members, rng, limit=300):
     """Vertex pairs inside a shell: all of them for a small shell, else a random sample."""
     k = len(members)
@@ -565,11 +539,7 @@ def check_skin(rig, mesh_path):
     autorig = autorig_blender.import_autorig(ARGS.module_dir)
     positions, faces = read_obj(mesh_path)
     # The OBJ is Y-up like the template; build_rig turned the template to Blender's Z-up the same way.
-    z_up = [(x, -z, y) for x, y, z in positions]
-    mesh = bpy.data.meshes.new("brachur")
-    mesh.from_pydata(z_up, [], faces)
-    obj = bpy.data.objects.new("brachur", mesh)
-    bpy.context.scene.collection.objects.link(obj)
+    obj = make_mesh_object("brachur", [(x, -z, y) for x, y, z in positions], faces)
     rig.reset()
     _, result = autorig_blender.skin_mesh_object(obj, armature_object=rig.arm, module_dir=ARGS.module_dir)
 
@@ -589,12 +559,12 @@ def check_skin(rig, mesh_path):
     rng = numpy.random.default_rng(11)
     pairs = [sample_pairs(numpy.asarray(shells.members(s), dtype=numpy.int64), rng)
              for s in range(len(shells)) if s not in smooth]
-    rest = evaluated_positions(obj)
+    rest = evaluated_world_positions(obj)
     limit = 1e-5 * rig.size
 
     for label, pose in (("ik pose", pose_ik), ("fk pose", pose_fk)):
         what = pose(rig)
-        posed = evaluated_positions(obj)
+        posed = evaluated_world_positions(obj)
         moved = numpy.linalg.norm(posed - rest, axis=1)
         far = int((moved > 0.01 * rig.size).sum())
         check(t, f"skin moves ({label})", far > 0,
@@ -608,7 +578,7 @@ def check_skin(rig, mesh_path):
               f"{worst:.2e} (limit {limit:.2e})")
 
     rig.reset()
-    back = float(numpy.abs(evaluated_positions(obj) - rest).max())
+    back = float(numpy.abs(evaluated_world_positions(obj) - rest).max())
     check(t, "skin rest", back <= limit,
           f"back at rest the mesh is within {back:.2e} of where it was (limit {limit:.2e})")
 
