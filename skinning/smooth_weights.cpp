@@ -48,6 +48,9 @@ constexpr double kNearest = 1e-6;
 // A child this close to the aim axis (cos) continues the joint's own bone.
 constexpr double kAlongAim = 0.9;
 
+// A joint this close to the end of a bone (x the bone's length) sits on it.
+constexpr double kSitsOnEnd = 0.05;
+
 // A leaf's bone runs down its axis as far as its parent's, but ends at another deforming joint
 // that lies ahead on that axis (within a narrow cone): a foot or IK root that the rig keeps apart
 // from the leg chain (Blender's quadrupeds, the Quaternius mechs) begins where the shin ends.
@@ -137,6 +140,8 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
     out.push_back({j, a, b, b - a, (b - a).squaredNorm()});
   };
   const double eps = 1e-9 * model_size;
+  auto places_rig = [&](int j) { return sk[j].parent < 0 && chain.children(j).size() >= 2; };
+  std::vector<int> deferred;  // leaves under a root that places the rig
   for (int j = 0; j < static_cast<int>(sk.size()); ++j) {
     // Not a deforming joint, or a leaf that only marks where a bone ends: a template chain's end
     // marker, or a leaf at the place of a joint that carries on.
@@ -149,7 +154,7 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
     }
     // A root that branches places the rig (a centre of gravity on the ground, a body hub): its
     // children's bones cover the body around it, and artists leave it without weight.
-    if (sk[j].parent < 0 && chain.children(j).size() >= 2) continue;
+    if (places_rig(j)) continue;
     const Vec3 aim = bone_fit::aim_direction(sk, j, model.aim);
     double length = 0;
     int counted = 0;
@@ -174,12 +179,32 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
       if (!exits) exits.emplace(input.mesh, model_size);
       if (!exits->inside(sk[j].position)) continue;
     } else if (sk[j].parent >= 0) {
+      if (places_rig(sk[j].parent)) {
+        deferred.push_back(j);
+        continue;
+      }
       if (!exits) exits.emplace(input.mesh, model_size);
       const double to_parent = (sk[j].position - sk[sk[j].parent].position).norm();
       length = leaf_length(sk, j, aim, std::max(to_parent, exits->along(sk[j].position, aim)));
     }
     // A joint with no length to go by (a root on its own: the detached feet of the Quaternius
     // mechs) is a point.
+    add(j, sk[j].position + (length > eps ? length : 0.0) * aim);
+  }
+  // A leaf under a root that places the rig (an IK foot parented to the ground) has no parent
+  // bone to go by: the distance back to the root is the height of the rig's centre. Where it sits
+  // at the end of another bone (the tip of the leg it ends), it carries that bone's length on, as
+  // a leaf carries its parent's; elsewhere it runs to where its axis leaves the skin.
+  const std::size_t placed = out.size();
+  for (int j : deferred) {
+    const Vec3 aim = bone_fit::aim_direction(sk, j, model.aim);
+    if (!exits) exits.emplace(input.mesh, model_size);
+    double length = exits->along(sk[j].position, aim);
+    for (std::size_t g = 0; g < placed; ++g) {
+      const double l = std::sqrt(out[g].l2);
+      if ((out[g].b - sk[j].position).norm() <= kSitsOnEnd * l) length = std::max(length, l);
+    }
+    length = leaf_length(sk, j, aim, length);
     add(j, sk[j].position + (length > eps ? length : 0.0) * aim);
   }
   if (!out.empty()) return out;

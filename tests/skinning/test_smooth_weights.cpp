@@ -645,6 +645,16 @@ TEST(SkinModes, OverridesKeepASeatedPieceWhereTheyPutIt) {
 // ---- visibility
 // ------------------------------------------------------------------------------------
 
+namespace {
+
+// Turns each of `joints` so that its local +y (the aim axis of an imported rig) points along
+// `axis`.
+void aim_along(autorig::Skeleton& sk, std::initializer_list<int> joints, const Vec3& axis) {
+  for (int j : joints) sk[j].orientation = Quat::FromTwoVectors(Vec3::UnitY(), axis);
+}
+
+}  // namespace
+
 TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
   // A flat closed tube (x in [-0.5, 0.5], y in [0, 0.2], z in [-1, 1]) around joint a's bone,
   // which runs inside it at x = 0.3; joint c's bone lies just above its top, across the middle. The
@@ -661,11 +671,8 @@ TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
                          {"b", "a", Vec3(0.3, 0.1, 0.9)},
                          {"c", "", Vec3(-0.4, 0.25, 0.03)},
                          {"d", "c", Vec3(0.4, 0.25, 0.03)}});
-  // Each joint's local +y down its bone, as an imported rig's are.
-  const Quat to_z = Quat::FromTwoVectors(Vec3::UnitY(), Vec3::UnitZ());
-  const Quat to_x = Quat::FromTwoVectors(Vec3::UnitY(), Vec3::UnitX());
-  for (int j : {0, 1}) s.skeleton[j].orientation = to_z;
-  for (int j : {2, 3}) s.skeleton[j].orientation = to_x;
+  aim_along(s.skeleton, {0, 1}, Vec3::UnitZ());
+  aim_along(s.skeleton, {2, 3}, Vec3::UnitX());
   s.finish();
   const auto w = s.weights();
   expect_valid(s, w);
@@ -715,4 +722,36 @@ TEST(SmoothWeights, AHubOutsideTheSkinGetsNoBone) {
   const auto w = s.weights();
   expect_valid(s, w);
   for (std::size_t v = 0; v < w.size(); ++v) EXPECT_EQ(weight_on(w[v], 1), 0.0) << "vertex " << v;
+}
+
+TEST(SmoothWeights, AFootUnderTheRootCarriesOnTheBoneItEnds) {
+  // A frog's IK foot. The rig's root stands on the ground at y = -5, with three children: a leg
+  // (leg0 at y = 0, its leaf leg1 at 1, whose bone runs on to 2), an IK foot at the leg's tip
+  // (y = 2), and an arm across the body at y = 6 (arm0 at x = -2, arm1 at 2). The leg and foot's
+  // skin is a capsule up to y = 3.3; the arm's is a capsule round its bone. The foot's distance
+  // back to the root (7) is no bone length: its bone carries the leg's last bone on, to where its
+  // skin ends, and does not run on through the arm.
+  Scene s;
+  add_capsule(s.mesh, -0.3, 3.3, 0.3);
+  const std::size_t leg_vertices = s.mesh.vertex_count();
+  add_capsule(s.mesh, -2.3, 2.3, 0.3);
+  for (std::size_t v = leg_vertices; v < s.mesh.vertex_count(); ++v) {
+    auto& p = s.mesh.positions[v];  // the second capsule turned from +y to +x, raised to y = 6
+    p = autorig::Vec3f(p.y(), 6 - p.x(), p.z());
+  }
+  s.skeleton = skeleton({{"root", "", Vec3(0, -5, 0)},
+                         {"leg0", "root", Vec3(0, 0, 0)},
+                         {"leg1", "leg0", Vec3(0, 1, 0)},
+                         {"foot", "root", Vec3(0, 2, 0)},
+                         {"arm0", "root", Vec3(-2, 6, 0)},
+                         {"arm1", "arm0", Vec3(2, 6, 0)}});
+  aim_along(s.skeleton, {4, 5}, Vec3::UnitX());
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  const std::size_t on_foot = nearest_vertex(s.mesh, Vec3(0.3, 2.8, 0)),
+                    on_arm = nearest_vertex(s.mesh, Vec3(0, 6.3, 0));
+  EXPECT_GT(weight_on(w[on_foot], 3), 0.5) << "the foot's own skin";
+  EXPECT_GT(weight_on(w[on_arm], 4), 0.9) << "the arm's skin, which the foot's bone stops short of";
+  EXPECT_EQ(weight_on(w[on_arm], 3), 0.0);
 }
