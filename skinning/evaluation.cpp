@@ -1,6 +1,10 @@
 // Scoring against a file's own weights, with the referee's definitions (../shared/referee).
 #include "skinning/evaluation.h"
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+
 #include <fmt/format.h>
 
 #include "framework/error.h"
@@ -88,6 +92,80 @@ EvalSummary evaluate(const std::vector<ShellTruth>& truth,
     e.wrong_unflagged += !right && !assigned[s].flagged;
   }
   return e;
+}
+
+namespace {
+
+// The joint with the largest weight among `w`'s influences of vertex v (ties to the lower joint);
+// -1 where it has none.
+int strongest(const Weights& w, std::size_t v) {
+  int best = -1;
+  float weight = 0;
+  for (std::uint32_t k = w.start[v]; k < w.start[v + 1]; ++k) {
+    const Influence& i = w.influences[k];
+    if (i.weight > weight || (i.weight == weight && best >= 0 && i.joint < best)) {
+      best = i.joint;
+      weight = i.weight;
+    }
+  }
+  return best;
+}
+
+// The region's joints with the mean weights of both sides, the largest difference first.
+std::vector<RegionError::Split> splits_of(const std::map<int, std::pair<double, double>>& sums,
+                                          std::size_t vertices, std::size_t keep) {
+  std::vector<RegionError::Split> out;
+  const double n = static_cast<double>(vertices);
+  for (const auto& [joint, sum] : sums)
+    if (std::abs(sum.first - sum.second) >= 0.005 * n)
+      out.push_back({joint, sum.first / n, sum.second / n});
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return std::abs(a.file - a.fresh) > std::abs(b.file - b.fresh);
+  });
+  if (out.size() > keep) out.resize(keep);
+  return out;
+}
+
+}  // namespace
+
+std::vector<RegionError> vertex_error_by_region(const Weights& answer_key, const Weights& fresh,
+                                                const std::vector<double>& errors,
+                                                std::size_t splits) {
+  if (answer_key.vertex_count() != errors.size() || fresh.vertex_count() != errors.size())
+    throw Error("", "", "vertex_error_by_region: the weights and errors differ in vertex count");
+  std::map<int, std::vector<std::size_t>> members;  // by joint
+  double total = 0;
+  for (std::size_t v = 0; v < errors.size(); ++v) {
+    const int j = strongest(answer_key, v);
+    if (j < 0 || std::isnan(errors[v])) continue;
+    members[j].push_back(v);
+    total += errors[v];
+  }
+  std::vector<RegionError> out;
+  for (const auto& [joint, vs] : members) {
+    RegionError r;
+    r.joint = joint;
+    r.vertices = vs.size();
+    std::vector<double> e;
+    std::map<int, std::pair<double, double>> sums;  // joint: file, fresh
+    for (std::size_t v : vs) {
+      e.push_back(errors[v]);
+      for (std::uint32_t k = answer_key.start[v]; k < answer_key.start[v + 1]; ++k)
+        sums[answer_key.influences[k].joint].first += answer_key.influences[k].weight;
+      for (std::uint32_t k = fresh.start[v]; k < fresh.start[v + 1]; ++k)
+        sums[fresh.influences[k].joint].second += fresh.influences[k].weight;
+    }
+    double sum = 0;
+    for (double x : e) sum += x;
+    r.share = total > 0 ? sum / total : 0.0;
+    r.mean = sum / static_cast<double>(e.size());
+    r.p95 = numpy_percentile(std::move(e), 95);
+    r.splits = splits_of(sums, r.vertices, splits);
+    out.push_back(std::move(r));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const RegionError& a, const RegionError& b) { return a.share > b.share; });
+  return out;
 }
 
 }  // namespace autorig

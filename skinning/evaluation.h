@@ -6,6 +6,7 @@
 // are left out; a shell made only of such vertices is left out of the scoring.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "skinning/deform_check.h"
@@ -44,5 +45,28 @@ std::vector<char> moves_right(const std::vector<double>& deform_error,
 EvalSummary evaluate(const std::vector<ShellTruth>& truth,
                      const std::vector<ShellAssignment>& assigned,
                      const std::vector<char>& moves_right = {});
+
+// The vertex error (vertex_deform_errors) of one region of the body: the vertices on which the
+// file's own weights are strongest on one joint. It says where the skin moves differently, and how
+// the two weightings share that region among its joints.
+struct RegionError {
+  int joint = -1;            // the file's strongest joint on these vertices
+  std::size_t vertices = 0;  // with an error (a vertex without truth has none)
+  double share = 0;          // of the error summed over every vertex
+  double mean = 0, p95 = 0;  // of these vertices' errors
+  struct Split {
+    int joint;
+    double file, fresh;  // the joint's mean weight over the region, in the file and the new weights
+  };
+  std::vector<Split> splits;  // the joints whose mean weights differ most, largest first
+};
+
+// One region per joint that is some vertex's strongest in `answer_key` (ties to the lower joint),
+// the largest share of the error first (ties by joint); each with its `splits` joints whose mean
+// weights differ most (at most `splits`, differences under 0.005 left out). `errors` has one entry
+// per vertex (NaN: no error, not counted).
+std::vector<RegionError> vertex_error_by_region(const Weights& answer_key, const Weights& fresh,
+                                                const std::vector<double>& errors,
+                                                std::size_t splits = 3);
 
 }  // namespace autorig

@@ -354,6 +354,37 @@ TEST(ModeOnTheDeer, EvalScoresWhatTheModeSkins) {
       << "auto makes the body smooth";
 }
 
+TEST(ModeOnTheDeer, EvalBreaksTheVertexErrorDownByRegion) {
+  SKIP_WITHOUT_DEER();
+  const fs::path dir = fresh_test_dir();
+  const CliRun run = run_cli({"eval", deer().string(), "--json", "--by-region"}, dir / "run");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json doc = json::parse(run.out);
+  const json& regions = doc.at("vertex_error_by_region");
+  ASSERT_GT(regions.size(), 5u);
+  // Every vertex is in one region (the deer's weights are all finite), the shares add up to the
+  // whole error, and the regions' errors to the file's mean.
+  std::size_t vertices = 0;
+  double share = 0, error = 0, last = 1;
+  for (const json& r : regions) {
+    vertices += r.at("vertices").get<std::size_t>();
+    share += r.at("share").get<double>();
+    error += r.at("mean").get<double>() * r.at("vertices").get<double>();
+    EXPECT_LE(r.at("share").get<double>(), last) << "the largest share first";
+    last = r.at("share").get<double>();
+    EXPECT_LE(r.at("weights").size(), 3u);
+  }
+  EXPECT_EQ(vertices, 4276u);
+  EXPECT_NEAR(share, 1.0, 1e-9);
+  EXPECT_NEAR(error / 4276, doc.at("vertex_error_mean").get<double>(), 1e-9);
+  const CliRun text = run_cli({"eval", deer().string(), "--by-region"}, dir / "run");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("vertex error by region"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("  " + regions[0].at("joint").get<std::string>() + ": "),
+            std::string::npos)
+      << text.out;
+}
+
 TEST(ModeOnTheDeer, TheJsonAndMayaWeightsHoldSeveralWeightsPerVertex) {
   SKIP_WITHOUT_DEER();
   const fs::path dir = fresh_test_dir();

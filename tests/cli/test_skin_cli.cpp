@@ -605,11 +605,12 @@ TEST(SkinExitCodes, CommandLineMistakesExitOne) {
       {"skin", in, "-o", (dir / "out.txt").string()},             // not .glb or .json
       {"skin", in, "-o", out, "--strategy", "no_such_strategy"},  // unknown strategy
       {"skin", in, "--rig", brachur_template(), "--mesh", (dir / "boxes.obj").string(), "-o",
-       out},                                             // both forms
-      {"skin", "--rig", brachur_template(), "-o", out},  // --rig without --mesh
-      {"rig", brachur_template(), "-o", out},            // rig without --mesh
-      {"eval"},                                          // nothing to score
-      {"shells"},                                        // nothing to count
+       out},                                              // both forms
+      {"skin", "--rig", brachur_template(), "-o", out},   // --rig without --mesh
+      {"rig", brachur_template(), "-o", out},             // rig without --mesh
+      {"eval"},                                           // nothing to score
+      {"eval", "--corpus", dir.string(), "--by-region"},  // regions are per file
+      {"shells"},                                         // nothing to count
   };
   for (const auto& args : mistakes) {
     CliRun run = run_cli(args, dir / "run");

@@ -3,6 +3,8 @@
 // wrong-but-not-flagged.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "framework/error.h"
 #include "rigid_test_helpers.h"
 #include "skinning/evaluation.h"
@@ -152,4 +154,37 @@ TEST(Evaluate, TheSharedModelsHaveTheRefereesShellAndRigidCounts) {
     EXPECT_EQ(truth.size(), m.shells) << m.file;
     EXPECT_EQ(rigid, m.rigid) << m.file;
   }
+}
+
+TEST(VertexErrorByRegion, SplitsTheErrorByTheFilesStrongestJointWithBothWeightings) {
+  // Five vertices: three the file puts most on joint 0, one it splits evenly between 1 and 2 (the
+  // tie goes to the lower joint: 1), one without truth (NaN error). The new weights move some of
+  // region 0 to joints 1 and 2.
+  const autorig::Weights file = weights(
+      {{{0, 1.0f}}, {{0, 0.75f}, {1, 0.25f}}, {{0, 1.0f}}, {{1, 0.5f}, {2, 0.5f}}, {{2, 1.0f}}});
+  const autorig::Weights fresh = weights({{{0, 0.5f}, {1, 0.5f}},
+                                          {{0, 0.75f}, {1, 0.25f}},
+                                          {{0, 0.8f}, {2, 0.2f}},
+                                          {{1, 1.0f}},
+                                          {{2, 1.0f}}});
+  const std::vector<double> errors{0.3, 0.0, 0.0, 0.1, std::nan("")};
+  const auto regions = autorig::vertex_error_by_region(file, fresh, errors);
+  ASSERT_EQ(regions.size(), 2u);
+  EXPECT_EQ(regions[0].joint, 0);
+  EXPECT_EQ(regions[0].vertices, 3u);
+  EXPECT_DOUBLE_EQ(regions[0].share, 0.75);
+  EXPECT_DOUBLE_EQ(regions[0].mean, 0.1);
+  ASSERT_EQ(regions[0].splits.size(), 3u);
+  EXPECT_EQ(regions[0].splits[0].joint, 0) << "the largest difference first";
+  EXPECT_NEAR(regions[0].splits[0].file, 2.75 / 3, 1e-6);
+  EXPECT_NEAR(regions[0].splits[0].fresh, 2.05 / 3, 1e-6);
+  EXPECT_EQ(regions[0].splits[1].joint, 1);
+  EXPECT_EQ(regions[0].splits[2].joint, 2);
+  EXPECT_NEAR(regions[0].splits[2].file, 0.0, 1e-12);
+  EXPECT_EQ(autorig::vertex_error_by_region(file, fresh, errors, 1)[0].splits.size(), 1u);
+  EXPECT_EQ(regions[1].joint, 1) << "the tie between 1 and 2 goes to the lower joint";
+  EXPECT_EQ(regions[1].vertices, 1u) << "the vertex without truth is not counted";
+  EXPECT_DOUBLE_EQ(regions[1].share, 0.25);
+  EXPECT_DOUBLE_EQ(regions[1].p95, 0.1);
+  EXPECT_THROW(autorig::vertex_error_by_region(file, fresh, {0.1}), autorig::Error);
 }

@@ -11,7 +11,8 @@
 // the strategy got wrong (by label or by how they move) and the ones it flagged. Vertices whose
 // weights in the file are not finite numbers have no truth: they are left out, with a warning, and
 // a shell made only of them is not scored. `--corpus DIR...` scores every skinned file of the
-// folders (eval_corpus.cpp).
+// folders (eval_corpus.cpp). `--by-region` breaks the vertex error down by region of the body: the
+// vertices the file's weights put most on one joint, with both weightings' mean weights there.
 #include "cli/eval.h"
 
 #include <cmath>
@@ -33,6 +34,7 @@ struct EvalArgs {
   std::string overrides_path;
   StrategyArgs strategy;
   bool json = false;
+  bool by_region = false;
 };
 
 // Wrong by label or by how it moves; a shell without truth is neither.
@@ -87,6 +89,47 @@ std::string shell_line(const Scored& s, std::size_t shell) {
       a.reason.empty() ? "" : ": " + a.reason);
 }
 
+std::vector<RegionError> regions(const Scored& s) {
+  return vertex_error_by_region(s.file.answer_key, s.result.weights, s.vertex_errors);
+}
+
+// --by-region: one line per region of the body, the largest share of the error first.
+std::string regions_text(const Scored& s) {
+  const Skeleton& skeleton = s.file.rig.skeleton;
+  std::string out =
+      "vertex error by region (the vertices the file puts most on one joint; share of the error, "
+      "mean, p95; mean weights, file -> new):\n";
+  for (const RegionError& r : regions(s)) {
+    std::vector<std::string> splits;
+    for (const RegionError::Split& x : r.splits)
+      splits.push_back(
+          fmt::format("{} {:.2f} -> {:.2f}", joint_name(skeleton, x.joint), x.file, x.fresh));
+    out +=
+        fmt::format("  {}: {} vertices, {:.1f}% of the error, mean {:.4f}, p95 {:.4f}{}\n",
+                    joint_name(skeleton, r.joint), r.vertices, 100 * r.share, r.mean, r.p95,
+                    splits.empty() ? std::string() : fmt::format("; {}", fmt::join(splits, ", ")));
+  }
+  return out;
+}
+
+nlohmann::ordered_json regions_json(const Scored& s) {
+  const Skeleton& skeleton = s.file.rig.skeleton;
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const RegionError& r : regions(s)) {
+    nlohmann::ordered_json splits = nlohmann::ordered_json::array();
+    for (const RegionError::Split& x : r.splits)
+      splits.push_back(
+          {{"joint", joint_name(skeleton, x.joint)}, {"file", x.file}, {"new", x.fresh}});
+    out.push_back({{"joint", joint_name(skeleton, r.joint)},
+                   {"vertices", r.vertices},
+                   {"share", r.share},
+                   {"mean", r.mean},
+                   {"p95", r.p95},
+                   {"weights", std::move(splits)}});
+  }
+  return out;
+}
+
 std::string eval_text(const EvalArgs& args, const Scored& s) {
   const EvalSummary& e = s.summary;
   std::string out =
@@ -103,6 +146,7 @@ std::string eval_text(const EvalArgs& args, const Scored& s) {
       s.file.mesh.vertex_count(), s.file.rig.skeleton.size());
   const std::string left_out = left_out_summary(s.file.rig.skeleton, s.result.deform.left_out);
   if (!left_out.empty()) out += left_out + "\n";
+  if (args.by_region) out += regions_text(s);
   std::string wrong, flagged;
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
     if (is_listed_wrong(s, shell)) wrong += shell_line(s, shell);
@@ -164,6 +208,7 @@ std::string eval_json(const EvalArgs& args, const Scored& s) {
   out["not_finite_weights"] = s.file.not_finite_weights.vertices.size();
   out["shells_without_some_truth"] = partial_shells_json(s);
   out["left_out_joints"] = left_out_to_json(s.file.rig.skeleton, s.result.deform.left_out);
+  if (args.by_region) out["vertex_error_by_region"] = regions_json(s);
   nlohmann::ordered_json wrong = nlohmann::ordered_json::array(),
                          flagged = nlohmann::ordered_json::array();
   for (std::size_t shell = 0; shell < s.truth.size(); ++shell) {
@@ -188,7 +233,7 @@ Scored score_file(const std::string& path, const StrategyArgs& strategy,
                   const std::string& overrides_path, bool name_warnings) {
   const std::string name = std::filesystem::path(path).filename().string();
   auto say = [&](const std::string& w) { warn(name_warnings ? name + ": " + w : w); };
-  Scored s{read_skinned_file(path), {}, {}, {}, {}, {}, {}, {}};
+  Scored s{read_skinned_file(path), {}, {}, {}, {}, {}, {}, {}, {}};
   for (const std::string& w : s.file.warnings) say(w);
   s.result = skin_mesh(s.file.mesh, s.file.rig, strategy, overrides_path);
   for (const std::string& w : s.result.unmatched_overrides) say(w);
@@ -201,7 +246,8 @@ Scored score_file(const std::string& path, const StrategyArgs& strategy,
   for (std::size_t r = 0; r < order.size(); ++r)
     s.referee_number[order[r]] = static_cast<std::uint32_t>(r);
   s.summary = evaluate(s.truth, s.result.assignments, s.moves_right);
-  s.vertex_error = summarize_vertex_errors(vertex_deform_errors(s.file, s.result.weights));
+  s.vertex_errors = vertex_deform_errors(s.file, s.result.weights);
+  s.vertex_error = summarize_vertex_errors(s.vertex_errors);
   if (!s.file.not_finite_weights.vertices.empty()) warn(not_finite_warning(name, s));
   return s;
 }
@@ -258,8 +304,13 @@ void add_eval_command(CLI::App& app, Action& action) {
                                            "Manual fixes (JSON) applied after the strategy");
   add_strategy_options(sub, args->strategy);
   sub->add_flag("--json", args->json, "Print a JSON document instead of text");
+  CLI::Option* by_region = sub->add_flag(
+      "--by-region", args->by_region,
+      "Break the vertex error down by region of the body (the vertices the file puts most on one "
+      "joint), with how the file's weights and the new ones share each region among its joints");
   input->excludes(corpus);
   overrides->excludes(corpus);
+  by_region->excludes(corpus);
   sub->callback([args, &action, sub] {
     if (args->input_path.empty() && args->corpus.empty())
       throw CLI::RequiredError(sub->get_name() +

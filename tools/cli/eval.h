@@ -24,7 +24,8 @@ struct Scored {
   std::vector<char> moves_right;
   std::vector<std::uint32_t> referee_number;  // per shell, its number in the referee's output
   EvalSummary summary;
-  VertexErrorSummary vertex_error;  // the referee's vertex error (skinning/deform_check.h)
+  VertexErrorSummary vertex_error;    // the referee's vertex error (skinning/deform_check.h)
+  std::vector<double> vertex_errors;  // per vertex (NaN: no truth)
 };
 
 // Reads the skinned file at `path`, re-skins it with `strategy` (and the overrides file, when a
