@@ -147,8 +147,12 @@ main() {
     sanitize)
       install_packages
       install_validator
-      # RelWithDebInfo: optimised enough to keep the suite quick, with line numbers in reports.
-      configure_and_build "$ROOT/build-asan" -DAUTORIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      # -O1 -g1: optimised enough to keep the suite quick, with line numbers in reports (-g1 keeps
+      # the line tables and drops the rest of the debug information). It compiles in half the time
+      # of RelWithDebInfo's -O2 -g (55 s against 108 s for skinning/smooth_weights.cpp), which is
+      # most of this job's time.
+      configure_and_build "$ROOT/build-asan" -DAUTORIG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
       ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
         UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
         run_tests "$ROOT/build-asan"
