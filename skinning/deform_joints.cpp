@@ -60,6 +60,11 @@ bool is_control_word(const std::string& token) {
   return false;
 }
 
+bool first_word_is_def(const std::string& name) {
+  const std::vector<std::string> words = name_tokens(name);
+  return !words.empty() && lower(words.front()) == "def";
+}
+
 double distance_to_box(const Box& box, const Vec3& p) {
   const Vec3 below = (box.lo - p).cwiseMax(0.0), above = (p - box.hi).cwiseMax(0.0);
   return below.cwiseMax(above).norm();
@@ -93,6 +98,15 @@ std::vector<char> parents_deforming_bone(const Skeleton& skeleton) {
   for (const Joint& j : skeleton.joints())
     if (j.parent >= 0 && non_deforming_token(j.id).empty()) out[j.parent] = 1;
   return out;
+}
+
+// Whether the rig names its deforming bones by a first word `DEF` (Blender Rigify's `DEF-spine`,
+// beside its `ORG-` and `MCH-` bones and its controls), which it does for two joints or more.
+bool names_deform_bones(const Skeleton& skeleton) {
+  std::size_t named = 0;
+  for (const Joint& j : skeleton.joints())
+    if (j.module.empty() && first_word_is_def(j.id)) ++named;
+  return named >= 2;
 }
 
 // Turns the joints off, unless that would leave none that deforms (then nothing changes).
@@ -194,6 +208,13 @@ DeformJoints decide_deform_joints(const Skeleton& skeleton, const Box& box,
                                         return !token.empty() && !parents_a_bone[index];
                                       }),
                     d);
+    if (names_deform_bones(skeleton))
+      apply_automatic(imported_matching(skeleton, d.deform, LeftOutRule::name,
+                                        [&](const Joint& j, std::string& why) {
+                                          why = "name: not a DEF bone";
+                                          return !first_word_is_def(j.id);
+                                        }),
+                      d);
     const double limit = options.outside_fraction * (box.hi - box.lo).norm();
     if (limit > 0)
       apply_automatic(imported_matching(skeleton, d.deform, LeftOutRule::outside,

@@ -6,6 +6,9 @@
 //   - by name: a joint of an imported skeleton whose name holds a control word as a whole token
 //     (non_deforming_token below) does not deform, unless a child of it has no such word (it is
 //     then a bone the mesh hangs on: the IK-named foot roots of Blender's quadruped rigs);
+//   - by a rig's naming of its deforming bones: where two or more joints of an imported skeleton
+//     have `DEF` as their first word (Blender Rigify's `DEF-thigh.L`), a joint whose first word
+//     is not `DEF` does not deform (Rigify's `ORG-` and `MCH-` bones, its controls and its root);
 //   - by place: a joint of an imported skeleton further from the mesh's bounding box than
 //     outside_fraction of its diagonal does not deform;
 //   - by option: `--deform-joints A,B` (only these deform) and `--no-deform C,D` (these do not).

@@ -93,6 +93,45 @@ TEST(DeformJoints, JointsNamedAsControlsDoNotDeformAndSayWhichWord) {
   EXPECT_EQ(d.left_out[1].why, "name: pole");
 }
 
+TEST(DeformJoints, ARigThatNamesItsDeformBonesDefLeavesOutEveryOtherJoint) {
+  // A Rigify leg exported with all its bones: the original (ORG-) and deform (DEF-) chains on the
+  // same places, a mechanism bone whose child is a DEF bone, and an IK control.
+  const autorig::Skeleton sk = skeleton({{"root", "", Vec3(0, 0, 0)},
+                                         {"ORG-thigh.L", "root", Vec3(0, 20, 0)},
+                                         {"DEF-thigh.L", "ORG-thigh.L", Vec3(0, 20, 0)},
+                                         {"MCH-shin_parent.L", "DEF-thigh.L", Vec3(0, 10, 1)},
+                                         {"DEF-shin.L", "MCH-shin_parent.L", Vec3(0, 10, 1)},
+                                         {"thigh_ik.L", "root", Vec3(0, 20, 0.5)},
+                                         {"DEF_foot.L", "DEF-shin.L", Vec3(0, 1, 0)}});
+  const DeformJoints d = autorig::decide_deform_joints(sk, kLegBox, {});
+  EXPECT_EQ(not_deforming(sk, d),
+            (Words{"root", "ORG-thigh.L", "MCH-shin_parent.L", "thigh_ik.L"}));
+  ASSERT_EQ(d.left_out.size(), 4u);
+  EXPECT_EQ(d.left_out[0].why, "name: not a DEF bone");  // root
+  EXPECT_EQ(d.left_out[1].why, "name: not a DEF bone");  // ORG-thigh.L
+  // The MCH bone parents a DEF bone, so the control words spare it; the DEF rule does not.
+  EXPECT_EQ(d.left_out[2].why, "name: not a DEF bone");
+  EXPECT_EQ(d.left_out[3].why, "name: ik");
+  for (const autorig::LeftOutJoint& l : d.left_out) EXPECT_EQ(l.rule, LeftOutRule::name);
+  // One joint named DEF is not a naming convention: nothing else is left out for it.
+  const autorig::Skeleton one = skeleton({{"root", "", Vec3(0, 0, 0)},
+                                          {"hip", "root", Vec3(0, 20, 0)},
+                                          {"DEF_knee", "hip", Vec3(0, 10, 1)}});
+  EXPECT_TRUE(autorig::decide_deform_joints(one, kLegBox, {}).left_out.empty());
+  // "Defender" is not the word DEF, and a template's joints keep the builder's flags.
+  const autorig::Skeleton words = skeleton({{"Defender", "", Vec3(0, 0, 0)},
+                                            {"DEF-a", "Defender", Vec3(0, 20, 0)},
+                                            {"DEF-b", "DEF-a", Vec3(0, 10, 1)},
+                                            {"made", "DEF-b", Vec3(0, 5, 0), "arm_L"}});
+  EXPECT_EQ(not_deforming(words, autorig::decide_deform_joints(words, kLegBox, {})),
+            Words{"Defender"});
+  // --deform-joints is the whole answer.
+  DeformJointOptions listed;
+  listed.only = {"ORG-thigh.L", "DEF-shin.L"};
+  EXPECT_EQ(not_deforming(sk, autorig::decide_deform_joints(sk, kLegBox, listed)),
+            (Words{"root", "DEF-thigh.L", "MCH-shin_parent.L", "thigh_ik.L", "DEF_foot.L"}));
+}
+
 TEST(DeformJoints, AJointFarOutsideTheMeshDoesNotDeformButItsChildrenStillDo) {
   // The box's diagonal is about 22.7: a tenth of it is 2.27.
   const autorig::Skeleton sk = skeleton({{"Base", "", Vec3(0, -5, 0)},  // 5 below the box
