@@ -44,9 +44,9 @@ std::string lower(std::string s) {
 }
 
 // Whole words that name a joint that moves no mesh (deform_joints.h lists them).
-constexpr std::array<std::string_view, 16> kControlWords = {
-    "ik",         "fk",     "pole",    "target", "tgt",   "ctrl", "ctl", "control",
-    "controller", "helper", "locator", "aim",    "dummy", "null", "mch", "nub"};
+constexpr std::array<std::string_view, 17> kControlWords = {
+    "ik",     "fk",      "pole", "target", "tgt",  "ctrl", "ctl", "control",  "controller",
+    "helper", "locator", "aim",  "dummy",  "null", "mch",  "nub", "footsteps"};
 // Long words that also count at the end of a longer word ("legcontrol").
 constexpr std::array<std::string_view, 6> kControlEndings = {"control", "controller", "ctrl",
                                                              "target",  "locator",    "helper"};

@@ -74,7 +74,8 @@ TEST(DeformJoints, TheNameRuleMatchesControlWordsAsWholeWordsOnly) {
   EXPECT_EQ(autorig::non_deforming_token("arm_CTRL"), "CTRL");
   EXPECT_EQ(autorig::non_deforming_token("Eye_Aim"), "Aim");
   EXPECT_EQ(autorig::non_deforming_token("MCH-thigh_parent"), "MCH");
-  EXPECT_EQ(autorig::non_deforming_token("r-LEGCONTROL"), "LEGCONTROL");  // a long word's ending
+  EXPECT_EQ(autorig::non_deforming_token("Bip01 Footsteps"), "Footsteps");  // 3ds Max Biped's
+  EXPECT_EQ(autorig::non_deforming_token("r-LEGCONTROL"), "LEGCONTROL");    // a long word's ending
   // Words that only hold a control word, and the joints that do deform.
   for (const char* name :
        {"spine", "Spike", "Bike_frame", "Mike", "Pinky1.L", "upperarm_twist_01_l", "Weapon", "Gun",
