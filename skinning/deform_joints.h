@@ -60,9 +60,8 @@ std::vector<std::string> name_tokens(const std::string& name);
 // none does. Tokens compare without case: "IK", "FK", "pole", "target", "tgt", "ctrl", "ctl",
 // "control", "controller", "helper", "locator", "aim", "dummy", "null", "mch" (Blender Rigify's
 // mechanism bones), "nub" (3ds Max's end bones) and "footsteps" (3ds Max Biped's ground bone). A
-// token that ends with one of the long words
-// ("control", "controller", "ctrl", "target", "locator", "helper") counts too, for names written
-// without separators ("LEGCONTROL").
+// token that ends with one of the long words ("control", "controller", "ctrl", "target",
+// "locator", "helper") counts too, for names written without separators ("LEGCONTROL").
 std::string non_deforming_token(const std::string& name);
 
 // The bounding box of the mesh's positions (a box at the origin for a mesh without vertices).
