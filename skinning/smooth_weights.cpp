@@ -282,7 +282,8 @@ void stiffness_and_area(const Surface& surface, std::vector<Triplet>& lower,
     if (!(x > 0)) x = fallback;
 }
 
-// Per vertex: the bones nearest it (within kTie) and its heat H = 1 / d^2.
+// Per vertex: the bones it takes heat from (the nearest it sees and those as near, within kTie; or,
+// seeing none, the nearest and those within kUnseenShare of it) and its heat H = c / d^2.
 struct Heat {
   std::vector<double> h;                  // per vertex
   std::vector<std::vector<int>> nearest;  // per vertex: owners of the nearest bones
@@ -304,6 +305,14 @@ constexpr double kOwnTriangles = 1e-3;
 // (docs/smooth-skinning.md): 32 of 33 folds pick 3.
 constexpr double kVisibleWithin = 3;
 
+// A vertex that sees none of those bones shares its heat among every bone no farther than this
+// (relatively) beyond its nearest. Without a line of sight, distance alone says little between
+// bones at about the same distance: the snake's upper snout is as near its tongue's bones, behind
+// the palate, as the mouth's own, and the frog's shins lie as near the root-level feet as their
+// own bone. Chosen from 0.1 to 1 by leave-one-model-out over the 33 shared files
+// (docs/smooth-skinning.md): every fold picks 0.25.
+constexpr double kUnseenShare = 0.25;
+
 Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, double model_size) {
   Heat out;
   const std::size_t n = surface.positions.size();
@@ -321,28 +330,33 @@ Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, do
         nearest = std::min(nearest, d[b]);
       }
       // Only the bones that the two loops below may reach, nearest first.
-      const double reach = std::max(kVisibleWithin * nearest, kNearest * model_size) * (1 + kTie);
+      const double reach =
+          std::max(kVisibleWithin * nearest, kNearest * model_size) * (1 + kUnseenShare);
       by_distance.clear();
       for (std::size_t b = 0; b < bones.size(); ++b)
         if (d[b] <= reach) by_distance.push_back({d[b], b});
       std::sort(by_distance.begin(), by_distance.end());
       // The nearest bone the vertex sees (Baran and Popovic's visibility: the segment to it
-      // crosses no surface) among those within kVisibleWithin of the nearest; where it sees
-      // none of them, the nearest.
+      // crosses no surface) among those within kVisibleWithin of the nearest, with the seen
+      // bones as near as it; where it sees none of them, the nearest and every bone within
+      // kUnseenShare of it.
       std::size_t pick = 0;
+      bool seen = false;
       for (std::size_t k = 0;
            k < by_distance.size() && by_distance[k].first <= kVisibleWithin * by_distance[0].first;
            ++k)
         if (!walls.blocked(p, nearest_on(bones[by_distance[k].second], p), kOwnTriangles)) {
           pick = k;
+          seen = true;
           break;
         }
       const double best = std::max(by_distance[pick].first, kNearest * model_size);
+      const double within = best * (1 + (seen ? kTie : kUnseenShare));
       out.h[i] = heat_scale() / (best * best);
       for (std::size_t k = pick; k < by_distance.size(); ++k) {
-        if (by_distance[k].first > best * (1 + kTie)) break;
+        if (by_distance[k].first > within) break;
         const Segment& bone = bones[by_distance[k].second];
-        if (k > pick && walls.blocked(p, nearest_on(bone, p), kOwnTriangles)) continue;
+        if (seen && k > pick && walls.blocked(p, nearest_on(bone, p), kOwnTriangles)) continue;
         if (std::find(out.nearest[i].begin(), out.nearest[i].end(), bone.owner) ==
             out.nearest[i].end())
           out.nearest[i].push_back(bone.owner);

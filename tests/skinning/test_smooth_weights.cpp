@@ -683,6 +683,37 @@ TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
   EXPECT_GT(weight_on(w[top], 2), 0.5) << "the top's middle sees c's bone, just above it";
 }
 
+TEST(SmoothWeights, SkinThatSeesNoBoneSharesItsHeatAmongTheBonesAsNearAsItsNearest) {
+  // A flat closed tube (x in [-0.5, 0.5], y in [0, 0.2], z in [-1.05, 1.05]) over three bones that
+  // run along z below it, at y = -0.1: p's at x = -0.05, q's at x = 0.12 and r's at x = 0.45. The
+  // top's middle sees none of them: the tube's bottom stands between. It is 0.30 from p's bone,
+  // 0.35 from q's (within a quarter of the nearest: without a line of sight the two say about the
+  // same) and 0.58 from r's. So p and q share its heat and r gives it none. The bottom's middle
+  // sees p's bone, 0.1 below it, and is p's.
+  Scene s;
+  std::vector<Ring> rings;
+  for (int k = 0; k <= 20; ++k)
+    rings.push_back({Vec3(0, 0.1, -1 + 0.1 * k), Vec3(0.5, 0, 0), Vec3(0, 0.1, 0), 1.0});
+  add_tube(s.mesh, rings, 15, false, {Vec3(0, 0.1, -1.05), Vec3(0, 0.1, 1.05)});
+  s.skeleton = skeleton({{"p", "", Vec3(-0.05, -0.1, -0.9)},
+                         {"p_end", "p", Vec3(-0.05, -0.1, 0.9)},
+                         {"q", "", Vec3(0.12, -0.1, -0.9)},
+                         {"q_end", "q", Vec3(0.12, -0.1, 0.9)},
+                         {"r", "", Vec3(0.45, -0.1, -0.9)},
+                         {"r_end", "r", Vec3(0.45, -0.1, 0.9)}});
+  aim_along(s.skeleton, {0, 1, 2, 3, 4, 5}, Vec3::UnitZ());
+  s.finish();
+  const auto w = s.weights();
+  expect_valid(s, w);
+  const std::size_t top = nearest_vertex(s.mesh, Vec3(0, 0.2, 0)),
+                    bottom = nearest_vertex(s.mesh, Vec3(0, 0, 0));
+  ASSERT_NE(bottom, top);
+  EXPECT_GT(weight_on(w[top], 0), 0.3) << "p's bone is the nearest to the top's middle";
+  EXPECT_GT(weight_on(w[top], 2), 0.3) << "q's bone is as near, within a quarter";
+  EXPECT_LT(weight_on(w[top], 4), 0.1) << "r's bone is twice as far";
+  EXPECT_GT(weight_on(w[bottom], 0), 0.6) << "the bottom's middle sees p's bone";
+}
+
 TEST(SmoothWeights, ALeafsBoneRunsToWhereItsSkinEnds) {
   // A capsule from y = 0 to 3 around a short chain: j0 at the bottom, the leaf j1 at y = 0.2 (a
   // jaw, a head: its parent says its bone is 0.2 long, its skin says 3). Beside the capsule's top,
