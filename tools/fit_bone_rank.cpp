@@ -2,12 +2,15 @@
 // artist-rigged characters, reports how well they hold on a character they were not fitted on
 // (leave-one-model-out cross-validation), and writes skinning/bone_rank_parameters.inc.
 //
-//   fit_bone_rank [--write FILE | --check FILE] [--quiet] [--skip-if-missing] MODEL_OR_FOLDER...
+//   fit_bone_rank [--write FILE | --check FILE] [--quiet] [--skip-if-missing] [--errors]
+//                 [--learning-curve] [--dump FILE] MODEL_OR_FOLDER...
 //
 // --skip-if-missing: exit 77 (a skipped test) when a model or folder is not there.
 // --errors: also list the rigid shells the cross-validation got wrong (model, shell, the joint it
 // gave, its probability, the joints that would have moved it right).
 // --dump FILE: write every candidate's labels and features, one line each, for study elsewhere.
+// --learning-curve: also print how the cross-validated figure grows with the number of training
+// models (a few minutes).
 //
 // Each model's weights are the answer: for every shell and each of its candidate joints, whether
 // giving the shell wholly to that joint moves it right (the referee's deformation measure,
@@ -124,7 +127,7 @@ std::string dump_text(const std::vector<Model>& models) {
 
 struct Args {
   std::string write_path, check_path, dump_path;
-  bool quiet = false, skip_if_missing = false, errors = false;
+  bool quiet = false, skip_if_missing = false, errors = false, learning_curve = false;
   std::vector<std::string> inputs;
 };
 
@@ -138,12 +141,14 @@ Args parse(int argc, char** argv) {
       a.quiet = true;
     else if (s == "--errors")
       a.errors = true;
+    else if (s == "--learning-curve")
+      a.learning_curve = true;
     else if (s == "--skip-if-missing")
       a.skip_if_missing = true;
     else if (!s.empty() && s[0] == '-')
       throw Error("", s,
                   "unknown option; usage: fit_bone_rank [--write FILE | --check FILE] "
-                  "[--quiet] [--errors] [--dump FILE] MODEL_OR_FOLDER...");
+                  "[--quiet] [--errors] [--learning-curve] [--dump FILE] MODEL_OR_FOLDER...");
     else
       a.inputs.push_back(s);
   }
@@ -175,6 +180,7 @@ int run(const Args& args) {
   const std::string text = parameters_text(fit.parameters, models);
   if (!args.quiet) fmt::print("{}", fit.report);
   if (args.errors) fmt::print("Wrong in the cross-validation:\n{}", fit.errors);
+  if (args.learning_curve) fmt::print("{}", learning_curve(models, 3));
   if (!args.write_path.empty()) write_file_atomically(args.write_path, text);
   if (!args.check_path.empty()) {
     if (read_file(args.check_path) != text) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -210,13 +211,20 @@ Parameters train(const Shells& shells) {
   return p;
 }
 
+// The trees fitted on the models `chosen` (indices into `models`).
+Parameters fit_on(const std::vector<Model>& models, const std::vector<std::size_t>& chosen) {
+  Shells shells;
+  for (const std::size_t m : chosen)
+    for (const LabelledShell& x : models[m].shells) shells.push_back(&x);
+  return train(shells);
+}
+
 // The trees fitted on every model but `leave_out` (on all of them when it is models.size()).
 Parameters fit_parameters(const std::vector<Model>& models, std::size_t leave_out) {
-  Shells shells;
+  std::vector<std::size_t> chosen;
   for (std::size_t m = 0; m < models.size(); ++m)
-    if (m != leave_out)
-      for (const LabelledShell& x : models[m].shells) shells.push_back(&x);
-  return train(shells);
+    if (m != leave_out) chosen.push_back(m);
+  return fit_on(models, chosen);
 }
 
 // What the strategy decides for a shell, scored: the winner's raw probability and whether it moves
@@ -406,6 +414,76 @@ std::string parameters_text(const Parameters& p, const std::vector<Model>& model
   out += forest_text("candidate", p.candidate) + forest_text("none", p.none);
   out += fmt::format("out.calibration_scale = {:.17g};\nout.calibration_offset = {:.17g};\n",
                      p.calibration_scale, p.calibration_offset);
+  return out;
+}
+
+namespace {
+
+// `count` of the indices 0 .. n-1 but `skip`, drawn without replacement by a Fisher-Yates shuffle
+// from a generator seeded with `seed` (std::mt19937_64 is the same sequence on every platform, and
+// the shuffle is written out here, so the draw is too).
+std::vector<std::size_t> draw_models(std::size_t n, std::size_t skip, std::size_t count,
+                                     std::uint64_t seed) {
+  std::vector<std::size_t> pool;
+  for (std::size_t m = 0; m < n; ++m)
+    if (m != skip) pool.push_back(m);
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i < count && i + 1 < pool.size(); ++i) {
+    const std::size_t j = i + static_cast<std::size_t>(rng() % (pool.size() - i));
+    std::swap(pool[i], pool[j]);
+  }
+  pool.resize(std::min(count, pool.size()));
+  std::sort(pool.begin(), pool.end());
+  return pool;
+}
+
+// The training sizes of the curve: 2, 4, then every 3 models, and all the others.
+std::vector<std::size_t> curve_sizes(std::size_t others) {
+  std::vector<std::size_t> sizes;
+  for (std::size_t n = 2; n < others; n = n < 4 ? 4 : n + 3) sizes.push_back(n);
+  if (others >= 1) sizes.push_back(others);
+  return sizes;
+}
+
+}  // namespace
+
+std::string learning_curve(const std::vector<Model>& models, int repeats) {
+  const std::size_t others = models.size() - 1;
+  std::string out = fmt::format(
+      "Learning curve (each model decided by trees fitted on a random n of the {} others; "
+      "the mean of {} draws):\n  training models  rigid moves right\n",
+      others, repeats);
+  std::vector<double> log_n, share;
+  for (const std::size_t n : curve_sizes(others)) {
+    const int draws = n == others ? 1 : repeats;
+    std::size_t rigid = 0, right = 0;
+    for (int r = 0; r < draws; ++r)
+      for (std::size_t m = 0; m < models.size(); ++m) {
+        const std::uint64_t seed = 1000003ULL * n + 7919ULL * static_cast<std::uint64_t>(r) + m;
+        for (const Prediction& p :
+             predict(models, m, fit_on(models, draw_models(models.size(), m, n, seed)))) {
+          rigid += p.rigid;
+          right += p.rigid && p.right;
+        }
+      }
+    const double pct = percent(right, rigid);
+    out += fmt::format("  {:>15}  {:>16.1f}%\n", n, pct);
+    log_n.push_back(std::log2(static_cast<double>(n)));
+    share.push_back(pct);
+  }
+  // The least-squares slope of the share against log2(n): points gained per doubling of the data.
+  const double k = static_cast<double>(log_n.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < log_n.size(); ++i) {
+    sx += log_n[i];
+    sy += share[i];
+    sxx += log_n[i] * log_n[i];
+    sxy += log_n[i] * share[i];
+  }
+  const double d = k * sxx - sx * sx;
+  if (log_n.size() >= 2 && d > 0)
+    out += fmt::format("  {:.1f} points per doubling of the training models (least squares)\n",
+                       (k * sxy - sx * sy) / d);
   return out;
 }
 

@@ -32,6 +32,13 @@ struct Fit {
 
 Fit fit_all(const std::vector<Model>& models);
 
+// How the cross-validated share of rigid shells that move right grows with the training data:
+// each model is decided by trees fitted on n of the other models, drawn at random (`repeats` draws
+// per n, the same on every run), for n from 2 to all the others; one line per n, and the points
+// gained per doubling of n. Whether the default's shortfall is the method or the size of the
+// corpus is what it tells (docs/rigid-skinning.md).
+std::string learning_curve(const std::vector<Model>& models, int repeats);
+
 // The text of bone_rank_parameters.inc.
 std::string parameters_text(const bone_rank::Parameters& parameters,
                             const std::vector<Model>& models);
