@@ -653,20 +653,26 @@ void aim_along(autorig::Skeleton& sk, std::initializer_list<int> joints, const V
   for (int j : joints) sk[j].orientation = Quat::FromTwoVectors(Vec3::UnitY(), axis);
 }
 
-}  // namespace
-
-TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
-  // A flat closed tube (x in [-0.5, 0.5], y in [0, 0.2], z in [-1, 1]) around joint a's bone,
-  // which runs inside it at x = 0.3; joint c's bone lies just above its top, across the middle. The
-  // middle of the bottom face is nearer c's bone (0.25) than a's (0.32), but a wall of skin stands
-  // between: the bottom is a's.
-  Scene s;
+// A flat closed tube along z: elliptic rings of x in [-0.5, 0.5] and y in [0, 0.2] from z = -1 to
+// 1, closed by a pole at each end (z = -1.05 and 1.05). The rings have an odd number of vertices,
+// so that no segment a test draws through the middle passes exactly through an edge or a vertex.
+void add_flat_tube(Mesh& mesh) {
   std::vector<Ring> rings;
   for (int k = 0; k <= 20; ++k)
     rings.push_back({Vec3(0, 0.1, -1 + 0.1 * k), Vec3(0.5, 0, 0), Vec3(0, 0.1, 0), 1.0});
-  // An odd ring and c's bone off the rings, so that no segment tested passes exactly through an
-  // edge or a vertex.
-  add_tube(s.mesh, rings, 15, false, {Vec3(0, 0.1, -1.05), Vec3(0, 0.1, 1.05)});
+  add_tube(mesh, rings, 15, false, {Vec3(0, 0.1, -1.05), Vec3(0, 0.1, 1.05)});
+}
+
+}  // namespace
+
+TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
+  // A flat closed tube (add_flat_tube: x in [-0.5, 0.5], y in [0, 0.2]) around joint a's bone,
+  // which runs inside it at x = 0.3; joint c's bone lies just above its top, across the middle. The
+  // middle of the bottom face is nearer c's bone (0.25) than a's (0.32), but a wall of skin stands
+  // between: the bottom is a's.
+  // c's bone lies off the rings, so that no segment tested passes exactly through an edge.
+  Scene s;
+  add_flat_tube(s.mesh);
   s.skeleton = skeleton({{"a", "", Vec3(0.3, 0.1, -0.9)},
                          {"b", "a", Vec3(0.3, 0.1, 0.9)},
                          {"c", "", Vec3(-0.4, 0.25, 0.03)},
@@ -684,17 +690,14 @@ TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
 }
 
 TEST(SmoothWeights, SkinThatSeesNoBoneSharesItsHeatAmongTheBonesAsNearAsItsNearest) {
-  // A flat closed tube (x in [-0.5, 0.5], y in [0, 0.2], z in [-1.05, 1.05]) over three bones that
+  // A flat closed tube (add_flat_tube: x in [-0.5, 0.5], y in [0, 0.2]) over three bones that
   // run along z below it, at y = -0.1: p's at x = -0.05, q's at x = 0.12 and r's at x = 0.45. The
   // top's middle sees none of them: the tube's bottom stands between. It is 0.30 from p's bone,
   // 0.35 from q's (within a quarter of the nearest: without a line of sight the two say about the
   // same) and 0.58 from r's. So p and q share its heat and r gives it none. The bottom's middle
   // sees p's bone, 0.1 below it, and is p's.
   Scene s;
-  std::vector<Ring> rings;
-  for (int k = 0; k <= 20; ++k)
-    rings.push_back({Vec3(0, 0.1, -1 + 0.1 * k), Vec3(0.5, 0, 0), Vec3(0, 0.1, 0), 1.0});
-  add_tube(s.mesh, rings, 15, false, {Vec3(0, 0.1, -1.05), Vec3(0, 0.1, 1.05)});
+  add_flat_tube(s.mesh);
   s.skeleton = skeleton({{"p", "", Vec3(-0.05, -0.1, -0.9)},
                          {"p_end", "p", Vec3(-0.05, -0.1, 0.9)},
                          {"q", "", Vec3(0.12, -0.1, -0.9)},
