@@ -10,7 +10,7 @@
 // gave, its probability, the joints that would have moved it right).
 // --dump FILE: write every candidate's labels and features, one line each, for study elsewhere.
 // --learning-curve: also print how the cross-validated figure grows with the number of training
-// models (a few minutes).
+// models (36 s on the 20 shared rigid models).
 //
 // Each model's weights are the answer: for every shell and each of its candidate joints, whether
 // giving the shell wholly to that joint moves it right (the referee's deformation measure,

@@ -451,7 +451,7 @@ std::string learning_curve(const std::vector<Model>& models, int repeats) {
   const std::size_t others = models.size() - 1;
   std::string out = fmt::format(
       "Learning curve (each model decided by trees fitted on a random n of the {} others; "
-      "the mean of {} draws):\n  training models  rigid moves right\n",
+      "the mean of {} draws, one where n is all of them):\n  training models  rigid moves right\n",
       others, repeats);
   std::vector<double> log_n, share;
   for (const std::size_t n : curve_sizes(others)) {
