@@ -207,6 +207,15 @@ std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
     length = leaf_length(sk, j, aim, length);
     add(j, sk[j].position + (length > eps ? length : 0.0) * aim);
   }
+  // A root outside the skin, its bone outside too, is a placement control on the ground under
+  // the character (the `Root` of a walking man, a mannequin's root between its feet, a mech's
+  // detached foot): its bone runs through the air between the legs, and the artists leave it
+  // without weight. (A root at the open end of its skin, its bone running into it, keeps it.)
+  std::erase_if(out, [&](const Segment& bone) {
+    if (sk[bone.owner].parent >= 0) return false;
+    if (!exits) exits.emplace(input.mesh, model_size);
+    return !exits->inside(bone.a) && !exits->inside(bone.a + 0.5 * bone.ab);
+  });
   if (!out.empty()) return out;
   for (std::size_t j = 0; j < sk.size(); ++j)
     if (sk[j].deform)
@@ -313,12 +322,42 @@ constexpr double kVisibleWithin = 3;
 // (docs/smooth-skinning.md): every fold picks 0.25.
 constexpr double kUnseenShare = 0.25;
 
+// Skin behind the start of a bone that branches off the middle of another part (a thigh off the
+// hips, an arm off the chest, an ear off the head) is counted this many times as far from it. Where
+// a bone begins at the end of another (a chain), the skin around the joint lies between the two
+// and is shared; where it branches off, the part's own bone lies deep inside the part, and by
+// distance alone the part's skin around the branch would go to the branch. Chosen from 1 to 3 by
+// leave-one-model-out over the 33 shared files (docs/smooth-skinning.md): 31 of 33 folds pick 1.5.
+constexpr double kBehindBranch = 1.5;
+
+// Per bone: whether it branches off, beginning at no other bone's end (within kSitsOnEnd of that
+// bone's length). A point (a joint without a bone) does not.
+std::vector<char> branching(const std::vector<Segment>& bones) {
+  std::vector<char> out(bones.size(), 0);
+  for (std::size_t b = 0; b < bones.size(); ++b) {
+    if (bones[b].l2 <= 0) continue;
+    out[b] = 1;
+    for (std::size_t q = 0; q < bones.size() && out[b]; ++q)
+      if (q != b && (bones[q].b - bones[b].a).norm() <= kSitsOnEnd * std::sqrt(bones[q].l2))
+        out[b] = 0;
+  }
+  return out;
+}
+
+// The distance from p to `bone`, counted kBehindBranch times where the bone branches off and p
+// lies behind its start.
+double heat_distance(const Vec3& p, const Segment& bone, bool branches) {
+  const double d = bone_fit::segment_distance(p, bone);
+  return branches && (p - bone.a).dot(bone.ab) <= 0 ? kBehindBranch * d : d;
+}
+
 Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, double model_size) {
   Heat out;
   const std::size_t n = surface.positions.size();
   out.h.resize(n);
   out.nearest.resize(n);
   const TriangleTree walls(surface.positions, surface.triangles);
+  const std::vector<char> branches = branching(bones);
   parallel_ranges(n, [&](std::size_t begin, std::size_t end) {
     std::vector<double> d(bones.size());
     std::vector<std::pair<double, std::size_t>> by_distance;  // distance, bone
@@ -326,7 +365,7 @@ Heat nearest_bones(const Surface& surface, const std::vector<Segment>& bones, do
       const Vec3& p = surface.positions[i];
       double nearest = std::numeric_limits<double>::infinity();
       for (std::size_t b = 0; b < bones.size(); ++b) {
-        d[b] = bone_fit::segment_distance(p, bones[b]);
+        d[b] = heat_distance(p, bones[b], branches[b]);
         nearest = std::min(nearest, d[b]);
       }
       // Only the bones that the two loops below may reach, nearest first.

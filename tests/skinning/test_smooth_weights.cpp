@@ -663,6 +663,21 @@ void add_flat_tube(Mesh& mesh) {
   add_tube(mesh, rings, 15, false, {Vec3(0, 0.1, -1.05), Vec3(0, 0.1, 1.05)});
 }
 
+// A capsule (add_capsule) from y0 to y1 around `sk`.
+Scene capsule_scene(double y0, double y1, double radius, autorig::Skeleton sk) {
+  Scene s;
+  add_capsule(s.mesh, y0, y1, radius);
+  s.skeleton = std::move(sk);
+  s.finish();
+  return s;
+}
+
+// Every vertex's weight on `joint` is 0.
+void expect_no_weight_on(const std::vector<SmoothInfluences>& w, int joint) {
+  for (std::size_t v = 0; v < w.size(); ++v)
+    EXPECT_EQ(weight_on(w[v], joint), 0.0) << "vertex " << v;
+}
+
 }  // namespace
 
 TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
@@ -670,23 +685,26 @@ TEST(SmoothWeights, ABoneBehindTheSurfaceGivesNoHeat) {
   // which runs inside it at x = 0.3; joint c's bone lies just above its top, across the middle. The
   // middle of the bottom face is nearer c's bone (0.25) than a's (0.32), but a wall of skin stands
   // between: the bottom is a's.
-  // c's bone lies off the rings, so that no segment tested passes exactly through an edge.
+  // c's bone lies off the rings, so that no segment tested passes exactly through an edge. Both
+  // hang from the rig's root, inside the tube, which places the rig and has no bone (a root
+  // outside the skin would be a placement control, and have none either).
   Scene s;
   add_flat_tube(s.mesh);
-  s.skeleton = skeleton({{"a", "", Vec3(0.3, 0.1, -0.9)},
+  s.skeleton = skeleton({{"root", "", Vec3(0, 0.1, -0.5)},
+                         {"a", "root", Vec3(0.3, 0.1, -0.9)},
                          {"b", "a", Vec3(0.3, 0.1, 0.9)},
-                         {"c", "", Vec3(-0.4, 0.25, 0.03)},
+                         {"c", "root", Vec3(-0.4, 0.25, 0.03)},
                          {"d", "c", Vec3(0.4, 0.25, 0.03)}});
-  aim_along(s.skeleton, {0, 1}, Vec3::UnitZ());
-  aim_along(s.skeleton, {2, 3}, Vec3::UnitX());
+  aim_along(s.skeleton, {1, 2}, Vec3::UnitZ());
+  aim_along(s.skeleton, {3, 4}, Vec3::UnitX());
   s.finish();
   const auto w = s.weights();
   expect_valid(s, w);
   const std::size_t bottom = nearest_vertex(s.mesh, Vec3(0, 0, 0)),
                     top = nearest_vertex(s.mesh, Vec3(0, 0.2, 0));
   ASSERT_NE(bottom, top);
-  EXPECT_GT(weight_on(w[bottom], 0), 0.5) << "the bottom's middle sees only a's bone";
-  EXPECT_GT(weight_on(w[top], 2), 0.5) << "the top's middle sees c's bone, just above it";
+  EXPECT_GT(weight_on(w[bottom], 1), 0.5) << "the bottom's middle sees only a's bone";
+  EXPECT_GT(weight_on(w[top], 3), 0.5) << "the top's middle sees c's bone, just above it";
 }
 
 TEST(SmoothWeights, SkinThatSeesNoBoneSharesItsHeatAmongTheBonesAsNearAsItsNearest) {
@@ -695,26 +713,28 @@ TEST(SmoothWeights, SkinThatSeesNoBoneSharesItsHeatAmongTheBonesAsNearAsItsNeare
   // top's middle sees none of them: the tube's bottom stands between. It is 0.30 from p's bone,
   // 0.35 from q's (within a quarter of the nearest: without a line of sight the two say about the
   // same) and 0.58 from r's. So p and q share its heat and r gives it none. The bottom's middle
-  // sees p's bone, 0.1 below it, and is p's.
+  // sees p's bone, 0.1 below it, and is p's. The three hang from the rig's root, inside the tube,
+  // which places the rig and has no bone.
   Scene s;
   add_flat_tube(s.mesh);
-  s.skeleton = skeleton({{"p", "", Vec3(-0.05, -0.1, -0.9)},
+  s.skeleton = skeleton({{"root", "", Vec3(0, 0.1, -0.5)},
+                         {"p", "root", Vec3(-0.05, -0.1, -0.9)},
                          {"p_end", "p", Vec3(-0.05, -0.1, 0.9)},
-                         {"q", "", Vec3(0.12, -0.1, -0.9)},
+                         {"q", "root", Vec3(0.12, -0.1, -0.9)},
                          {"q_end", "q", Vec3(0.12, -0.1, 0.9)},
-                         {"r", "", Vec3(0.45, -0.1, -0.9)},
+                         {"r", "root", Vec3(0.45, -0.1, -0.9)},
                          {"r_end", "r", Vec3(0.45, -0.1, 0.9)}});
-  aim_along(s.skeleton, {0, 1, 2, 3, 4, 5}, Vec3::UnitZ());
+  aim_along(s.skeleton, {1, 2, 3, 4, 5, 6}, Vec3::UnitZ());
   s.finish();
   const auto w = s.weights();
   expect_valid(s, w);
   const std::size_t top = nearest_vertex(s.mesh, Vec3(0, 0.2, 0)),
                     bottom = nearest_vertex(s.mesh, Vec3(0, 0, 0));
   ASSERT_NE(bottom, top);
-  EXPECT_GT(weight_on(w[top], 0), 0.3) << "p's bone is the nearest to the top's middle";
-  EXPECT_GT(weight_on(w[top], 2), 0.3) << "q's bone is as near, within a quarter";
-  EXPECT_LT(weight_on(w[top], 4), 0.1) << "r's bone is twice as far";
-  EXPECT_GT(weight_on(w[bottom], 0), 0.6) << "the bottom's middle sees p's bone";
+  EXPECT_GT(weight_on(w[top], 1), 0.3) << "p's bone is the nearest to the top's middle";
+  EXPECT_GT(weight_on(w[top], 3), 0.3) << "q's bone is as near, within a quarter";
+  EXPECT_LT(weight_on(w[top], 5), 0.1) << "r's bone is twice as far";
+  EXPECT_GT(weight_on(w[bottom], 1), 0.6) << "the bottom's middle sees p's bone";
 }
 
 TEST(SmoothWeights, ALeafsBoneRunsToWhereItsSkinEnds) {
@@ -722,13 +742,11 @@ TEST(SmoothWeights, ALeafsBoneRunsToWhereItsSkinEnds) {
   // jaw, a head: its parent says its bone is 0.2 long, its skin says 3). Beside the capsule's top,
   // outside it, runs the bone of another joint, q. The top's skin is j1's: its bone runs up the
   // capsule to the skin's end, not 0.2 past the joint.
-  Scene s;
-  add_capsule(s.mesh, 0, 3, 0.3);
-  s.skeleton = skeleton({{"j0", "", Vec3(0, 0, 0)},
-                         {"j1", "j0", Vec3(0, 0.2, 0)},
-                         {"q", "", Vec3(0.8, 2.0, 0)},
-                         {"q_end", "q", Vec3(0.8, 3.0, 0)}});
-  s.finish();
+  const Scene s = capsule_scene(0, 3, 0.3,
+                                skeleton({{"j0", "", Vec3(0, 0, 0)},
+                                          {"j1", "j0", Vec3(0, 0.2, 0)},
+                                          {"q", "", Vec3(0.8, 2.0, 0)},
+                                          {"q_end", "q", Vec3(0.8, 3.0, 0)}}));
   const auto w = s.weights();
   expect_valid(s, w);
   const std::size_t top_side = nearest_vertex(s.mesh, Vec3(0.3, 2.8, 0));
@@ -743,19 +761,68 @@ TEST(SmoothWeights, AHubOutsideTheSkinGetsNoBone) {
   // are both off its axis. (The handle sits under a root, which places the rig.)
   // A bone for the handle would run in the air just over the top, nearer the top's skin than the
   // bones inside: the handle gets none.
+  const Scene s = capsule_scene(0, 2, 0.3,
+                                skeleton({{"root", "", Vec3(0, 0, 0)},
+                                          {"handle", "root", Vec3(0, 1, 0.5)},
+                                          {"a", "handle", Vec3(0, 0.2, 0)},
+                                          {"a2", "a", Vec3(0, 0.8, 0)},
+                                          {"a3", "a2", Vec3(0, 1.4, 0)},
+                                          {"b", "handle", Vec3(0, 1.8, 0)},
+                                          {"b2", "b", Vec3(0, 2.1, 0)}}));
+  const auto w = s.weights();
+  expect_valid(s, w);
+  expect_no_weight_on(w, 1);
+}
+
+TEST(SmoothWeights, ARootOutsideTheSkinGetsNoBone) {
+  // A capsule from y = 0 to 3 around a chain up +y (hips, spine, head at y = 0.5, 1.5, 2.5), under
+  // a root on the ground below it (y = -1): a walking man's `Root`, a mannequin's root between its
+  // feet. The root's bone would run up through the air into the capsule's bottom and take it; the
+  // root is a placement control, and gets none.
+  const Scene s = capsule_scene(0, 3, 0.3,
+                                skeleton({{"root", "", Vec3(0, -1, 0)},
+                                          {"hips", "root", Vec3(0, 0.5, 0)},
+                                          {"spine", "hips", Vec3(0, 1.5, 0)},
+                                          {"head", "spine", Vec3(0, 2.5, 0)}}));
+  const auto w = s.weights();
+  expect_valid(s, w);
+  expect_no_weight_on(w, 0);
+  EXPECT_GT(weight_on(w[nearest_vertex(s.mesh, Vec3(0, 0, 0))], 1), 0.9)
+      << "the bottom is the hips'";
+}
+
+TEST(SmoothWeights, SkinBehindTheStartOfABranchingBoneIsThePartsItBranchesOff) {
+  // A trunk: a capsule of radius 0.6 from y = 0 to 4 around a chain up +y (pelvis, chest, neck at
+  // y = 0.7, 2, 3.3). An arm branches off the chest at (0.45, 2, 0), inside the trunk, and runs
+  // along +x to x = 2, its skin a capsule from x = 0.55 to 2.2. The trunk's skin at 60 degrees
+  // round from the arm, (0.3, 2, 0.52), lies behind the arm's start: 0.54 from it, 0.6 from the
+  // chain's bones. By distance alone it would be the arm's (0.6 of it, and 0.4 the trunk's); it is
+  // the trunk's. The trunk's skin at 30 degrees, (0.52, 2, 0.3), lies beside the arm's bone, 0.3
+  // from it: the arm's.
   Scene s;
-  add_capsule(s.mesh, 0, 2, 0.3);
-  s.skeleton = skeleton({{"root", "", Vec3(0, 0, 0)},
-                         {"handle", "root", Vec3(0, 1, 0.5)},
-                         {"a", "handle", Vec3(0, 0.2, 0)},
-                         {"a2", "a", Vec3(0, 0.8, 0)},
-                         {"a3", "a2", Vec3(0, 1.4, 0)},
-                         {"b", "handle", Vec3(0, 1.8, 0)},
-                         {"b2", "b", Vec3(0, 2.1, 0)}});
+  add_capsule(s.mesh, 0, 4, 0.6);
+  const std::size_t trunk_vertices = s.mesh.vertex_count();
+  add_capsule(s.mesh, 0.55, 2.2, 0.3);
+  for (std::size_t v = trunk_vertices; v < s.mesh.vertex_count(); ++v) {
+    auto& p = s.mesh.positions[v];  // the second capsule turned from +y to +x, raised to y = 2
+    p = autorig::Vec3f(p.y(), 2 - p.x(), p.z());
+  }
+  s.skeleton = skeleton({{"pelvis", "", Vec3(0, 0.7, 0)},
+                         {"chest", "pelvis", Vec3(0, 2, 0)},
+                         {"neck", "chest", Vec3(0, 3.3, 0)},
+                         {"arm", "chest", Vec3(0.45, 2, 0)},
+                         {"hand", "arm", Vec3(2, 2, 0)}});
+  aim_along(s.skeleton, {3, 4}, Vec3::UnitX());
   s.finish();
   const auto w = s.weights();
   expect_valid(s, w);
-  for (std::size_t v = 0; v < w.size(); ++v) EXPECT_EQ(weight_on(w[v], 1), 0.0) << "vertex " << v;
+  const std::size_t behind = nearest_vertex(s.mesh, Vec3(0.3, 2, 0.52)),
+                    beside = nearest_vertex(s.mesh, Vec3(0.52, 2, 0.3));
+  ASSERT_LT(behind, trunk_vertices);
+  ASSERT_LT(beside, trunk_vertices);
+  EXPECT_GT(weight_on(w[behind], 0) + weight_on(w[behind], 1), 0.6)
+      << "behind the arm's start: the trunk's";
+  EXPECT_GT(weight_on(w[beside], 3), 0.5) << "beside the arm's bone: the arm's";
 }
 
 TEST(SmoothWeights, AFootUnderTheRootCarriesOnTheBoneItEnds) {

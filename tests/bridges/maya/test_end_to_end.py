@@ -190,8 +190,10 @@ class ModeThroughTheCli(unittest.TestCase):
         self.assertGreater(blended, len(reference) // 2, "the test needs a blended tube")
         for v, (row, want) in enumerate(zip(rows, reference)):
             self.assertEqual(sorted(row), sorted(want), "vertex %d: the joints set" % v)
+            # The file keeps 6 decimals (each weight within 5e-7) and the bridge renormalises the
+            # row (at most 4 influences: its sum within 2e-6 of 1), so a weight is within 2.5e-6.
             for joint_id, w in want.items():
-                self.assertAlmostEqual(row[joint_id], w, delta=1e-6, msg="vertex %d, %s" % (v, joint_id))
+                self.assertAlmostEqual(row[joint_id], w, delta=2.5e-6, msg="vertex %d, %s" % (v, joint_id))
             self.assertAlmostEqual(sum(row.values()), 1.0, delta=5e-6, msg="vertex %d" % v)
 
     def test_rigid_sets_one_joint_per_vertex(self):
