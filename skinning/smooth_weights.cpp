@@ -122,13 +122,13 @@ class SkinExits {
 // down a local axis (bone_fit's aim axis: Blender's bones point down +Y), a joint's bone is that
 // axis: to each child along it, or where none lies along it (a hub whose children all branch off,
 // a leaf) a segment down the axis as long as its mean child; such a hub outside the skin gets no
-// bone. A leaf's runs as far as its parent's
-// bone, or to where its axis leaves the skin around it where that is farther (a head to the top of
-// the skull, a jaw to the chin, a shin to the hoof: the distance back to the parent says little of
-// them), cut at a deforming joint ahead (leaf_length). That is the bone the artist drew, and where
-// the authoring tool's own bone heat would put its weight: a frog's body hub that points up out of
-// the body gets none of the belly. Without an aim axis: bone_fit's segments. Where no joint has a
-// bone, each deforming joint is a point.
+// bone, nor does a root outside it (a placement control on the ground). A leaf's runs as far as its
+// parent's bone, or to where its axis leaves the skin around it where that is farther (a head to
+// the top of the skull, a jaw to the chin, a shin to the hoof: the distance back to the parent says
+// little of them), cut at a deforming joint ahead (leaf_length). That is the bone the artist drew,
+// and where the authoring tool's own bone heat would put its weight: a frog's body hub that points
+// up out of the body gets none of the belly. Without an aim axis: bone_fit's segments. Where no
+// joint has a bone, each deforming joint is a point.
 std::vector<Segment> weight_bones(const RigidInput& input, double model_size) {
   const Skeleton& sk = input.skeleton;
   const rigid_detail::Neighbours chain(sk, input.chains);
@@ -311,7 +311,8 @@ constexpr double kOwnTriangles = 1e-3;
 // A vertex takes heat from a bone it sees only when that bone is no more than this many times as
 // far as its nearest: a bone much farther off that shows through a gap or a mouth is not the
 // skin's own. Chosen from 1.5, 2, 3 and no limit by leave-one-model-out over the 33 shared files
-// (docs/smooth-skinning.md): 32 of 33 folds pick 3.
+// (docs/smooth-skinning.md): 32 of 33 folds pick 3; measured again with session 12's rules, 30 of
+// 33.
 constexpr double kVisibleWithin = 3;
 
 // A vertex that sees none of those bones shares its heat among every bone no farther than this
@@ -319,7 +320,8 @@ constexpr double kVisibleWithin = 3;
 // bones at about the same distance: the snake's upper snout is as near its tongue's bones, behind
 // the palate, as the mouth's own, and the frog's shins lie as near the root-level feet as their
 // own bone. Chosen from 0.1 to 1 by leave-one-model-out over the 33 shared files
-// (docs/smooth-skinning.md): every fold picks 0.25.
+// (docs/smooth-skinning.md): every fold picks 0.25. Measured again with session 12's rules, 0.25
+// and 0.5 tie to within 3e-6 of the files' mean, and the frog's own fold picks 0.25.
 constexpr double kUnseenShare = 0.25;
 
 // Skin behind the start of a bone that branches off the middle of another part (a thigh off the
@@ -327,7 +329,7 @@ constexpr double kUnseenShare = 0.25;
 // a bone begins at the end of another (a chain), the skin around the joint lies between the two
 // and is shared; where it branches off, the part's own bone lies deep inside the part, and by
 // distance alone the part's skin around the branch would go to the branch. Chosen from 1 to 3 by
-// leave-one-model-out over the 33 shared files (docs/smooth-skinning.md): 31 of 33 folds pick 1.5.
+// leave-one-model-out over the 33 shared files (docs/smooth-skinning.md): every fold picks 1.5.
 constexpr double kBehindBranch = 1.5;
 
 // Per bone: whether it branches off, beginning at no other bone's end (within kSitsOnEnd of that
