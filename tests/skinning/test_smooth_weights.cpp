@@ -672,6 +672,17 @@ Scene capsule_scene(double y0, double y1, double radius, autorig::Skeleton sk) {
   return s;
 }
 
+// A capsule (add_capsule) along +x from x0 to x1, its axis at height y: add_capsule's, turned from
+// +y to +x.
+void add_capsule_along_x(Mesh& mesh, double x0, double x1, double radius, double y) {
+  const std::size_t first = mesh.vertex_count();
+  add_capsule(mesh, x0, x1, radius);
+  for (std::size_t v = first; v < mesh.vertex_count(); ++v) {
+    auto& p = mesh.positions[v];
+    p = autorig::Vec3f(p.y(), static_cast<float>(y) - p.x(), p.z());
+  }
+}
+
 // Every vertex's weight on `joint` is 0.
 void expect_no_weight_on(const std::vector<SmoothInfluences>& w, int joint) {
   for (std::size_t v = 0; v < w.size(); ++v)
@@ -802,11 +813,7 @@ TEST(SmoothWeights, SkinBehindTheStartOfABranchingBoneIsThePartsItBranchesOff) {
   Scene s;
   add_capsule(s.mesh, 0, 4, 0.6);
   const std::size_t trunk_vertices = s.mesh.vertex_count();
-  add_capsule(s.mesh, 0.55, 2.2, 0.3);
-  for (std::size_t v = trunk_vertices; v < s.mesh.vertex_count(); ++v) {
-    auto& p = s.mesh.positions[v];  // the second capsule turned from +y to +x, raised to y = 2
-    p = autorig::Vec3f(p.y(), 2 - p.x(), p.z());
-  }
+  add_capsule_along_x(s.mesh, 0.55, 2.2, 0.3, 2);
   s.skeleton = skeleton({{"pelvis", "", Vec3(0, 0.7, 0)},
                          {"chest", "pelvis", Vec3(0, 2, 0)},
                          {"neck", "chest", Vec3(0, 3.3, 0)},
@@ -834,12 +841,7 @@ TEST(SmoothWeights, AFootUnderTheRootCarriesOnTheBoneItEnds) {
   // skin ends, and does not run on through the arm.
   Scene s;
   add_capsule(s.mesh, -0.3, 3.3, 0.3);
-  const std::size_t leg_vertices = s.mesh.vertex_count();
-  add_capsule(s.mesh, -2.3, 2.3, 0.3);
-  for (std::size_t v = leg_vertices; v < s.mesh.vertex_count(); ++v) {
-    auto& p = s.mesh.positions[v];  // the second capsule turned from +y to +x, raised to y = 6
-    p = autorig::Vec3f(p.y(), 6 - p.x(), p.z());
-  }
+  add_capsule_along_x(s.mesh, -2.3, 2.3, 0.3, 6);
   s.skeleton = skeleton({{"root", "", Vec3(0, -5, 0)},
                          {"leg0", "root", Vec3(0, 0, 0)},
                          {"leg1", "leg0", Vec3(0, 1, 0)},
